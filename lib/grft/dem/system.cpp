@@ -274,6 +274,7 @@ void Simulation::ComputeForces(bool kick) {
     const double rm = scene_.MaxRadius();
     const ContactParams pb = body->Params();
     std::vector<Vec3> per_face(static_cast<std::size_t>(body->FaceCount()));
+    long contacts = 0;
     for (std::size_t i = 0; i < n; ++i) {
       const Vec3 xi = x[i];
       if (xi.x < lo.x - rm || xi.y < lo.y - rm || xi.z < lo.z - rm || xi.x > hi.x + rm ||
@@ -285,9 +286,10 @@ void Simulation::ComputeForces(bool kick) {
       const Vec3 fc = ContactForce(pb, c.normal, c.overlap_m, v[i] - c.surface_velocity, &fn);
       f[i] += fc;
       per_face.at(static_cast<std::size_t>(c.face)) -= fc;
+      ++contacts;
       max_ov = std::max(max_ov, c.overlap_m / (2.0 * radius[sp[i]]));
     }
-    body->ReceiveForces(per_face);
+    body->ReceiveForces(per_face, contacts);
   }
   if (kick && !fuse_kick) {
     for (std::size_t i = 0; i < n; ++i) vk[i] += (h * im[i]) * f[i];

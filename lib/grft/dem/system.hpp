@@ -58,7 +58,7 @@ struct SurfaceContact {
 /// A rigid body described by a signed distance (issue 8). The engine calls
 /// Query() for each particle near the body's bounding box, applies Eq. 29
 /// with `Params()`, and hands the reaction forces back per face, in particle
-/// order (deterministic). Nothing in issue 7 implements this.
+/// order (deterministic). RigidIntruder (intruder.hpp) implements it.
 class Intruder {
  public:
   virtual ~Intruder() = default;
@@ -68,8 +68,9 @@ class Intruder {
   virtual bool Query(Vec3 centre, double radius, SurfaceContact* out) const = 0;
   virtual ContactParams Params() const = 0;
   virtual int FaceCount() const = 0;
-  /// Called once per step after all contacts: force on the body per face.
-  virtual void ReceiveForces(const std::vector<Vec3>& force_per_face_N) = 0;
+  /// Called once per step after all contacts: force on the body per face
+  /// (lab frame) and the number of particles in contact.
+  virtual void ReceiveForces(const std::vector<Vec3>& force_per_face_N, long contacts) = 0;
   /// Prescribed motion: move to time t (called before the force pass).
   virtual void AdvanceTo(double time_s) = 0;
 };
