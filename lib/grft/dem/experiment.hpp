@@ -1,0 +1,258 @@
+// DEM drag experiments (issue 8; thesis Sec. 2.3.1, 3.2.3, 4.2-4.4): a scene
+// file (TOML) names a bed, an intruder and its motion; SetUpExperiment
+// builds the state right before the motion starts, RunExperiment drags the
+// intruder and reduces the force time series to steady-state means with
+// block-averaging standard errors (averaging.hpp).
+//
+// Scene TOML (every key is checked; unknown keys are errors with file:line):
+//
+//   [experiment]
+//   kind = "rod_drag"          # rod_drag | plate_drag | broadside
+//   name = "rod-drag-6mm-ci"   # optional (default: the file stem)
+//   description = "..."        # optional
+//
+//   [bed]                      # either a saved bed ...
+//   file = "beds/x.grftbed"    #   (relative to the scene file)
+//                              # ... or a bed prepared on first use and cached:
+//   medium = "../media/plastic-6mm.toml"   # (relative to the scene file)
+//   box_m = [0.20, 0.12, 0.08] # lx, ly, fill height
+//   packing = "loose"          # loose | close
+//   seed = 7
+//   ke_threshold = 1e-4        # optional, BedOptions
+//   max_settle_time_s = 2.0    # optional, BedOptions
+//   steps_per_contact = 40     # optional, BedOptions
+//
+//   [intruder]
+//   shape = "box"              # box | cylinder | half_cylinder | plate
+//   width_m = 0.016            # box: side along body x; plate: width w
+//   height_m = 0.016           # box: side along body z (default width_m)
+//   length_m = 0.07            # extent along the body axis (body y)
+//   radius_m = 0.008           # cylinder, half_cylinder
+//   thickness_m = 0.0006       # plate
+//   segments = 48              # half_cylinder: edges on the arc
+//   mu_body = 0.27             # optional: default the medium's mu_body
+//   psi_deg = 90               # rod_drag: angle between axis and velocity
+//   alpha_deg = 90             # plate_drag: tangent angle (docs/lift.md)
+//   depth_m = 0.035            # depth of the body's vertical mid-point
+//                              # below the bed surface (Sec. 3.2.3)
+//   clearance_m = 0.02         # optional: gap between the x- wall and the
+//                              # body's trailing extent at the start
+//
+//   [motion]
+//   speed_m_s = 0.10           # along lab +x
+//   travel_m = 0.08            # distance dragged
+//   average_from_m = 0.03      # optional: the steady window starts here
+//                              # (default 0.4 x travel_m) and ends at travel_m
+//   relax_s = 0.05             # optional: settling after insertion, body fixed
+//
+//   [run]                      # all optional
+//   threads = 1
+//   steps_per_contact = 12     # dt = Hertz contact time / this
+//   max_impact_speed_m_s = 0.5
+//   sample_every = 20          # steps per force sample (the sample is the
+//                              # mean over those steps)
+//   blocks = 10                # block averaging
+//   insert_margin_m = 0.0      # RemoveOverlappingParticles margin
+//
+// Conventions (lab frame: z up, motion along +x; docs/dem-experiments.md):
+//  * rod_drag: the rod axis t = (cos ψ, sin ψ, 0) is the body y axis, the
+//    body x axis n = (sin ψ, −cos ψ, 0) is the in-plane normal with n·x ≥ 0.
+//    With F the force of the grains on the rod, F∥ = −F·t and F⊥ = −F·n
+//    (both > 0 when they resist the motion, as in Eq. 11-13 and Fig. 12-13).
+//    "side" = the four sidewalls, "cap" = both end caps (Table 2's "length"
+//    and "end cap").
+//  * plate_drag: the plate's tangent t = (cos α, 0, sin α) is the body z
+//    axis, its leading normal n = (sin α, 0, −cos α) the body x axis (face
+//    "front"); σ = −F_front·n / A, τ = F_front·t / A, μ_peff = τ/σ, and the
+//    traction of the leading face f = F_front / A, so f_x = −σ sin α + τ cos α,
+//    f_z = σ cos α + τ sin α, exactly the convention of docs/lift.md.
+//  * broadside: the body axis along lab y (ψ = 90°); F_x, F_z of the total
+//    force (drag = −F_x, lift = F_z; Fig. 42).
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "grft/dem/averaging.hpp"
+#include "grft/dem/bed.hpp"
+#include "grft/dem/intruder.hpp"
+#include "grft/dem/medium.hpp"
+#include "grft/dem/system.hpp"
+
+namespace grft {
+class TomlDoc;
+}
+
+namespace grft::dem {
+
+enum class ExperimentKind { ROD_DRAG, PLATE_DRAG, BROADSIDE };
+std::string ExperimentKindToString(ExperimentKind k);  ///< "rod_drag", ...
+ExperimentKind ExperimentKindFromString(const std::string& s, const std::string& field);
+
+struct BedSpec {
+  std::string file;            ///< saved bed (absolute or resolved); empty: prepared
+  std::string medium_file;     ///< prepared: the medium TOML (resolved path)
+  Medium medium;               ///< prepared: loaded from medium_file
+  double lx_m = 0, ly_m = 0, height_m = 0;
+  Packing packing = Packing::LOOSE;
+  std::uint64_t seed = 1;
+  double ke_threshold = 1e-4;
+  double max_settle_time_s = 2.0;
+  double steps_per_contact = 40.0;
+  bool prepared() const { return file.empty(); }
+  /// The BedOptions a prepared bed is made with (threads from the caller).
+  BedOptions ToBedOptions(int threads, bool progress) const;
+  /// Fingerprint of everything that determines a prepared bed (cache key).
+  std::string CacheKey() const;
+};
+
+struct IntruderSpec {
+  std::string shape = "box";   ///< box | cylinder | half_cylinder | plate
+  double width_m = 0.016, height_m = -1.0, length_m = 0.04;
+  double radius_m = 0.008, thickness_m = 6e-4;
+  int segments = 48;
+  double mu_body = -1.0;       ///< negative: the medium's mu_body
+  double psi_deg = 90.0;
+  double alpha_deg = 90.0;
+  double depth_m = 0.03;
+  double clearance_m = 0.02;
+  /// The body shape (body frame, docs in intruder.hpp).
+  Shape MakeShape() const;
+};
+
+struct MotionSpec {
+  double speed_m_s = 0.1;
+  double travel_m = 0.05;
+  double average_from_m = -1.0;  ///< negative: 0.4 x travel_m
+  double relax_s = 0.05;
+  double AverageFrom() const { return average_from_m < 0 ? 0.4 * travel_m : average_from_m; }
+};
+
+struct ExperimentRunSpec {
+  int threads = 1;
+  double steps_per_contact = 12.0;
+  double max_impact_speed_m_s = 0.5;
+  long sample_every = 20;
+  int blocks = 10;
+  double insert_margin_m = 0.0;
+};
+
+struct ExperimentScene {
+  std::string source;      ///< the scene file ("" when built in memory)
+  std::string name;
+  std::string description;
+  std::string text_hash;   ///< FNV-1a 64 of the scene file's bytes (provenance)
+  ExperimentKind kind = ExperimentKind::ROD_DRAG;
+  BedSpec bed;
+  IntruderSpec intruder;
+  MotionSpec motion;
+  ExperimentRunSpec run;
+  bool IsValid(std::string* error) const;
+};
+
+/// Reads a scene; relative paths are resolved against the scene's folder.
+/// Throws grft::Error with file:line, key, value and allowed range.
+ExperimentScene LoadExperimentScene(const std::filesystem::path& path);
+ExperimentScene ExperimentSceneFromToml(const TomlDoc& doc);
+
+/// Names accepted by SetSweptParameter: psi_deg, alpha_deg, depth_m, speed_m_s.
+const std::vector<std::string>& SweepableParameters();
+/// Sets one swept parameter; throws grft::Error (naming the parameter, the
+/// value and the allowed range) for an unknown name or a bad value.
+void SetSweptParameter(ExperimentScene* scene, const std::string& name, double value);
+double GetSweptParameter(const ExperimentScene& scene, const std::string& name);
+
+struct SetUpOptions {
+  /// Folder for prepared beds (file name from BedSpec::CacheKey). Empty:
+  /// $GRFT_DEM_CACHE, else ./.grft-cache.
+  std::string cache_dir;
+  int threads = -1;        ///< negative: scene.run.threads
+  bool progress = false;
+};
+
+/// The fully set-up state right before the motion starts: the bed with the
+/// intruder inserted (overlapping grains removed) and relaxed with the body
+/// held fixed; the body's prescribed motion begins at start_time_s (= the
+/// simulation's time now). The LAMMPS exporter (issue 9) starts from here.
+struct PreparedExperiment {
+  Simulation sim;
+  std::shared_ptr<RigidIntruder> body;
+  ExperimentScene scene;            ///< the scene it was made from
+  std::string bed_path;             ///< the bed file used (saved or cached)
+  double surface_z_m = 0.0;         ///< bed surface (MeasureBed height) before insertion
+  double volume_fraction = -1.0;    ///< bed φ before insertion (interior window)
+  long bed_particles = 0;
+  long removed_particles = 0;
+  double start_time_s = 0.0;        ///< motion starts here (after relax_s)
+  double end_time_s = 0.0;          ///< start + travel / speed
+  long motion_steps = 0;            ///< steps of the motion
+};
+
+PreparedExperiment SetUpExperiment(const ExperimentScene& scene, const SetUpOptions& options);
+
+/// Loads the scene's bed (saved, or prepared and cached); returns the path used.
+Simulation LoadOrPrepareBed(const ExperimentScene& scene, const SetUpOptions& options,
+                            std::string* bed_path);
+
+/// Force samples: each the mean over `sample_every` steps.
+struct ForceSeries {
+  std::vector<std::string> groups;          ///< face groups of the body
+  std::vector<double> time_s;               ///< sample mid-time
+  std::vector<double> travel_m;             ///< body travel at the sample
+  std::vector<std::vector<Vec3>> face_N;    ///< [sample][face], lab frame
+  std::vector<Vec3> total_N;                ///< [sample]
+  std::vector<double> contacts;             ///< mean contact count
+  /// Sum over the faces of one group at sample k.
+  Vec3 Group(std::size_t k, const std::string& group, const Shape& shape) const;
+};
+
+enum class ExperimentStatus { NOT_RUN, COMPLETED, INTERRUPTED };
+std::string ExperimentStatusToString(ExperimentStatus s);
+
+struct ExperimentResult {
+  ExperimentStatus status = ExperimentStatus::NOT_RUN;
+  std::string message = "RunExperiment was not called";
+  ForceSeries series;
+  /// Steady means ± standard errors, in a fixed order per kind:
+  ///  rod_drag:   F_perp_side_N, F_par_side_N, F_perp_cap_N, F_par_cap_N,
+  ///              F_perp_total_N, F_par_total_N, F_z_total_N
+  ///  plate_drag: sigma_Pa, tau_Pa, mu_peff, f_x_Pa, f_z_Pa, F_x_total_N, F_z_total_N
+  ///  broadside:  F_x_N, F_z_N, drag_N, lift_N
+  /// (mu_peff = mean τ / mean σ, its error propagated from theirs.)
+  std::vector<std::pair<std::string, BlockAverage>> quantities;
+  double window_start_s = 0.0, window_end_s = 0.0;
+  /// Steadiness check: (mean of the window's 2nd half − 1st half) / |mean|
+  /// of the main drag quantity (F_perp_total_N, sigma_Pa or drag_N).
+  double drift_rel = 0.0;
+  long particles = 0;
+  long removed_particles = 0;
+  double volume_fraction = -1.0;
+  double wall_seconds = 0.0;
+  double particle_steps_per_second = 0.0;
+  const BlockAverage& Get(const std::string& name) const;  ///< throws grft::Error
+  bool Has(const std::string& name) const;
+  std::string BriefReport() const;
+};
+
+struct RunExperimentOptions {
+  bool progress = false;
+  std::string label = "dem experiment";
+};
+
+/// Drags the body of a prepared experiment to the end of its travel,
+/// sampling forces; stops early (INTERRUPTED, no means) on SIGINT/SIGTERM
+/// (run.hpp's flag). Throws grft::Error when the DEM guard trips.
+ExperimentResult RunExperiment(PreparedExperiment& prep, const RunExperimentOptions& options);
+/// SetUpExperiment + RunExperiment.
+ExperimentResult RunExperiment(const ExperimentScene& scene, const SetUpOptions& setup,
+                               const RunExperimentOptions& options);
+
+/// Reduces a series (exposed for the LAMMPS import of issue 9 and for tests).
+void ReduceSeries(const ExperimentScene& scene, const Shape& shape, double start_time_s,
+                  ExperimentResult* result);
+
+}  // namespace grft::dem
