@@ -28,6 +28,7 @@
 #include "grft/core/files.hpp"
 #include "grft/dem/bed.hpp"
 #include "grft/dem/io.hpp"
+#include "grft/dem/lammps.hpp"
 
 namespace fs = std::filesystem;
 using namespace grft::dem;
@@ -36,7 +37,7 @@ namespace {
 
 std::string g_bed = "bench_dem_bed.grftbed";
 std::string g_box = "0.30x0.15x0.12";
-std::string g_lmp = "/usr/bin/lmp";
+std::string g_lmp;  // --lmp, else $GRFT_LMP, else lmp on PATH (FindLmp)
 long g_steps = 2000;
 double g_rate[3] = {0, 0, 0};      // wall clock: grft 1 thread, grft 2 threads, LAMMPS
 double g_rate_cpu[3] = {0, 0, 0};  // per CPU second (robust on a loaded machine)
@@ -96,104 +97,23 @@ void BM_GrftDem(benchmark::State& state) {
   state.counters["bytes_per_particle"] = static_cast<double>(g_bytes) / static_cast<double>(g_n);
 }
 
-// --- LAMMPS -----------------------------------------------------------------
-
-// pair_coeff arguments for a contact with effective radius R and mass m_eff:
-// LAMMPS hertz:  F_ne = k_N a δ with a = sqrt(R δ)   -> k_N = k / sqrt(R)
-// viscoelastic:  F_nd = -η_n0 a m_eff v_n           -> η_n0 = G_n / (m_eff sqrt(R))
-// linear_nohistory: F_t = -min(μ F_n, x_t η_n |v_t|) -> same x_t and μ
-std::string GranularArgs(const Medium& m, double r_eff, double m_eff, double mu) {
-  std::ostringstream os;
-  os.precision(17);
-  os << "hertz " << m.hardness_k / std::sqrt(r_eff) << " "
-     << m.damping_gn / (m_eff * std::sqrt(r_eff)) << " damping viscoelastic tangential "
-     << "linear_nohistory " << m.tangential_damping_ratio << " " << mu << " limit_damping";
-  return os.str();
-}
-
-std::string LammpsHeader(const Scene& sc, double dt, double skin) {
-  std::ostringstream os;
-  os.precision(17);
-  os << "units si\natom_style sphere\natom_modify map array\nboundary f f f\n"
-        "comm_modify vel yes\n";
-  (void)sc;
-  (void)dt;
-  (void)skin;
-  return os.str();
-}
-
-std::string PairCoeffs(const Scene& sc) {
-  std::ostringstream os;
-  os << "pair_style granular\n";
-  for (std::size_t a = 0; a < sc.species.size(); ++a)
-    for (std::size_t b = a; b < sc.species.size(); ++b) {
-      const Species &sa = sc.species[a], &sb = sc.species[b];
-      const double R = sa.radius_m * sb.radius_m / (sa.radius_m + sb.radius_m);
-      const double me = sa.mass_kg * sb.mass_kg / (sa.mass_kg + sb.mass_kg);
-      os << "pair_coeff " << a + 1 << " " << b + 1 << " "
-         << GranularArgs(sc.medium, R, me, sc.ParticleParticle().mu) << "\n";
-    }
-  return os.str();
-}
-
-void WriteData(const Scene& sc, const Particles& p, const std::string& path, Vec3 lo, Vec3 hi) {
-  std::ostringstream os;
-  os.precision(17);
-  os << "grft bed\n\n" << p.size() << " atoms\n" << sc.species.size() << " atom types\n"
-     << lo.x << " " << hi.x << " xlo xhi\n" << lo.y << " " << hi.y << " ylo yhi\n" << lo.z << " "
-     << hi.z << " zlo zhi\n\nAtoms # sphere\n\n";
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    const Species& s = sc.species[p.species[i]];
-    const double rho = s.mass_kg / (4.0 / 3.0 * M_PI * std::pow(s.radius_m, 3));
-    os << i + 1 << " " << p.species[i] + 1 << " " << 2 * s.radius_m << " " << rho << " "
-       << p.x[i].x << " " << p.x[i].y << " " << p.x[i].z << "\n";
-  }
-  os << "\nVelocities\n\n";
-  for (std::size_t i = 0; i < p.size(); ++i)
-    os << i + 1 << " " << p.v[i].x << " " << p.v[i].y << " " << p.v[i].z << " 0 0 0\n";
-  grft::WriteFileAtomic(path, os.str());
-}
-
-std::string RunLmp(const std::string& dir, const std::string& input) {
-  grft::WriteFileAtomic(dir + "/in.grft", input);
-  const std::string cmd = "cd " + dir + " && " + g_lmp +
-                          " -in in.grft -log log.lammps -screen none -nocite > lmp.out 2>&1";
-  const int rc = std::system(cmd.c_str());
-  const std::string log = fs::exists(dir + "/log.lammps") ? grft::ReadFile(dir + "/log.lammps") : "";
-  if (rc != 0)
-    throw grft::Error("LAMMPS failed (" + cmd + "): " +
-                      log.substr(log.size() > 2000 ? log.size() - 2000 : 0));
-  return log;
-}
+// --- LAMMPS (deck, mapping and subprocess: lib/grft/dem/lammps.hpp) ---------
 
 void BM_Lammps(benchmark::State& state) {
   const LoadedState& st = Bed();
-  const Scene& sc = st.scene;
   const std::string dir = (fs::temp_directory_path() / "grft_bench_lammps").string();
-  fs::create_directories(dir);
-  double zmax = 0;
-  for (const Vec3& x : st.particles.x) zmax = std::max(zmax, x.z);
-  WriteData(sc, st.particles, dir + "/bed.data", {0, 0, 0}, {sc.box_m.x, sc.box_m.y, 2 * zmax + 0.05});
-  const double skin = st.options.skin_fraction * 2 * sc.MaxRadius();
-  const Species& s0 = sc.species[0];
-  std::ostringstream in;
-  in.precision(17);
-  in << LammpsHeader(sc, st.options.dt_s, skin) << "read_data bed.data\n" << PairCoeffs(sc)
-     << "neighbor " << skin << " bin\nneigh_modify delay 0 every 1 check yes\n"
-     << "fix 1 all nve\nfix 2 all gravity 9.81 vector 0 0 -1\n";
-  // Frictionless walls: R_eff = r, m_eff = m (LAMMPS takes one set for all types; small species).
-  const std::string w = GranularArgs(sc.medium, s0.radius_m, s0.mass_kg, 0.0);
-  in << "fix 3 all wall/gran granular " << w << " zplane 0.0 NULL\n"
-     << "fix 4 all wall/gran granular " << w << " xplane 0.0 " << sc.box_m.x << "\n"
-     << "fix 5 all wall/gran granular " << w << " yplane 0.0 " << sc.box_m.y << "\n"
-     << "timestep " << st.options.dt_s << "\nthermo 1000\nrun " << g_steps << "\n";
+  const Simulation sim = RestoreSimulation(st, 1);
+  LammpsRunSpec spec;
+  spec.steps = g_steps;
+  spec.sample_every = g_steps;
+  spec.name = "bench_dem bed";
+  ExportLammps(sim, nullptr, spec, dir);
+  const std::string lmp = FindLmp(g_lmp);
   double seconds = 0, cpu = 0;
   for (auto _ : state) {
-    const std::string log = RunLmp(dir, in.str());
-    std::smatch mm;
-    if (!std::regex_search(log, mm, std::regex("Loop time of ([0-9.eE+-]+) on")))
-      throw grft::Error("LAMMPS log has no 'Loop time' line");
-    const double el = std::stod(mm[1]);
+    const LammpsRunInfo run = RunLammps(lmp, dir);
+    const std::string& log = run.log;
+    const double el = run.loop_seconds;
     std::smatch mc;
     double cpu_frac = 1.0;  // LAMMPS prints "NN.N% CPU use with 1 MPI tasks"
     if (std::regex_search(log, mc, std::regex("([0-9.]+)% CPU use"))) cpu_frac = std::stod(mc[1]) / 100.0;
@@ -211,51 +131,22 @@ void BM_Lammps(benchmark::State& state) {
 }
 
 // Two-sphere check: relative velocity after a head-on (e) and an oblique
-// (tangential velocity change) collision at 0.48 m/s, in both codes.
+// (tangential velocity change) collision at 0.48 m/s, in both codes
+// (RunTwoSphereCheck, lammps.hpp).
 void MappingCheck() {
   const Medium m = LoadMedium(std::string(GRFT_SOURCE_DIR) + "/data/media/plastic-6mm.toml");
+  const std::string lmp = FindLmp(g_lmp);
   for (int oblique = 0; oblique < 2; ++oblique) {
-    Scene sc;
-    sc.medium = m;
-    AddMediumSpecies(&sc);
-    sc.gravity = {0, 0, 0};
-    const double r0 = sc.species[0].radius_m, r1 = sc.species[1].radius_m;
     const double v = 0.48, vt = oblique ? 0.3 : 0.0;
-    EngineOptions eo;
-    eo.dt_s = ChooseTimeStep(sc, v, 200);
-    eo.max_impact_speed_m_s = v;
-    eo.reorder_every_builds = 0;
-    Particles p;
-    p.Add({-r0 - 1e-4, 0, 0}, {0.5 * v, 0.5 * vt, 0}, 0);
-    p.Add({r1 + 1e-4, 0, 0}, {-0.5 * v, -0.5 * vt, 0}, 1);
-    const long steps = static_cast<long>(2e-3 / eo.dt_s);
-    Simulation s(sc, p, eo);
-    s.Advance(steps);
-    const Vec3 dv = s.particles().v[1] - s.particles().v[0];
-    // LAMMPS
-    const std::string dir = (fs::temp_directory_path() / "grft_bench_lammps_pair").string();
-    fs::create_directories(dir);
-    WriteData(sc, p, dir + "/pair.data", {-0.02, -0.02, -0.02}, {0.02, 0.02, 0.02});
-    std::ostringstream in;
-    in.precision(17);
-    in << "units si\natom_style sphere\natom_modify map array\nboundary f f f\ncomm_modify vel yes\n"
-       << "read_data pair.data\n" << PairCoeffs(sc) << "neighbor 0.0006 bin\n"
-       << "neigh_modify delay 0 every 1 check yes\nfix 1 all nve\ntimestep " << eo.dt_s << "\n"
-       << "run " << steps << "\n"
-       << "variable dvx equal vx[2]-vx[1]\nvariable dvy equal vy[2]-vy[1]\n"
-       << "print \"DV ${dvx} ${dvy}\"\n";
-    const std::string log = RunLmp(dir, in.str());
-    std::smatch mm;
-    double lx = NAN, ly = NAN;
-    if (std::regex_search(log, mm, std::regex("\nDV ([0-9.eE+-]+) ([0-9.eE+-]+)"))) {
-      lx = std::stod(mm[1]);
-      ly = std::stod(mm[2]);
-    }
-    std::printf("mapping check (%s, 0.48 m/s%s): grft e = %.6f, LAMMPS e = %.6f", oblique ? "oblique" : "head-on",
-                oblique ? ", v_t = 0.3 m/s" : "", dv.x / v, lx / v);
+    const TwoSphereCheck c = RunTwoSphereCheck(
+        m, v, vt, 200, lmp, fs::temp_directory_path() / "grft_bench_lammps_pair");
+    std::printf("mapping check (%s, 0.48 m/s%s): grft e = %.6f, LAMMPS e = %.6f; contact time grft "
+                "%.6e s, LAMMPS %.6e s", oblique ? "oblique" : "head-on",
+                oblique ? ", v_t = 0.3 m/s" : "", c.e_grft, c.e_lammps, c.tc_grft_s,
+                c.tc_lammps_s);
     if (oblique)
-      std::printf("; relative tangential v after: grft %.6f, LAMMPS %.6f m/s (before: %.2f)", dv.y,
-                  ly, -vt);
+      std::printf("; relative tangential v after: grft %.6f, LAMMPS %.6f m/s (before: %.2f)",
+                  c.vt_after_grft, c.vt_after_lammps, -vt);
     std::printf("\n");
   }
 }

@@ -163,6 +163,10 @@ std::vector<std::vector<double>> ParseAveTime(const std::string& text, const std
       }
       continue;  // further comments
     }
+    if (!title)
+      throw Error(Located(source, ln,
+                          "not a LAMMPS fix ave/time file (expected '# Time-averaged data for "
+                          "fix ...', got '" + t.substr(0, 60) + "')"));
     if (!header)
       throw Error(Located(source, ln, "data before the '# TimeStep ...' column header"));
     const std::vector<std::string> cells = Split(t);

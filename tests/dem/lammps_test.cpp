@@ -1,0 +1,213 @@
+// LAMMPS export/import/comparison (issue 9). Tests that need `lmp` skip only
+// when it is absent (CI installs Debian's lammps package).
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <filesystem>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "dem_test_util.hpp"
+#include "grft/core/error.hpp"
+#include "grft/core/files.hpp"
+#include "grft/dem/lammps.hpp"
+
+namespace fs = std::filesystem;
+using namespace grft::dem;
+
+namespace {
+
+fs::path TmpDir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("grft_lammps_test_" + name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+std::string ErrorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const grft::Error& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+const char* kHeader =
+    "# Time-averaged data for fix gout\n"
+    "# TimeStep v_gt v_gfx v_gfy v_gfz v_gcapx v_gcapy v_gcapz v_gnc v_gpx v_gpy v_gpz v_gvx "
+    "v_gvy v_gvz\n";
+
+std::string Row(long step, double fx) {
+  return std::to_string(step) + " " + std::to_string(step * 1e-5) + " " + std::to_string(fx) +
+         " 0 0.5 0.1 0 0 12 0.1 0 0.05 0.1 0 0\n";
+}
+
+}  // namespace
+
+// --- parser: no lmp needed ----------------------------------------------------
+
+TEST(DemLammps, ParsesAveTimeOutput) {
+  const std::string text = std::string(kHeader) + Row(10, -1.5) + Row(20, -2.5);
+  const IntruderSeries s = ParseLammpsForces(text, "f.txt", 20);
+  ASSERT_EQ(s.size(), 2u);
+  EXPECT_EQ(s.step[1], 20);
+  EXPECT_DOUBLE_EQ(s.force_N[0].x, -1.5);
+  EXPECT_DOUBLE_EQ(s.force_N[1].z, 0.5);
+  EXPECT_DOUBLE_EQ(s.cap_force_N[0].x, 0.1);
+  EXPECT_DOUBLE_EQ(s.contacts[0], 12);
+  EXPECT_DOUBLE_EQ(s.position_m[0].z, 0.05);
+}
+
+TEST(DemLammps, TruncatedOutputIsAnError) {
+  // The run was to end at step 30 but the file stops at 20.
+  const std::string text = std::string(kHeader) + Row(10, -1.5) + Row(20, -2.5);
+  EXPECT_EQ(ErrorOf([&] { ParseLammpsForces(text, "f.txt", 30); }),
+            "f.txt: truncated: the last sample is at step 20 but the run ends at step 30 (LAMMPS "
+            "stopped early or is still running; see log.lammps)");
+  // A line cut in the middle.
+  const std::string cut = std::string(kHeader) + Row(10, -1.5) + "20 0.0002 -2.5 0 0.5";
+  EXPECT_EQ(ErrorOf([&] { ParseLammpsForces(cut, "f.txt", 20); }),
+            "f.txt:4: 5 values, expected 15 (TimeStep v_gt v_gfx v_gfy v_gfz v_gcapx v_gcapy "
+            "v_gcapz v_gnc v_gpx v_gpy v_gpz v_gvx v_gvy v_gvz); a truncated or corrupt line");
+  EXPECT_EQ(ErrorOf([&] { ParseLammpsForces("", "f.txt", 20); }),
+            "f.txt: empty file (LAMMPS wrote nothing; see its log.lammps)");
+  EXPECT_EQ(ErrorOf([&] { ParseLammpsForces("# Time-averaged data for fix gout\n", "f.txt", 0); }),
+            "f.txt:1: truncated: no '# TimeStep ...' column header");
+}
+
+TEST(DemLammps, MalformedOutputIsAnError) {
+  EXPECT_EQ(ErrorOf([&] { ParseLammpsForces("Step Temp\n1 2\n", "f.txt", 0); }),
+            "f.txt:1: not a LAMMPS fix ave/time file (expected '# Time-averaged data for fix "
+            "...', got 'Step Temp')");
+  const std::string nan = std::string(kHeader) + Row(10, -1.5) +
+                          "20 0.0002 nan 0 0.5 0.1 0 0 12 0.1 0 0.05 0.1 0 0\n";
+  EXPECT_EQ(ErrorOf([&] { ParseLammpsForces(nan, "f.txt", 20); }),
+            "f.txt:4: column v_gfx: 'nan' is not a finite number");
+  const std::string word = std::string(kHeader) + Row(10, -1.5) +
+                           "20 0.0002 -2.5 0 0.5 0.1 0 0 12 0.1 0 0.05 0.1 0 ERROR\n";
+  EXPECT_EQ(ErrorOf([&] { ParseLammpsForces(word, "f.txt", 20); }),
+            "f.txt:4: column v_gvz: 'ERROR' is not a finite number");
+  const std::string back = std::string(kHeader) + Row(20, -1.5) + Row(10, -2.5);
+  EXPECT_EQ(ErrorOf([&] { ParseLammpsForces(back, "f.txt", 0); }),
+            "f.txt:4: step 10 does not increase (previous 20)");
+  const std::string cols =
+      "# Time-averaged data for fix gout\n# TimeStep v_gt v_gfx\n10 0.0001 1\n";
+  EXPECT_EQ(ErrorOf([&] { ParseLammpsForces(cols, "f.txt", 0); }),
+            "f.txt:2: column header 'TimeStep v_gt v_gfx' differs from the expected 'TimeStep "
+            "v_gt v_gfx v_gfy v_gfz v_gcapx v_gcapy v_gcapz v_gnc v_gpx v_gpy v_gpz v_gvx v_gvy "
+            "v_gvz' (was the deck edited?)");
+}
+
+TEST(DemLammps, LogWithoutLoopTimeIsAnError) {
+  EXPECT_EQ(ErrorOf([&] { ParseLammpsLog("LAMMPS (29 Sep 2021)\nERROR: Lost atoms\n", "log"); }),
+            "log: no 'Loop time of ...' line (the LAMMPS run did not finish)");
+  const LammpsRunInfo i = ParseLammpsLog(
+      "Loop time of 1.5 on 1 procs for 100 steps with 10 atoms\n"
+      "Loop time of 2.25 on 4 procs for 200 steps with 30 atoms\n",
+      "log");
+  EXPECT_DOUBLE_EQ(i.loop_seconds, 2.25);
+  EXPECT_EQ(i.procs, 4);
+  EXPECT_EQ(i.steps, 200);
+  EXPECT_EQ(i.atoms, 30);
+}
+
+TEST(DemLammps, MissingLmpIsAClearError) {
+  EXPECT_EQ(ErrorOf([] { FindLmp("/nonexistent/lmp"); }),
+            "LAMMPS executable not found: --lmp = '/nonexistent/lmp' does not exist or is not "
+            "executable");
+  EXPECT_EQ(ErrorOf([] { FindLmp("no-such-lmp-binary"); }),
+            "LAMMPS executable not found: --lmp = 'no-such-lmp-binary' is not on PATH (install "
+            "LAMMPS, e.g. apt install lammps, or pass --lmp /path/to/lmp)");
+}
+
+TEST(DemLammps, GranularArgsReproduceEq29) {
+  // k_N a δ with a = √(R δ) equals k δ^{3/2} when k_N = k/√R; η_n0 m_eff a
+  // equals G_n δ^{1/2} when η_n0 = G_n/(m_eff √R).
+  const ContactParams p{2e5, 5, 0.08, 20};
+  const double R = 1.5e-3, me = 5e-5;
+  const std::string a = LammpsGranularArgs(p, R, me);
+  double kn = 0, eta = 0;
+  ASSERT_EQ(std::sscanf(a.c_str(), "hertz %lf %lf", &kn, &eta), 2) << a;
+  const double delta = 1e-5;
+  EXPECT_NEAR(kn * std::sqrt(R * delta) * delta, p.k * std::pow(delta, 1.5), 1e-12);
+  EXPECT_NEAR(eta * me * std::sqrt(R * delta), p.gn * std::sqrt(delta), 1e-12);
+  EXPECT_NE(a.find("tangential linear_nohistory 20 0.08"), std::string::npos) << a;
+}
+
+TEST(DemLammps, DragComponentsFollowTheTableConvention) {
+  // Rod at ψ = 30° to +x motion; a force straight against the motion.
+  const double psi = 30.0 * M_PI / 180.0;
+  double fp = 0, fa = 0;
+  DragComponents({-2.0, 0, 0}, {1, 0, 0}, {std::cos(psi), std::sin(psi), 0}, &fp, &fa);
+  EXPECT_NEAR(fp, 2.0 * std::sin(psi), 1e-12);
+  EXPECT_NEAR(fa, 2.0 * std::cos(psi), 1e-12);
+  // The axis sign does not matter.
+  DragComponents({-2.0, 0, 0}, {1, 0, 0}, {-std::cos(psi), -std::sin(psi), 0}, &fp, &fa);
+  EXPECT_NEAR(fp, 2.0 * std::sin(psi), 1e-12);
+  EXPECT_NEAR(fa, 2.0 * std::cos(psi), 1e-12);
+}
+
+// --- with lmp -------------------------------------------------------------------
+
+TEST(DemLammps, TwoSphereRestitutionAndContactTimeAgree) {
+  const std::string lmp = FindLmpOrEmpty("");
+  if (lmp.empty()) GTEST_SKIP() << "lmp not found (set GRFT_LMP or install lammps)";
+  const Medium m = LoadMedium(grft::dem::testing::MediumPath("plastic-6mm"));
+  for (double vt : {0.0, 0.3}) {
+    const TwoSphereCheck c = RunTwoSphereCheck(m, 0.48, vt, 200, lmp, TmpDir("pair"));
+    SCOPED_TRACE("v_t = " + std::to_string(vt));
+    EXPECT_GT(c.e_grft, 0.7);
+    EXPECT_LT(c.e_grft, 0.95);
+    EXPECT_NEAR(c.e_lammps / c.e_grft, 1.0, 1e-4);
+    EXPECT_NEAR(c.tc_lammps_s / c.tc_grft_s, 1.0, 1e-4);
+    EXPECT_GT(c.tc_grft_s, 100 * c.dt_s);  // resolved: ~200 steps
+    if (vt > 0) {
+      EXPECT_NEAR(c.vt_after_lammps / c.vt_after_grft, 1.0, 1e-4);
+    }
+  }
+}
+
+TEST(DemLammps, RegionCurvatureMapping) {
+  // A grain resting with a known overlap on a block, a cylinder and a sphere
+  // region: LAMMPS's force must equal Eq. 29's k δ^{3/2} with the effective
+  // radii of lammps.hpp (block R = r, cylinder R = r 2ρ/(r + 2ρ), sphere
+  // R = r ρ/(r + ρ)).
+  const std::string lmp = FindLmpOrEmpty("");
+  if (lmp.empty()) GTEST_SKIP() << "lmp not found (set GRFT_LMP or install lammps)";
+  const double r = 0.003, rho = 0.01, delta = 5e-4, k = 2e5, mass = 1e-4;
+  struct Case {
+    std::string region;
+    double r_eff;
+  };
+  const std::vector<Case> cases = {
+      {"block -0.05 0.05 -0.05 0.05 -0.01 0.01", r},
+      {"cylinder y 0 0 0.01 -0.05 0.05", r * 2 * rho / (r + 2 * rho)},
+      {"sphere 0 0 0 0.01", r * rho / (r + rho)},
+  };
+  for (const Case& c : cases) {
+    const fs::path d = TmpDir("curv");
+    const double rhod = mass / (4.0 / 3.0 * M_PI * r * r * r);
+    grft::WriteFileAtomic(d / "a.data", "x\n\n1 atoms\n1 atom types\n-0.1 0.1 xlo xhi\n-0.1 0.1 "
+                                        "ylo yhi\n-0.1 0.1 zlo zhi\n\nAtoms # sphere\n\n1 1 " +
+                                            std::to_string(2 * r) + " " + std::to_string(rhod) +
+                                            " 0 0 " + std::to_string(rho + r - delta) + "\n");
+    const ContactParams p{k, 0, 0, 20};
+    const std::string deck =
+        "units si\natom_style sphere\natom_modify map array\nboundary f f f\ncomm_modify vel "
+        "yes\nread_data a.data\npair_style granular\npair_coeff * * " +
+        LammpsGranularArgs(p, r, mass) + "\nregion b " + c.region +
+        " side out units box\nfix w all wall/gran/region granular " +
+        LammpsGranularArgs(p, c.r_eff, mass) +
+        " region b contacts\nvariable fz equal fz[1]\nfix o all ave/time 1 1 1 v_fz file f.txt "
+        "format \" %.17g\"\nfix n all nve\ntimestep 1e-9\nrun 0\n";
+    grft::WriteFileAtomic(d / "in.c", deck);
+    RunLammps(lmp, d, "in.c");
+    const std::string out = grft::ReadFile(d / "f.txt");
+    const auto nl = out.rfind('\n', out.size() - 2);
+    double step = 0, fz = 0;
+    ASSERT_EQ(std::sscanf(out.c_str() + nl + 1, "%lf %lf", &step, &fz), 2) << out;
+    EXPECT_NEAR(fz / (k * std::pow(delta, 1.5)), 1.0, 1e-9) << c.region;
+  }
+}
