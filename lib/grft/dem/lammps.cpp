@@ -570,7 +570,8 @@ LammpsExportInfo ExportLammps(const Simulation& sim, const RigidIntruder* body,
   }
   if (body) {
     std::vector<std::string> cols(ForceColumns().begin() + 1, ForceColumns().end());
-    in << "fix gout all ave/time " << spec.sample_every << " 1 " << spec.sample_every << " "
+    // Each sample: the mean over the sample_every steps ending at a multiple of it.
+    in << "fix gout all ave/time 1 " << spec.sample_every << " " << spec.sample_every << " "
        << Join(cols) << " file " << kLammpsForceFile << " format \" %.17g\"\n";
   }
   in << "thermo_style custom step time atoms ke cpu\nthermo_modify lost error norm no\n"
@@ -763,15 +764,30 @@ LammpsRunInfo RunLammps(const std::string& lmp, const fs::path& dir, const std::
 
 IntruderSeries RunGrftSeries(Simulation* sim, const RigidIntruder& body, long steps,
                              long sample_every, double* seconds) {
+  // Each sample is the mean over the sample_every steps ending at a multiple
+  // of sample_every (what `fix ave/time 1 N N` writes in the exported deck).
   IntruderSeries s;
   const auto t0 = std::chrono::steady_clock::now();
   const long end = sim->step() + steps;
+  Vec3 f, fc, x, v;
+  double nc = 0, t = 0;
+  long n = 0;
   while (sim->step() < end) {
-    const long next = std::min(end, (sim->step() / sample_every + 1) * sample_every);
-    sim->Advance(next - sim->step());
-    if (sim->step() % sample_every == 0)
-      s.Add(sim->step(), sim->time(), body.total_force(), body.GroupForce("cap"),
-            static_cast<double>(body.contacts()), body.pose().origin, body.velocity());
+    sim->Advance(1);
+    f += body.total_force();
+    fc += body.GroupForce("cap");
+    nc += static_cast<double>(body.contacts());
+    x += body.pose().origin;
+    v += body.velocity();
+    t += sim->time();
+    ++n;
+    if (sim->step() % sample_every == 0) {
+      const double w = 1.0 / static_cast<double>(n);
+      if (n == sample_every) s.Add(sim->step(), w * t, w * f, w * fc, w * nc, w * x, w * v);
+      f = fc = x = v = Vec3{};
+      nc = t = 0;
+      n = 0;
+    }
   }
   if (seconds)
     *seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -67,7 +67,7 @@ std::string LammpsGranularArgs(const ContactParams& p, double r_eff_m, double m_
 /// What to run after the exported state and how to reduce it.
 struct LammpsRunSpec {
   long steps = 0;          ///< steps to run from the exported state
-  long sample_every = 10;  ///< force sample interval [steps] (absolute steps that are multiples)
+  long sample_every = 10;  ///< steps per force sample (each sample is their mean)
   /// Steady window [s, absolute simulation time] for the block averages of the
   /// import (the experiment's own window; negative: whole run).
   double window_start_s = -1.0;
@@ -156,8 +156,10 @@ LammpsRunInfo RunLammps(const std::string& lmp, const std::filesystem::path& dir
 /// Parses the last "Loop time of ..." line of a log.
 LammpsRunInfo ParseLammpsLog(const std::string& log, const std::string& source);
 
-/// Advances sim by `steps`, sampling the body at absolute steps that are
-/// multiples of sample_every (the same samples the exported deck writes).
+/// Advances sim by `steps`, sampling the body: each sample is the mean over
+/// the sample_every steps ending at an absolute step that is a multiple of
+/// sample_every (the same samples the exported deck writes with `fix
+/// ave/time 1 N N`; experiment.hpp's ForceSeries also averages each sample).
 /// Writes the wall-clock time of the run to *seconds when not null.
 IntruderSeries RunGrftSeries(Simulation* sim, const RigidIntruder& body, long steps,
                              long sample_every, double* seconds);
