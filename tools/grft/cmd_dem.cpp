@@ -2,8 +2,12 @@
 //   grft dem bed  --medium M.toml --box LXxLYxLZ --packing loose|close --seed N --out BED
 //   grft dem info BED [--json]
 //   grft dem run  STATE --steps N --out OUT [--checkpoint CK --checkpoint-every K] [--vtk-prefix P --vtk-every K]
+//   grft dem run  SCENE.toml [--set NAME=VALUE]... [--series F.csv] [--json]   (an experiment)
+//   grft dem table --scene SCENE.toml --sweep NAME=FROM:TO:STEP --out T.csv [--json]
 // SIGINT/SIGTERM: a checkpoint is written and the command exits with 130.
 #include <cstdio>
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
@@ -12,9 +16,12 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cli_common.hpp"
 #include "commands.hpp"
+#include "grft/core/table.hpp"
 #include "grft/core/error.hpp"
 #include "grft/dem/bed.hpp"
+#include "grft/dem/experiment.hpp"
 #include "grft/dem/io.hpp"
 #include "grft/dem/run.hpp"
 
@@ -38,9 +45,13 @@ struct InfoFlags {
 
 struct RunFlags {
   std::string state, out, checkpoint, vtk_prefix;
-  long steps = 0, checkpoint_every = 0, vtk_every = 0;
+  long steps = -1, checkpoint_every = 0, vtk_every = 0;
   int threads = 1;
+  bool threads_set = false;
   bool json = false, quiet = false;
+  // experiment form (STATE ends in .toml)
+  std::vector<std::string> set;
+  std::string series, bed_cache;
 };
 
 void ParseBox(const std::string& s, double* lx, double* ly, double* lz) {
@@ -157,9 +168,14 @@ void RunInfo(const InfoFlags& f) {
   }
 }
 
+void RunExperimentScene(const RunFlags& f);
+
 void RunRun(const RunFlags& f) {
+  if (std::filesystem::path(f.state).extension() == ".toml") return RunExperimentScene(f);
+  if (!f.set.empty() || !f.series.empty() || !f.bed_cache.empty())
+    throw Error("--set, --series and --bed-cache are only used with a scene (SCENE.toml)");
   RequireInRange(f.threads, 1, 256, "--threads");
-  if (f.steps < 0) throw Error("--steps = " + std::to_string(f.steps) + " must be >= 0");
+  if (f.steps < 0) throw Error("--steps is required with a bed or checkpoint (N >= 0)");
   CheckOutPath(f.out, "--out");
   if (!f.checkpoint.empty()) CheckOutPath(f.checkpoint, "--checkpoint");
   if (!f.vtk_prefix.empty()) CheckOutPath(f.vtk_prefix, "--vtk-prefix");
@@ -194,7 +210,429 @@ void RunRun(const RunFlags& f) {
   }
 }
 
+// ---------------------------------------------------------------------------
+// Experiments (issue 8): grft dem run SCENE.toml, grft dem table.
+
+constexpr const char* kGrftVersion = "grft 0.1.0";
+
+// "NAME=VALUE" → (name, value).
+std::pair<std::string, double> ParseSet(const std::string& s, const std::string& flag) {
+  const auto eq = s.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw Error(flag + " '" + s + "': expected NAME=VALUE, e.g. psi_deg=30");
+  const std::string name = s.substr(0, eq), val = s.substr(eq + 1);
+  char* end = nullptr;
+  const double v = std::strtod(val.c_str(), &end);
+  if (val.empty() || end != val.c_str() + val.size() || !std::isfinite(v))
+    throw Error(flag + " '" + s + "': '" + val + "' is not a number");
+  bool known = false;
+  for (const auto& k : dem::SweepableParameters()) known = known || k == name;
+  if (!known) throw Error(flag + " '" + s + "': '" + name + "' is not one of psi_deg, alpha_deg, depth_m, speed_m_s");
+  return {name, v};
+}
+
+nlohmann::json ExperimentJson(const dem::ExperimentScene& sc, const dem::PreparedExperiment& prep,
+                              const dem::ExperimentResult& r) {
+  nlohmann::json j;
+  j["scene"] = sc.source;
+  j["name"] = sc.name;
+  j["kind"] = dem::ExperimentKindToString(sc.kind);
+  j["status"] = dem::ExperimentStatusToString(r.status);
+  j["message"] = r.message;
+  for (const auto& k : dem::SweepableParameters())
+    if ((k != "psi_deg" || sc.kind == dem::ExperimentKind::ROD_DRAG) &&
+        (k != "alpha_deg" || sc.kind == dem::ExperimentKind::PLATE_DRAG))
+      j[k] = dem::GetSweptParameter(sc, k);
+  nlohmann::json q = nlohmann::json::object();
+  for (const auto& [name, b] : r.quantities)
+    q[name] = {{"mean", JsonNumber(b.mean)}, {"standard_error", JsonNumber(b.standard_error)},
+               {"samples", b.samples}, {"blocks", b.blocks}};
+  j["quantities"] = q;
+  j["window_s"] = {JsonNumber(r.window_start_s), JsonNumber(r.window_end_s)};
+  j["drift_rel"] = JsonNumber(r.drift_rel);
+  j["particles"] = r.particles;
+  j["removed_particles"] = r.removed_particles;
+  j["bed"] = prep.bed_path;
+  j["bed_particles"] = prep.bed_particles;
+  j["volume_fraction"] = JsonNumber(prep.volume_fraction);
+  j["surface_z_m"] = prep.surface_z_m;
+  j["dt_s"] = prep.sim.dt();
+  j["motion_steps"] = prep.motion_steps;
+  j["wall_seconds"] = r.wall_seconds;
+  j["particle_steps_per_second"] = r.particle_steps_per_second;
+  return j;
+}
+
+void WriteSeries(const dem::ExperimentResult& r, const dem::Shape& shape, const std::string& path) {
+  std::vector<std::string> groups;
+  for (const auto& g : shape.FaceGroups())
+    if (std::find(groups.begin(), groups.end(), g) == groups.end()) groups.push_back(g);
+  std::vector<std::string> cols{"time_s", "travel_m", "F_x_N", "F_y_N", "F_z_N", "contacts"};
+  for (const auto& g : groups)
+    for (const char* c : {"_x_N", "_y_N", "_z_N"}) cols.push_back("F_" + g + c);
+  Table t(cols);
+  t.SetMeta("source", "grft dem run (force on the intruder, lab frame, mean over each sample)");
+  for (std::size_t k = 0; k < r.series.time_s.size(); ++k) {
+    const dem::Vec3 f = r.series.total_N[k];
+    std::vector<double> row{r.series.time_s[k], r.series.travel_m[k], f.x, f.y, f.z,
+                            r.series.contacts[k]};
+    for (const auto& g : groups) {
+      const dem::Vec3 gf = r.series.Group(k, g, shape);
+      row.insert(row.end(), {gf.x, gf.y, gf.z});
+    }
+    t.AddRow(row);
+  }
+  WriteCsv(t, path);
+}
+
+void RunExperimentScene(const RunFlags& f) {
+  if (f.steps >= 0 || !f.out.empty() || !f.checkpoint.empty() || !f.vtk_prefix.empty())
+    throw Error("--steps, --out, --checkpoint and --vtk-prefix are for a bed or checkpoint; a "
+                "scene runs its own motion (use --series to keep the force time series)");
+  dem::ExperimentScene sc = dem::LoadExperimentScene(f.state);
+  for (const auto& s : f.set) {
+    const auto [name, v] = ParseSet(s, "--set");
+    dem::SetSweptParameter(&sc, name, v);
+  }
+  if (f.threads_set) RequireInRange(f.threads, 1, 256, "--threads");
+  if (!f.series.empty()) CheckOutPath(f.series, "--series");
+  dem::SetUpOptions so;
+  so.cache_dir = f.bed_cache;
+  so.threads = f.threads_set ? f.threads : -1;
+  so.progress = !f.quiet;
+  dem::InstallInterruptHandlers();
+  dem::PreparedExperiment prep = dem::SetUpExperiment(sc, so);
+  dem::RunExperimentOptions ro;
+  ro.progress = !f.quiet;
+  ro.label = sc.name;
+  const dem::ExperimentResult r = dem::RunExperiment(prep, ro);
+  if (r.status == dem::ExperimentStatus::INTERRUPTED) {
+    std::cerr << "grft: " << r.message << " (nothing written)\n";
+    std::exit(130);
+  }
+  if (!f.series.empty()) WriteSeries(r, prep.body->shape(), f.series);
+  if (f.json) {
+    std::cout << ExperimentJson(sc, prep, r).dump(2) << "\n";
+  } else {
+    std::cout << sc.name << " (" << dem::ExperimentKindToString(sc.kind) << "): "
+              << r.BriefReport() << "\n  window " << FormatNumber(r.window_start_s) << " - "
+              << FormatNumber(r.window_end_s) << " s, drift " << FormatNumber(100 * r.drift_rel)
+              << " %, " << r.particles << " grains (" << r.removed_particles << " removed), bed "
+              << prep.bed_path << ", phi " << FormatNumber(prep.volume_fraction) << "\n";
+  }
+}
+
+// Columns of a table row: (column, quantity, is_std).
+struct ColumnSpec {
+  std::string column, quantity;
+  bool is_std;
+};
+
+std::vector<ColumnSpec> KindColumns(dem::ExperimentKind k) {
+  auto pair = [](std::vector<ColumnSpec>* v, const std::string& c1, const std::string& q1,
+                 const std::string& c2, const std::string& q2, const std::string& s1,
+                 const std::string& s2) {
+    v->push_back({c1, q1, false});
+    v->push_back({c2, q2, false});
+    v->push_back({s1, q1, true});
+    v->push_back({s2, q2, true});
+  };
+  std::vector<ColumnSpec> v;
+  if (k == dem::ExperimentKind::ROD_DRAG) {
+    pair(&v, "F_perp_N", "F_perp_side_N", "F_par_N", "F_par_side_N", "F_perp_std_N", "F_par_std_N");
+    pair(&v, "F_perp_cap_N", "F_perp_cap_N", "F_par_cap_N", "F_par_cap_N", "F_perp_cap_std_N",
+         "F_par_cap_std_N");
+    pair(&v, "F_perp_total_N", "F_perp_total_N", "F_par_total_N", "F_par_total_N",
+         "F_perp_total_std_N", "F_par_total_std_N");
+    v.push_back({"F_z_N", "F_z_total_N", false});
+    v.push_back({"F_z_std_N", "F_z_total_N", true});
+  } else if (k == dem::ExperimentKind::PLATE_DRAG) {
+    pair(&v, "sigma_Pa", "sigma_Pa", "tau_Pa", "tau_Pa", "sigma_std_Pa", "tau_std_Pa");
+    v.push_back({"mu_peff", "mu_peff", false});
+    v.push_back({"mu_peff_std", "mu_peff", true});
+    pair(&v, "f_x_Pa", "f_x_Pa", "f_z_Pa", "f_z_Pa", "f_x_std_Pa", "f_z_std_Pa");
+    pair(&v, "F_x_N", "F_x_total_N", "F_z_N", "F_z_total_N", "F_x_std_N", "F_z_std_N");
+  } else {
+    pair(&v, "F_x_N", "F_x_N", "F_z_N", "F_z_N", "F_x_std_N", "F_z_std_N");
+  }
+  return v;
+}
+
+std::vector<std::string> TableColumns(const dem::ExperimentScene& sc, const std::string& swept) {
+  std::vector<std::string> c;
+  const std::string angle = sc.kind == dem::ExperimentKind::ROD_DRAG     ? "psi_deg"
+                            : sc.kind == dem::ExperimentKind::PLATE_DRAG ? "alpha_deg"
+                                                                         : "";
+  if (swept != angle) c.push_back(swept);
+  if (!angle.empty()) c.push_back(angle);
+  for (const auto& s : KindColumns(sc.kind)) c.push_back(s.column);
+  for (const char* d : {"drift_rel", "particles", "removed_particles", "window_start_s",
+                        "window_end_s", "wall_s"})
+    c.push_back(d);
+  return c;
+}
+
+std::vector<double> TableRow(const dem::ExperimentScene& sc, const std::string& swept,
+                             const dem::ExperimentResult& r) {
+  std::vector<double> row;
+  const std::string angle = sc.kind == dem::ExperimentKind::ROD_DRAG     ? "psi_deg"
+                            : sc.kind == dem::ExperimentKind::PLATE_DRAG ? "alpha_deg"
+                                                                         : "";
+  if (swept != angle) row.push_back(dem::GetSweptParameter(sc, swept));
+  if (!angle.empty()) row.push_back(dem::GetSweptParameter(sc, angle));
+  for (const auto& s : KindColumns(sc.kind)) {
+    const dem::BlockAverage& b = r.Get(s.quantity);
+    // grft fit needs std > 0; a block SE of exactly zero (a force that is
+    // identically zero) is floored at 1e-9 of the unit.
+    row.push_back(s.is_std ? std::max(b.standard_error, 1e-9) : b.mean);
+  }
+  row.insert(row.end(), {r.drift_rel, static_cast<double>(r.particles),
+                         static_cast<double>(r.removed_particles), r.window_start_s,
+                         r.window_end_s, r.wall_seconds});
+  return row;
+}
+
+struct TableFlags {
+  std::string scene, sweep, out, bed_cache;
+  std::vector<std::string> set;
+  int threads = 1;
+  bool threads_set = false;
+  bool json = false, quiet = false;
+  std::string command_line;
+};
+
+std::string FmtList(const std::vector<double>& v) {
+  std::string s;
+  for (double x : v) s += (s.empty() ? "" : " ") + FormatNumber(x);
+  return s;
+}
+
+void RunTable(const TableFlags& f) {
+  // Validate everything before computing.
+  dem::ExperimentScene base = dem::LoadExperimentScene(f.scene);
+  for (const auto& s : f.set) {
+    const auto [name, v] = ParseSet(s, "--set");
+    dem::SetSweptParameter(&base, name, v);
+  }
+  const auto eq = f.sweep.find('=');
+  if (eq == std::string::npos)
+    throw Error("--sweep '" + f.sweep + "': expected NAME=FROM:TO:STEP, e.g. psi_deg=0:90:10");
+  const std::string swept = f.sweep.substr(0, eq);
+  const std::vector<double> values = ParseRange(f.sweep.substr(eq + 1), "--sweep " + swept);
+  for (double v : values) {
+    dem::ExperimentScene t = base;
+    dem::SetSweptParameter(&t, swept, v);  // throws for a bad name or value
+    std::string err;
+    if (!t.IsValid(&err)) throw Error("--sweep " + swept + "=" + FormatNumber(v) + ": " + err);
+  }
+  if (std::filesystem::path(f.out).extension() != ".csv")
+    throw Error("--out " + f.out + ": the table must end in .csv");
+  CheckOutPath(f.out, "--out");
+  if (f.threads_set) RequireInRange(f.threads, 1, 256, "--threads");
+  const std::vector<std::string> cols = TableColumns(base, swept);
+  const std::string sidecar = f.out + ".partial.csv";
+  const std::string set_str = [&] {
+    std::string s;
+    for (const auto& x : f.set) s += (s.empty() ? "" : " ") + x;
+    return s;
+  }();
+
+  // Resume: rows completed earlier (same scene file, sweep and overrides).
+  Table done(cols);
+  if (std::filesystem::exists(sidecar)) {
+    Table old = ReadCsv(sidecar);
+    if (old.Meta("scene_hash") != base.text_hash || old.Meta("sweep") != f.sweep ||
+        old.Meta("set") != set_str || old.columns() != cols)
+      throw Error(sidecar + ": a partial table from a different scene, sweep or --set (scene_hash " +
+                  old.Meta("scene_hash") + " vs " + base.text_hash + ", sweep '" + old.Meta("sweep") +
+                  "' vs '" + f.sweep + "'); delete it to start over");
+    done = old;
+  }
+  const std::size_t swept_col = 0;  // the swept value is the first column
+  auto is_done = [&](double v) {
+    for (std::size_t r = 0; r < done.rows(); ++r)
+      if (std::fabs(done.At(r, swept_col) - v) <= 1e-9 * std::max(1.0, std::fabs(v))) return true;
+    return false;
+  };
+  dem::SetUpOptions so;
+  so.cache_dir = f.bed_cache;
+  so.threads = f.threads_set ? f.threads : -1;
+  so.progress = !f.quiet;
+  dem::InstallInterruptHandlers();
+  // Metadata (from the first row's set-up).
+  std::vector<std::pair<std::string, std::string>> meta;
+  const dem::IntruderSpec& in = base.intruder;
+  long computed = 0, skipped = 0;
+  double dt = 0.0, phi = -1.0;
+  long bed_n = 0;
+  std::string bed_path;
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    if (is_done(values[i])) {
+      ++skipped;
+      continue;
+    }
+    dem::ExperimentScene sc = base;
+    dem::SetSweptParameter(&sc, swept, values[i]);
+    dem::PreparedExperiment prep = dem::SetUpExperiment(sc, so);
+    dt = prep.sim.dt();
+    phi = prep.volume_fraction;
+    bed_n = prep.bed_particles;
+    bed_path = prep.bed_path;
+    dem::RunExperimentOptions ro;
+    ro.progress = !f.quiet;
+    ro.label = sc.name + " " + swept + "=" + FormatNumber(values[i]) + " (" +
+               std::to_string(i + 1) + "/" + std::to_string(values.size()) + ")";
+    const dem::ExperimentResult r = dem::RunExperiment(prep, ro);
+    if (r.status == dem::ExperimentStatus::INTERRUPTED) {
+      std::cerr << "grft: " << r.message << "; " << done.rows()
+                << " completed rows are kept in " << sidecar
+                << " (rerun the same command to resume)\n";
+      std::exit(130);
+    }
+    done.AddRow(TableRow(sc, swept, r));
+    done.SetMeta("scene_hash", base.text_hash);
+    done.SetMeta("sweep", f.sweep);
+    done.SetMeta("set", set_str);
+    done.SetMeta("volume_fraction", FormatNumber(phi));
+    WriteCsv(done, sidecar);  // atomic: a row is either complete or absent
+    ++computed;
+    if (!f.quiet)
+      std::cerr << "[" << sc.name << "] row " << swept << " = " << FormatNumber(values[i])
+                << " done (" << FormatNumber(r.wall_seconds) << " s)\n";
+  }
+  if (phi < 0 && done.HasMeta("volume_fraction")) phi = std::stod(done.Meta("volume_fraction"));
+
+  // The final table: rows in sweep order, metadata first.
+  Table out(cols);
+  auto add_meta = [&](Table* t) {
+    t->SetMeta("source", "DEM: grft dem table (lib/grft/dem/experiment.cpp, thesis Sec. 3.2, Eq. 29)");
+    t->SetMeta("synthetic", "false");
+    t->SetMeta("kind", dem::ExperimentKindToString(base.kind));
+    t->SetMeta("scene", base.source);
+    t->SetMeta("scene_hash", base.text_hash);
+    t->SetMeta("sweep", f.sweep);
+    if (!set_str.empty()) t->SetMeta("set", set_str);
+    t->SetMeta("grft_version", kGrftVersion);
+    t->SetMeta("medium", base.bed.prepared() ? base.bed.medium.name : "(saved bed " + base.bed.file + ")");
+    if (base.bed.prepared()) {
+      t->SetMeta("packing", dem::PackingToString(base.bed.packing));
+      t->SetMeta("bed_seed", std::to_string(base.bed.seed));
+      t->SetMeta("box_m", FormatNumber(base.bed.lx_m) + " x " + FormatNumber(base.bed.ly_m) +
+                              " x " + FormatNumber(base.bed.height_m));
+    } else {
+      t->SetMeta("bed_file", base.bed.file);
+    }
+    if (phi >= 0) t->SetMeta("volume_fraction", FormatNumber(phi));
+    if (bed_n > 0) t->SetMeta("bed_particles", std::to_string(bed_n));
+    if (swept != "depth_m") t->SetMeta("depth_m", FormatNumber(in.depth_m));
+    if (swept != "speed_m_s") t->SetMeta("speed_m_s", FormatNumber(base.motion.speed_m_s));
+    t->SetMeta("travel_m", FormatNumber(base.motion.travel_m));
+    t->SetMeta("average_from_m", FormatNumber(base.motion.AverageFrom()));
+    t->SetMeta("shape", in.shape);
+    if (in.shape == "box") {
+      t->SetMeta("rod_width_m", FormatNumber(in.width_m));
+      t->SetMeta("rod_height_m", FormatNumber(in.height_m > 0 ? in.height_m : in.width_m));
+      t->SetMeta("rod_length_m", FormatNumber(in.length_m));
+    } else if (in.shape == "plate") {
+      t->SetMeta("plate_width_m", FormatNumber(in.width_m));
+      t->SetMeta("plate_length_m", FormatNumber(in.length_m));
+      t->SetMeta("plate_thickness_m", FormatNumber(in.thickness_m));
+    } else {
+      t->SetMeta("radius_m", FormatNumber(in.radius_m));
+      t->SetMeta("length_m", FormatNumber(in.length_m));
+    }
+    if (base.kind == dem::ExperimentKind::ROD_DRAG && swept != "psi_deg")
+      t->SetMeta("psi_deg", FormatNumber(in.psi_deg));
+    if (base.kind == dem::ExperimentKind::PLATE_DRAG && swept != "alpha_deg")
+      t->SetMeta("alpha_deg", FormatNumber(in.alpha_deg));
+    t->SetMeta("mu_body", in.mu_body >= 0 ? FormatNumber(in.mu_body)
+                                          : (base.bed.prepared() ? FormatNumber(base.bed.medium.mu_body)
+                                                                 : std::string("medium's")));
+    if (dt > 0) t->SetMeta("dt_s", FormatNumber(dt));
+    t->SetMeta("averaging", "block average over the steady window (travel >= average_from_m), " +
+                                std::to_string(base.run.blocks) + " blocks; *_std_* = standard error");
+    t->SetMeta("command", f.command_line);
+  };
+  add_meta(&out);
+  if (base.kind == dem::ExperimentKind::ROD_DRAG) {
+    out.SetMeta("part", "sidewall");
+    out.SetMeta("columns", "F_perp_N, F_par_N: sidewalls (Eq. 13); *_cap_*: the leading end cap in "
+                           "the rod frame (par along the axis); *_total_*: the whole rod");
+  }
+  for (double v : values)
+    for (std::size_t r = 0; r < done.rows(); ++r)
+      if (std::fabs(done.At(r, swept_col) - v) <= 1e-9 * std::max(1.0, std::fabs(v))) {
+        std::vector<double> row(cols.size());
+        for (std::size_t c = 0; c < cols.size(); ++c) row[c] = done.At(r, c);
+        out.AddRow(row);
+        break;
+      }
+  WriteCsv(out, f.out);
+  std::string endcap;
+  if (base.kind == dem::ExperimentKind::ROD_DRAG && swept == "psi_deg") {
+    // The end-cap part as its own drag table (grft fit --model eq13 --part endcap).
+    Table cap({"psi_deg", "F_perp_N", "F_par_N", "F_perp_std_N", "F_par_std_N"});
+    add_meta(&cap);
+    cap.SetMeta("part", "endcap");
+    cap.SetMeta("columns", "the leading end cap in the rod frame: F_par_N along the rod axis, "
+                           "F_perp_N across it (docs/fit.md, eq13 --part endcap)");
+    for (std::size_t r = 0; r < out.rows(); ++r)
+      cap.AddRow({out.At(r, out.ColumnIndex("psi_deg")), out.At(r, out.ColumnIndex("F_perp_cap_N")),
+                  out.At(r, out.ColumnIndex("F_par_cap_N")),
+                  out.At(r, out.ColumnIndex("F_perp_cap_std_N")),
+                  out.At(r, out.ColumnIndex("F_par_cap_std_N"))});
+    std::string stem = f.out.substr(0, f.out.size() - 4);
+    endcap = stem + "-endcap.csv";
+    WriteCsv(cap, endcap);
+  }
+  std::filesystem::remove(sidecar);
+  if (f.json) {
+    nlohmann::json j;
+    j["out"] = f.out;
+    if (!endcap.empty()) j["endcap_out"] = endcap;
+    j["rows"] = out.rows();
+    j["computed_rows"] = computed;
+    j["resumed_rows"] = skipped;
+    j["sweep"] = f.sweep;
+    j["bed"] = bed_path;
+    j["volume_fraction"] = JsonNumber(phi);
+    j["columns"] = cols;
+    std::cout << j.dump(2) << "\n";
+  } else {
+    std::cout << "wrote " << f.out << " (" << out.rows() << " rows: " << computed << " computed, "
+              << skipped << " resumed; " << swept << " = " << FmtList(values) << ")\n";
+    if (!endcap.empty()) std::cout << "wrote " << endcap << " (end-cap part)\n";
+  }
+}
+
 }  // namespace
+
+void AddDemTableCommand(CLI::App* dem) {
+  auto t = std::make_shared<TableFlags>();
+  CLI::App* table = dem->add_subcommand(
+      "table", "run an experiment scene over a sweep and write a drag/stress table "
+               "(the format grft fit reads; resumable row by row)");
+  table->add_option("--scene", t->scene, "experiment scene (data/scenes/*.toml)")->required();
+  table->add_option("--sweep", t->sweep,
+                    "NAME=FROM:TO:STEP with NAME psi_deg, alpha_deg, depth_m or speed_m_s")
+      ->required();
+  table->add_option("--out", t->out, "table to write (.csv); rod psi sweeps also write "
+                                     "OUT-endcap.csv")
+      ->required();
+  table->add_option("--set", t->set, "override another parameter, NAME=VALUE; repeatable");
+  table->add_option("--threads", t->threads, "OpenMP threads (default the scene's run.threads)")
+      ->each([t](const std::string&) { t->threads_set = true; });
+  table->add_option("--bed-cache", t->bed_cache,
+                    "folder of cached prepared beds (default $GRFT_DEM_CACHE or ./.grft-cache)");
+  table->add_flag("--json", t->json, "print a JSON summary");
+  table->add_flag("--quiet", t->quiet, "no progress lines");
+  table->callback([t, table]() {
+    t->command_line = "grft dem table --scene " + t->scene + " --sweep " + t->sweep + " --out " + t->out;
+    for (const auto& s : t->set) t->command_line += " --set " + s;
+    (void)table;
+    RunTable(*t);
+  });
+}
 
 void AddDemCommand(CLI::App& app) {
   CLI::App* dem = app.add_subcommand("dem", "soft-sphere DEM (thesis Sec. 3.2, Eq. 29): beds and runs");
@@ -226,17 +664,26 @@ void AddDemCommand(CLI::App& app) {
   auto r = std::make_shared<RunFlags>();
   CLI::App* run = dem->add_subcommand("run", "continue a bed or checkpoint for N steps "
                                              "(checkpoints, VTK snapshots, resumable)");
-  run->add_option("STATE", r->state, "bed or checkpoint file")->required();
-  run->add_option("--steps", r->steps, "steps to advance")->required();
-  run->add_option("--out", r->out, "state file to write at the end")->required();
+  run->add_option("STATE", r->state, "bed or checkpoint file, or an experiment scene SCENE.toml")
+      ->required();
+  run->add_option("--steps", r->steps, "steps to advance (bed/checkpoint)");
+  run->add_option("--out", r->out, "state file to write at the end (bed/checkpoint)");
+  run->add_option("--set", r->set, "scene: override a swept parameter, NAME=VALUE "
+                                   "(psi_deg, alpha_deg, depth_m, speed_m_s); repeatable");
+  run->add_option("--series", r->series, "scene: write the force time series (CSV)");
+  run->add_option("--bed-cache", r->bed_cache,
+                  "scene: folder of cached prepared beds (default $GRFT_DEM_CACHE or ./.grft-cache)");
   run->add_option("--checkpoint", r->checkpoint, "checkpoint file (default OUT.ckpt)");
   run->add_option("--checkpoint-every", r->checkpoint_every, "steps between checkpoints");
   run->add_option("--vtk-prefix", r->vtk_prefix, "write PREFIX_<step>.vtk snapshots");
   run->add_option("--vtk-every", r->vtk_every, "steps between snapshots");
-  run->add_option("--threads", r->threads, "OpenMP threads");
+  run->add_option("--threads", r->threads, "OpenMP threads (scene: default its run.threads)")
+      ->each([r](const std::string&) { r->threads_set = true; });
   run->add_flag("--json", r->json, "print the result as JSON");
   run->add_flag("--quiet", r->quiet, "no progress line");
   run->callback([r]() { RunRun(*r); });
+
+  AddDemTableCommand(dem);
 }
 
 GRFT_REGISTER_COMMAND(AddDemCommand, 70)

@@ -1,0 +1,719 @@
+#include "grft/dem/experiment.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <set>
+#include <sstream>
+
+#include "grft/core/error.hpp"
+#include "grft/core/files.hpp"
+#include "grft/core/toml_util.hpp"
+#include "grft/dem/io.hpp"
+#include "grft/dem/run.hpp"
+
+namespace grft::dem {
+
+namespace fs = std::filesystem;
+
+namespace {
+constexpr double kDeg = M_PI / 180.0;
+
+std::string Join(const std::set<std::string>& s) {
+  std::string out;
+  for (const auto& a : s) out += (out.empty() ? "" : ", ") + a;
+  return out;
+}
+
+int LineOf(const toml::node& n) { return static_cast<int>(n.source().begin.line); }
+
+// Unknown sections and keys are errors (a typo must not fall back to a default).
+void CheckKeys(const TomlDoc& doc) {
+  static const std::set<std::string> kSections = {"experiment", "bed", "intruder", "motion", "run"};
+  static const std::set<std::string> kExperiment = {"kind", "name", "description"};
+  static const std::set<std::string> kBed = {"file",         "medium",            "box_m",
+                                             "packing",      "seed",              "ke_threshold",
+                                             "max_settle_time_s", "steps_per_contact"};
+  static const std::set<std::string> kIntruder = {
+      "shape",    "width_m", "height_m", "length_m",  "radius_m",    "thickness_m", "segments",
+      "mu_body",  "psi_deg", "alpha_deg", "depth_m",  "clearance_m"};
+  static const std::set<std::string> kMotion = {"speed_m_s", "travel_m", "average_from_m",
+                                                "relax_s"};
+  static const std::set<std::string> kRun = {"threads", "steps_per_contact", "max_impact_speed_m_s",
+                                             "sample_every", "blocks", "insert_margin_m"};
+  for (const auto& [key, node] : doc.root()) {
+    const std::string k(key.str());
+    if (!kSections.count(k))
+      throw Error(Located(doc.source(), LineOf(node),
+                          "unknown scene section '" + k + "' (allowed: " + Join(kSections) + ")"));
+    if (!node.is_table())
+      throw Error(Located(doc.source(), LineOf(node), "'" + k + "' must be a table [" + k + "]"));
+    const std::set<std::string>& allowed = k == "experiment" ? kExperiment
+                                           : k == "bed"      ? kBed
+                                           : k == "intruder" ? kIntruder
+                                           : k == "motion"   ? kMotion
+                                                             : kRun;
+    for (const auto& [sub, subnode] : *node.as_table()) {
+      const std::string s(sub.str());
+      if (!allowed.count(s))
+        throw Error(Located(doc.source(), LineOf(subnode),
+                            "unknown key '" + k + "." + s + "' (allowed in [" + k + "]: " +
+                                Join(allowed) + ")"));
+    }
+  }
+  for (const char* req : {"experiment", "bed", "intruder", "motion"})
+    if (!doc.Has(req))
+      throw Error(Located(doc.source(), 0, std::string("missing section [") + req + "]"));
+}
+
+long Integer(const TomlDoc& doc, const std::string& key, long fallback, long lo, long hi) {
+  if (!doc.Has(key)) return fallback;
+  const double v = doc.Number(key, static_cast<double>(lo), static_cast<double>(hi));
+  if (v != std::floor(v)) throw Error(doc.Where(key) + ": " + FormatNumber(v) + " must be an integer");
+  return static_cast<long>(v);
+}
+
+fs::path Resolve(const TomlDoc& doc, const std::string& p) {
+  fs::path q(p);
+  if (q.is_absolute() || doc.source().empty()) return q;
+  const fs::path dir = fs::path(doc.source()).parent_path();
+  return dir.empty() ? q : dir / q;
+}
+
+// Lab frame of the body (experiment.hpp, "Conventions").
+Pose Orientation(const ExperimentScene& s) {
+  Pose p;
+  if (s.kind == ExperimentKind::ROD_DRAG) {
+    const double psi = s.intruder.psi_deg * kDeg;
+    p.ey = {std::cos(psi), std::sin(psi), 0.0};  // rod axis t
+    p.ex = {std::sin(psi), -std::cos(psi), 0.0}; // in-plane normal n
+    p.ez = {0.0, 0.0, 1.0};
+  } else if (s.kind == ExperimentKind::PLATE_DRAG) {
+    const double a = s.intruder.alpha_deg * kDeg;
+    p.ex = {std::sin(a), 0.0, -std::cos(a)};  // leading normal n (face "front")
+    p.ey = {0.0, 1.0, 0.0};                   // plate length
+    p.ez = {std::cos(a), 0.0, std::sin(a)};   // tangent t (towards the upper edge)
+  }
+  return p;  // broadside: the identity (axis along lab y)
+}
+
+// Lab AABB of the body's body-frame AABB (centre and half extents).
+void LabBox(const Shape& shape, const Pose& pose, Vec3* centre, Vec3* half) {
+  Vec3 lo, hi;
+  shape.BodyBounds(&lo, &hi);
+  const Vec3 c = 0.5 * (lo + hi), h = 0.5 * (hi - lo);
+  *centre = pose.DirToLab(c);
+  const Vec3 ax = pose.DirToLab({h.x, 0, 0}), ay = pose.DirToLab({0, h.y, 0}),
+             az = pose.DirToLab({0, 0, h.z});
+  *half = {std::fabs(ax.x) + std::fabs(ay.x) + std::fabs(az.x),
+           std::fabs(ax.y) + std::fabs(ay.y) + std::fabs(az.y),
+           std::fabs(ax.z) + std::fabs(ay.z) + std::fabs(az.z)};
+}
+
+int FaceIndex(const Shape& shape, const std::string& name) {
+  const auto names = shape.FaceNames();
+  for (std::size_t i = 0; i < names.size(); ++i)
+    if (names[i] == name) return static_cast<int>(i);
+  throw Error("experiment: the " + ShapeKindToString(shape.kind) + " has no face '" + name + "'");
+}
+
+std::string CacheDir(const SetUpOptions& o) {
+  if (!o.cache_dir.empty()) return o.cache_dir;
+  if (const char* env = std::getenv("GRFT_DEM_CACHE"); env && *env) return env;
+  return ".grft-cache";
+}
+}  // namespace
+
+std::string ExperimentKindToString(ExperimentKind k) {
+  switch (k) {
+    case ExperimentKind::ROD_DRAG: return "rod_drag";
+    case ExperimentKind::PLATE_DRAG: return "plate_drag";
+    case ExperimentKind::BROADSIDE: return "broadside";
+  }
+  return "unknown";
+}
+
+ExperimentKind ExperimentKindFromString(const std::string& s, const std::string& field) {
+  if (s == "rod_drag") return ExperimentKind::ROD_DRAG;
+  if (s == "plate_drag") return ExperimentKind::PLATE_DRAG;
+  if (s == "broadside") return ExperimentKind::BROADSIDE;
+  throw Error(field + " = '" + s + "': allowed: rod_drag, plate_drag, broadside");
+}
+
+std::string ExperimentStatusToString(ExperimentStatus s) {
+  switch (s) {
+    case ExperimentStatus::NOT_RUN: return "NOT_RUN";
+    case ExperimentStatus::COMPLETED: return "COMPLETED";
+    case ExperimentStatus::INTERRUPTED: return "INTERRUPTED";
+  }
+  return "UNKNOWN";
+}
+
+BedOptions BedSpec::ToBedOptions(int threads, bool progress) const {
+  BedOptions o;
+  o.medium = medium;
+  o.lx_m = lx_m;
+  o.ly_m = ly_m;
+  o.height_m = height_m;
+  o.packing = packing;
+  o.seed = seed;
+  o.ke_threshold = ke_threshold;
+  o.max_settle_time_s = max_settle_time_s;
+  o.steps_per_contact = steps_per_contact;
+  o.threads = threads;
+  o.progress = progress;
+  return o;
+}
+
+std::string BedSpec::CacheKey() const {
+  // Everything that determines the bed: the medium's values (not its file
+  // name), the box, packing, seed and settling options, and the state
+  // format version.
+  std::ostringstream os;
+  os.precision(17);
+  const Medium& m = medium;
+  os << "v" << kStateFormatVersion << ";" << m.name << ";" << m.hardness_k << ";" << m.damping_gn
+     << ";" << m.mu_pp << ";" << m.mu_body << ";" << m.mu_wall << ";" << m.tangential_damping_ratio
+     << ";" << m.density_kg_m3 << ";" << m.diameter_small_m << ";" << m.diameter_large_m << ";"
+     << m.fraction_large << ";" << lx_m << ";" << ly_m << ";" << height_m << ";"
+     << PackingToString(packing) << ";" << seed << ";" << ke_threshold << ";" << max_settle_time_s
+     << ";" << steps_per_contact;
+  return m.name + "-" + PackingToString(packing) + "-" + Fnv1a64Hex(os.str());
+}
+
+Shape IntruderSpec::MakeShape() const {
+  const double hl = 0.5 * length_m;
+  if (shape == "box") return Shape::Box(0.5 * width_m, hl, 0.5 * (height_m > 0 ? height_m : width_m));
+  if (shape == "cylinder") return Shape::Cylinder(radius_m, hl);
+  if (shape == "half_cylinder") return Shape::HalfCylinder(radius_m, hl, segments);
+  if (shape == "plate") return Shape::Plate(0.5 * thickness_m, hl, 0.5 * width_m);
+  throw Error("intruder.shape = '" + shape + "': allowed: box, cylinder, half_cylinder, plate");
+}
+
+bool ExperimentScene::IsValid(std::string* error) const {
+  const IntruderSpec& in = intruder;
+  if (in.shape != "box" && in.shape != "cylinder" && in.shape != "half_cylinder" &&
+      in.shape != "plate")
+    return ValidationFail(error, "intruder.shape = '" + in.shape +
+                                     "': allowed: box, cylinder, half_cylinder, plate");
+  if (kind == ExperimentKind::PLATE_DRAG && in.shape != "plate")
+    return ValidationFail(error, "experiment.kind = plate_drag needs intruder.shape = plate, got '" +
+                                     in.shape + "'");
+  if (kind != ExperimentKind::PLATE_DRAG && in.shape == "plate")
+    return ValidationFail(error, "intruder.shape = plate needs experiment.kind = plate_drag");
+  if (kind == ExperimentKind::BROADSIDE && in.psi_deg != 90.0)
+    return ValidationFail(error, "broadside: intruder.psi_deg must be 90 (got " +
+                                     FormatNumber(in.psi_deg) + ")");
+  if (!InRange(in.psi_deg, 0.0, 90.0))
+    return ValidationFail(error, OutsideRange("intruder.psi_deg", in.psi_deg, "[0, 90] deg"));
+  if (!InRange(in.alpha_deg, 0.0, 180.0))
+    return ValidationFail(error, OutsideRange("intruder.alpha_deg", in.alpha_deg, "[0, 180] deg"));
+  if (!InRange(in.depth_m, 0.0, 10.0))
+    return ValidationFail(error, OutsideRange("intruder.depth_m", in.depth_m, "[0, 10] m"));
+  if (!InRange(in.length_m, 1e-4, 10.0))
+    return ValidationFail(error, OutsideRange("intruder.length_m", in.length_m, "[1e-4, 10] m"));
+  if (!InRange(motion.speed_m_s, 1e-4, 10.0))
+    return ValidationFail(error, OutsideRange("motion.speed_m_s", motion.speed_m_s, "[1e-4, 10] m/s"));
+  if (!InRange(motion.travel_m, 1e-4, 100.0))
+    return ValidationFail(error, OutsideRange("motion.travel_m", motion.travel_m, "[1e-4, 100] m"));
+  if (!InRange(motion.AverageFrom(), 0.0, 0.95 * motion.travel_m))
+    return ValidationFail(error, OutsideRange("motion.average_from_m", motion.AverageFrom(),
+                                              "[0, 0.95 x travel_m = " +
+                                                  FormatNumber(0.95 * motion.travel_m) + "] m"));
+  if (!InRange(motion.relax_s, 0.0, 100.0))
+    return ValidationFail(error, OutsideRange("motion.relax_s", motion.relax_s, "[0, 100] s"));
+  if (run.threads < 1 || run.threads > 256)
+    return ValidationFail(error, OutsideRange("run.threads", run.threads, "[1, 256]"));
+  if (run.blocks < 2 || run.blocks > 1000)
+    return ValidationFail(error, OutsideRange("run.blocks", run.blocks, "[2, 1000]"));
+  if (run.sample_every < 1)
+    return ValidationFail(error, OutsideRange("run.sample_every", static_cast<double>(run.sample_every), "[1, 1e6]"));
+  std::string err;
+  if (!in.MakeShape().IsValid(&err)) return ValidationFail(error, "intruder: " + err);
+  return true;
+}
+
+ExperimentScene ExperimentSceneFromToml(const TomlDoc& doc) {
+  CheckKeys(doc);
+  ExperimentScene s;
+  s.source = doc.source();
+  s.kind = ExperimentKindFromString(doc.String("experiment.kind"), doc.Where("experiment.kind"));
+  s.name = doc.StringOr("experiment.name", doc.source().empty() ? std::string("experiment")
+                                                                : fs::path(doc.source()).stem().string());
+  s.description = doc.StringOr("experiment.description", "");
+
+  // [bed]
+  BedSpec& b = s.bed;
+  if (doc.Has("bed.file")) {
+    for (const char* k : {"bed.medium", "bed.box_m", "bed.packing", "bed.seed"})
+      if (doc.Has(k))
+        throw Error(doc.Where(k) + ": give either bed.file (a saved bed) or the keys of a "
+                                   "prepared bed (medium, box_m, packing, seed), not both");
+    b.file = Resolve(doc, doc.String("bed.file")).string();
+  } else {
+    const fs::path mf = Resolve(doc, doc.String("bed.medium"));
+    if (!fs::exists(mf))
+      throw Error(doc.Where("bed.medium") + ": medium file " + mf.string() + " does not exist");
+    b.medium_file = mf.string();
+    b.medium = LoadMedium(mf);
+    const toml::node_view<const toml::node> box = doc.root()["bed"]["box_m"];
+    const toml::array* arr = box.as_array();
+    if (!arr || arr->size() != 3)
+      throw Error(doc.Where("bed.box_m") + ": must be an array [lx, ly, height] of 3 numbers in m");
+    double v[3];
+    for (std::size_t i = 0; i < 3; ++i) {
+      const auto x = (*arr)[i].value<double>();
+      if (!x || !InRange(*x, 1e-3, 10.0))
+        throw Error(doc.Where("bed.box_m") + ": element " + std::to_string(i) +
+                    " must be a number in [0.001, 10] m");
+      v[i] = *x;
+    }
+    b.lx_m = v[0];
+    b.ly_m = v[1];
+    b.height_m = v[2];
+    b.packing = PackingFromString(doc.StringOr("bed.packing", "loose"), doc.Where("bed.packing"));
+    b.seed = static_cast<std::uint64_t>(Integer(doc, "bed.seed", 1, 0, 9007199254740992L));
+    b.ke_threshold = doc.NumberOr("bed.ke_threshold", 1e-4, 1e-15, 1.0);
+    b.max_settle_time_s = doc.NumberOr("bed.max_settle_time_s", 2.0, 1e-3, 1e4);
+    b.steps_per_contact = doc.NumberOr("bed.steps_per_contact", 40.0, 10.0, 1e4);
+    std::string err;
+    if (!b.ToBedOptions(1, false).IsValid(&err)) throw Error(doc.Where("bed") + ": " + err);
+  }
+
+  // [intruder]
+  IntruderSpec& in = s.intruder;
+  in.shape = doc.String("intruder.shape");
+  if (in.shape != "box" && in.shape != "cylinder" && in.shape != "half_cylinder" && in.shape != "plate")
+    throw Error(doc.Where("intruder.shape") + ": '" + in.shape +
+                "' (allowed: box, cylinder, half_cylinder, plate)");
+  const bool needs_width = in.shape == "box" || in.shape == "plate";
+  const bool needs_radius = in.shape == "cylinder" || in.shape == "half_cylinder";
+  auto forbid = [&](const char* key, bool allowed) {
+    if (!allowed && doc.Has(key))
+      throw Error(doc.Where(key) + ": not used by intruder.shape = " + in.shape);
+  };
+  forbid("intruder.width_m", needs_width);
+  forbid("intruder.height_m", in.shape == "box");
+  forbid("intruder.radius_m", needs_radius);
+  forbid("intruder.thickness_m", in.shape == "plate");
+  forbid("intruder.segments", in.shape == "half_cylinder");
+  forbid("intruder.psi_deg", s.kind == ExperimentKind::ROD_DRAG);
+  forbid("intruder.alpha_deg", s.kind == ExperimentKind::PLATE_DRAG);
+  if (needs_width) in.width_m = doc.Number("intruder.width_m", 1e-4, 10.0);
+  if (in.shape == "box") in.height_m = doc.NumberOr("intruder.height_m", in.width_m, 1e-4, 10.0);
+  if (needs_radius) in.radius_m = doc.Number("intruder.radius_m", 1e-4, 10.0);
+  if (in.shape == "plate") in.thickness_m = doc.Number("intruder.thickness_m", 1e-5, 1.0);
+  in.segments = static_cast<int>(Integer(doc, "intruder.segments", 48, 3, 4096));
+  in.length_m = doc.Number("intruder.length_m", 1e-4, 10.0);
+  in.mu_body = doc.NumberOr("intruder.mu_body", -1.0, 0.0, 10.0);
+  if (s.kind == ExperimentKind::ROD_DRAG) in.psi_deg = doc.Number("intruder.psi_deg", 0.0, 90.0);
+  if (s.kind == ExperimentKind::PLATE_DRAG) in.alpha_deg = doc.Number("intruder.alpha_deg", 0.0, 180.0);
+  in.depth_m = doc.Number("intruder.depth_m", 0.0, 10.0);
+  in.clearance_m = doc.NumberOr("intruder.clearance_m", 0.02, 0.0, 10.0);
+
+  // [motion]
+  MotionSpec& m = s.motion;
+  m.speed_m_s = doc.Number("motion.speed_m_s", 1e-4, 10.0);
+  m.travel_m = doc.Number("motion.travel_m", 1e-4, 100.0);
+  m.average_from_m = doc.NumberOr("motion.average_from_m", -1.0, 0.0, 0.95 * m.travel_m);
+  m.relax_s = doc.NumberOr("motion.relax_s", 0.05, 0.0, 100.0);
+
+  // [run]
+  ExperimentRunSpec& r = s.run;
+  r.threads = static_cast<int>(Integer(doc, "run.threads", 1, 1, 256));
+  r.steps_per_contact = doc.NumberOr("run.steps_per_contact", 12.0, 10.0, 1e4);
+  r.max_impact_speed_m_s = doc.NumberOr("run.max_impact_speed_m_s", 0.5, 1e-3, 100.0);
+  r.sample_every = Integer(doc, "run.sample_every", 20, 1, 1000000);
+  r.blocks = static_cast<int>(Integer(doc, "run.blocks", 10, 2, 1000));
+  r.insert_margin_m = doc.NumberOr("run.insert_margin_m", 0.0, 0.0, 1.0);
+
+  std::string err;
+  if (!s.IsValid(&err)) throw Error(doc.source() + ": " + err);
+  return s;
+}
+
+ExperimentScene LoadExperimentScene(const fs::path& path) {
+  const std::string text = ReadFile(path);
+  ExperimentScene s = ExperimentSceneFromToml(TomlDoc::FromString(text, path.string()));
+  s.text_hash = Fnv1a64Hex(text);
+  return s;
+}
+
+const std::vector<std::string>& SweepableParameters() {
+  static const std::vector<std::string> k = {"psi_deg", "alpha_deg", "depth_m", "speed_m_s"};
+  return k;
+}
+
+void SetSweptParameter(ExperimentScene* s, const std::string& name, double value) {
+  if (!std::isfinite(value)) throw Error("sweep " + name + ": " + FormatNumber(value) + " is not finite");
+  if (name == "psi_deg") {
+    if (s->kind != ExperimentKind::ROD_DRAG)
+      throw Error("sweep psi_deg: only a rod_drag scene has psi_deg (this is " +
+                  ExperimentKindToString(s->kind) + ")");
+    if (!InRange(value, 0.0, 90.0)) throw Error(OutsideRange("sweep psi_deg", value, "[0, 90] deg"));
+    s->intruder.psi_deg = value;
+  } else if (name == "alpha_deg") {
+    if (s->kind != ExperimentKind::PLATE_DRAG)
+      throw Error("sweep alpha_deg: only a plate_drag scene has alpha_deg (this is " +
+                  ExperimentKindToString(s->kind) + ")");
+    if (!InRange(value, 0.0, 180.0))
+      throw Error(OutsideRange("sweep alpha_deg", value, "[0, 180] deg"));
+    s->intruder.alpha_deg = value;
+  } else if (name == "depth_m") {
+    if (!InRange(value, 0.0, 10.0)) throw Error(OutsideRange("sweep depth_m", value, "[0, 10] m"));
+    s->intruder.depth_m = value;
+  } else if (name == "speed_m_s") {
+    if (!InRange(value, 1e-4, 10.0))
+      throw Error(OutsideRange("sweep speed_m_s", value, "[1e-4, 10] m/s"));
+    s->motion.speed_m_s = value;
+  } else {
+    throw Error("sweep parameter '" + name + "': allowed: psi_deg, alpha_deg, depth_m, speed_m_s");
+  }
+}
+
+double GetSweptParameter(const ExperimentScene& s, const std::string& name) {
+  if (name == "psi_deg") return s.intruder.psi_deg;
+  if (name == "alpha_deg") return s.intruder.alpha_deg;
+  if (name == "depth_m") return s.intruder.depth_m;
+  if (name == "speed_m_s") return s.motion.speed_m_s;
+  throw Error("sweep parameter '" + name + "': allowed: psi_deg, alpha_deg, depth_m, speed_m_s");
+}
+
+Simulation LoadOrPrepareBed(const ExperimentScene& scene, const SetUpOptions& o, std::string* path) {
+  const int threads = o.threads > 0 ? o.threads : scene.run.threads;
+  if (!scene.bed.prepared()) {
+    if (path) *path = scene.bed.file;
+    return RestoreSimulation(LoadState(scene.bed.file), threads);
+  }
+  const fs::path dir = CacheDir(o);
+  const fs::path file = dir / (scene.bed.CacheKey() + ".grftbed");
+  if (path) *path = file.string();
+  if (fs::exists(file)) return RestoreSimulation(LoadState(file), threads);
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (!fs::is_directory(dir))
+    throw Error("bed cache: cannot create the folder " + dir.string() + " (" + ec.message() + ")");
+  BedResult br;
+  Simulation sim = PrepareBed(scene.bed.ToBedOptions(threads, o.progress), &br);
+  if (InterruptRequested())
+    throw Error("bed preparation for " + scene.name + " was interrupted; nothing was cached");
+  SaveState(sim, StateKind::BED, file);  // atomic
+  if (o.progress) std::fprintf(stderr, "[%s] bed: %s; cached as %s\n", scene.name.c_str(),
+                               BedStatusToString(br.status).c_str(), file.string().c_str());
+  return sim;
+}
+
+PreparedExperiment SetUpExperiment(const ExperimentScene& scene, const SetUpOptions& o) {
+  std::string err;
+  if (!scene.IsValid(&err)) throw Error(scene.source + ": " + err);
+  const int threads = o.threads > 0 ? o.threads : scene.run.threads;
+  std::string bed_path;
+  const Simulation bed = LoadOrPrepareBed(scene, o, &bed_path);
+  const BedInfo info = MeasureBed(bed);
+  Scene sc = bed.scene();
+  sc.background_damping_per_s = 0.0;
+  sc.mu_pp_override = -1.0;
+  Particles p = bed.particles();
+  for (Vec3& v : p.v) v = {};  // start from rest (the settled bed's residual creep removed)
+  const double surface = info.height_m;
+  if (!(surface > 0)) throw Error("bed " + bed_path + ": could not measure its surface height");
+  const double lx = sc.box_m.x, ly = sc.box_m.y;
+  const double d = 2.0 * sc.MaxRadius();
+
+  // Pose: orientation by kind, then placed so that the body's vertical
+  // mid-point is depth_m below the surface, centred in y, its trailing
+  // extent clearance_m from the x- wall.
+  const Shape shape = scene.intruder.MakeShape();
+  Pose pose = Orientation(scene);
+  Vec3 c, h;
+  LabBox(shape, pose, &c, &h);
+  pose.origin = {scene.intruder.clearance_m + h.x - c.x, 0.5 * ly - c.y,
+                 surface - scene.intruder.depth_m - c.z};
+  const double lead_end = pose.origin.x + c.x + h.x + scene.motion.travel_m;
+  auto where = [&]() { return scene.source + ": " + scene.name + ": "; };
+  if (lead_end > lx - 2.0 * d)
+    throw Error(where() + "the body's leading extent reaches x = " + FormatNumber(lead_end) +
+                " m at the end of its travel, closer than 2 grain diameters to the far wall at " +
+                FormatNumber(lx) + " m (shorten motion.travel_m or intruder.clearance_m, or use a "
+                "longer bed)");
+  if (2.0 * h.y > ly - 2.0 * d)
+    throw Error(where() + "the body spans " + FormatNumber(2.0 * h.y) +
+                " m across the bed, which is " + FormatNumber(ly) +
+                " m wide; it needs one grain diameter to each side wall");
+  const double bottom = pose.origin.z + c.z - h.z, top = pose.origin.z + c.z + h.z;
+  if (bottom < 2.0 * d)
+    throw Error(where() + "the body's bottom is " + FormatNumber(bottom) +
+                " m above the floor, less than 2 grain diameters (reduce intruder.depth_m = " +
+                FormatNumber(scene.intruder.depth_m) + " m)");
+  if (top > surface)
+    throw Error(where() + "the body's top is above the bed surface (depth_m = " +
+                FormatNumber(scene.intruder.depth_m) + " m < half its height " + FormatNumber(h.z) +
+                " m)");
+
+  EngineOptions eo;
+  eo.max_impact_speed_m_s = std::max(scene.run.max_impact_speed_m_s, 2.0 * scene.motion.speed_m_s);
+  eo.dt_s = ChooseTimeStep(sc, eo.max_impact_speed_m_s, scene.run.steps_per_contact);
+  eo.min_steps_per_contact = 10.0;
+  eo.threads = threads;
+  const long relax_steps = std::lround(scene.motion.relax_s / eo.dt_s);
+  const long motion_steps = std::max(1L, std::lround(scene.motion.travel_m / scene.motion.speed_m_s / eo.dt_s));
+
+  Motion mo;
+  mo.kind = Motion::Kind::PRESCRIBED;
+  mo.velocity_m_s = {scene.motion.speed_m_s, 0.0, 0.0};
+  mo.start_time_s = static_cast<double>(relax_steps) * eo.dt_s;
+  ContactParams cp = sc.medium.ParticleBody();
+  if (scene.intruder.mu_body >= 0) cp.mu = scene.intruder.mu_body;
+  auto body = std::make_shared<RigidIntruder>(shape, pose, mo, cp, scene.name);
+  const long removed = RemoveOverlappingParticles(*body, scene.run.insert_margin_m, &p, sc.species);
+  if (p.size() == 0) throw Error(where() + "no grains are left after inserting the body");
+
+  Simulation sim(sc, std::move(p), eo);
+  sim.AddIntruder(body);
+  sim.RecomputeForces();
+  // Relaxation with the body held (its motion starts at start_time_s): the
+  // grains above the body's cavity settle onto it (docs/dem-experiments.md).
+  long done = 0;
+  while (done < relax_steps) {
+    if (InterruptRequested()) throw Error(where() + "interrupted during the relaxation");
+    const long chunk = std::min(1000L, relax_steps - done);
+    sim.Advance(chunk);
+    done += chunk;
+  }
+  PreparedExperiment prep{std::move(sim), body, scene, bed_path, surface, info.volume_fraction,
+                          info.n, removed, mo.start_time_s, 0.0, motion_steps};
+  prep.end_time_s = prep.start_time_s + static_cast<double>(motion_steps) * eo.dt_s;
+  return prep;
+}
+
+Vec3 ForceSeries::Group(std::size_t k, const std::string& group, const Shape& shape) const {
+  const auto g = shape.FaceGroups();
+  Vec3 s{};
+  for (std::size_t f = 0; f < g.size(); ++f)
+    if (g[f] == group) s += face_N.at(k).at(f);
+  return s;
+}
+
+const BlockAverage& ExperimentResult::Get(const std::string& name) const {
+  for (const auto& [k, v] : quantities)
+    if (k == name) return v;
+  std::string have;
+  for (const auto& q : quantities) have += (have.empty() ? "" : ", ") + q.first;
+  throw Error("experiment result has no quantity '" + name + "' (it has: " + have + ")");
+}
+
+bool ExperimentResult::Has(const std::string& name) const {
+  for (const auto& q : quantities)
+    if (q.first == name) return true;
+  return false;
+}
+
+std::string ExperimentResult::BriefReport() const {
+  std::ostringstream os;
+  os << ExperimentStatusToString(status) << ": " << message;
+  for (const auto& [k, v] : quantities)
+    os << "\n  " << k << " = " << FormatNumber(v.mean) << " +- " << FormatNumber(v.standard_error);
+  return os.str();
+}
+
+void ReduceSeries(const ExperimentScene& scene, const Shape& shape, double /*start_time_s*/,
+                  ExperimentResult* r) {
+  const ForceSeries& s = r->series;
+  const std::size_t n = s.time_s.size();
+  const double from = scene.motion.AverageFrom();
+  double t0 = -1, t1 = -1;
+  for (std::size_t k = 0; k < n; ++k) {
+    if (s.travel_m[k] < from) continue;
+    if (t0 < 0) t0 = s.time_s[k];
+    t1 = s.time_s[k];
+  }
+  if (t0 < 0 || !(t1 > t0))
+    throw Error(scene.name + ": no force samples in the steady window (travel >= " +
+                FormatNumber(from) + " m)");
+  r->window_start_s = t0;
+  r->window_end_s = t1;
+  const int blocks = scene.run.blocks;
+  std::vector<std::pair<std::string, std::vector<double>>> cols;
+  auto col = [&](const std::string& name) -> std::vector<double>& {
+    cols.emplace_back(name, std::vector<double>(n));
+    return cols.back().second;
+  };
+  std::string main;
+  if (scene.kind == ExperimentKind::ROD_DRAG) {
+    const double psi = scene.intruder.psi_deg * kDeg;
+    const Vec3 t{std::cos(psi), std::sin(psi), 0}, nn{std::sin(psi), -std::cos(psi), 0};
+    const int lead_cap = FaceIndex(shape, "cap+");  // body +y = t: the leading cap for ψ < 90°
+    std::vector<std::vector<double>> v(7, std::vector<double>(n));
+    for (std::size_t k = 0; k < n; ++k) {
+      const Vec3 side = s.Group(k, "side", shape);
+      const Vec3 cap = s.face_N[k][static_cast<std::size_t>(lead_cap)];
+      const Vec3 tot = s.total_N[k];
+      v[0][k] = -Dot(side, nn);  // Eq. 13 sidewall F⊥
+      v[1][k] = -Dot(side, t);   // Eq. 13 sidewall F∥
+      v[2][k] = -Dot(cap, nn);   // end cap, rod frame (across the axis)
+      v[3][k] = -Dot(cap, t);    // end cap, rod frame (along the axis)
+      v[4][k] = -Dot(tot, nn);
+      v[5][k] = -Dot(tot, t);
+      v[6][k] = tot.z;
+    }
+    const char* names[7] = {"F_perp_side_N", "F_par_side_N", "F_perp_cap_N", "F_par_cap_N",
+                            "F_perp_total_N", "F_par_total_N", "F_z_total_N"};
+    for (int q = 0; q < 7; ++q) col(names[q]) = v[static_cast<std::size_t>(q)];
+    main = "F_perp_total_N";
+    if (scene.intruder.psi_deg < 5.0) main = "F_par_total_N";
+  } else if (scene.kind == ExperimentKind::PLATE_DRAG) {
+    const double a = scene.intruder.alpha_deg * kDeg;
+    const Vec3 nn{std::sin(a), 0, -std::cos(a)}, t{std::cos(a), 0, std::sin(a)};
+    const int front = FaceIndex(shape, "front");
+    const double area = shape.FaceAreas().at(static_cast<std::size_t>(front));
+    std::vector<std::vector<double>> v(6, std::vector<double>(n));
+    for (std::size_t k = 0; k < n; ++k) {
+      const Vec3 f = s.face_N[k][static_cast<std::size_t>(front)];
+      v[0][k] = -Dot(f, nn) / area;  // σ (compression > 0)
+      v[1][k] = Dot(f, t) / area;    // τ (> 0: grains slide up the face)
+      v[2][k] = f.x / area;          // f_x = −σ sin α + τ cos α
+      v[3][k] = f.z / area;          // f_z =  σ cos α + τ sin α
+      v[4][k] = s.total_N[k].x;
+      v[5][k] = s.total_N[k].z;
+    }
+    col("sigma_Pa") = v[0];
+    col("tau_Pa") = v[1];
+    col("f_x_Pa") = v[2];
+    col("f_z_Pa") = v[3];
+    col("F_x_total_N") = v[4];
+    col("F_z_total_N") = v[5];
+    main = "sigma_Pa";
+  } else {
+    std::vector<double> fx(n), fz(n), dr(n), li(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      fx[k] = s.total_N[k].x;
+      fz[k] = s.total_N[k].z;
+      dr[k] = -fx[k];
+      li[k] = fz[k];
+    }
+    col("F_x_N") = fx;
+    col("F_z_N") = fz;
+    col("drag_N") = dr;
+    col("lift_N") = li;
+    main = "drag_N";
+  }
+  r->quantities.clear();
+  for (const auto& [name, values] : cols)
+    r->quantities.emplace_back(name, BlockAverageInWindow(s.time_s, values, t0, t1, blocks,
+                                                          scene.name + " " + name));
+  if (scene.kind == ExperimentKind::PLATE_DRAG) {
+    // μ_peff = τ/σ from the means; standard error by first-order propagation.
+    const BlockAverage sg = r->Get("sigma_Pa"), ta = r->Get("tau_Pa");
+    BlockAverage mu = sg;
+    mu.mean = ta.mean / sg.mean;
+    mu.standard_error = std::fabs(mu.mean) *
+                        std::sqrt(std::pow(ta.standard_error / ta.mean, 2) +
+                                  std::pow(sg.standard_error / sg.mean, 2));
+    if (!std::isfinite(mu.standard_error))
+      mu.standard_error = std::hypot(ta.standard_error, std::fabs(mu.mean) * sg.standard_error) /
+                          std::fabs(sg.mean);
+    r->quantities.insert(r->quantities.begin() + 2, {"mu_peff", mu});
+  }
+  // Drift: second half of the window against the first half.
+  for (const auto& [name, values] : cols) {
+    if (name != main) continue;
+    double a = 0, b = 0;
+    long na = 0, nb = 0;
+    const double tm = 0.5 * (t0 + t1);
+    for (std::size_t k = 0; k < n; ++k) {
+      if (s.time_s[k] < t0 || s.time_s[k] > t1) continue;
+      if (s.time_s[k] < tm) { a += values[k]; ++na; } else { b += values[k]; ++nb; }
+    }
+    const double mean = r->Get(name).mean;
+    r->drift_rel = (na > 0 && nb > 0 && mean != 0) ? (b / nb - a / na) / std::fabs(mean) : 0.0;
+  }
+}
+
+ExperimentResult RunExperiment(PreparedExperiment& prep, const RunExperimentOptions& o) {
+  using Clock = std::chrono::steady_clock;
+  const auto t_wall0 = Clock::now();
+  auto last_print = t_wall0;
+  ExperimentResult r;
+  const ExperimentScene& scene = prep.scene;
+  RigidIntruder& body = *prep.body;
+  Simulation& sim = prep.sim;
+  const Shape& shape = body.shape();
+  const std::size_t nf = static_cast<std::size_t>(shape.FaceCount());
+  ForceSeries& s = r.series;
+  s.groups = shape.FaceGroups();
+  const long every = scene.run.sample_every;
+  std::vector<Vec3> acc(nf);
+  double acc_contacts = 0.0;
+  long in_sample = 0;
+  const double x0 = body.pose().origin.x;
+  const long total = prep.motion_steps;
+  r.status = ExperimentStatus::COMPLETED;
+  r.message = "dragged " + FormatNumber(scene.motion.travel_m) + " m at " +
+              FormatNumber(scene.motion.speed_m_s) + " m/s";
+  long done = 0;
+  for (; done < total; ++done) {
+    if ((done & 127) == 0 && InterruptRequested()) {
+      r.status = ExperimentStatus::INTERRUPTED;
+      r.message = "interrupted by a signal after " + std::to_string(done) + " of " +
+                  std::to_string(total) + " steps";
+      break;
+    }
+    sim.Advance(1);
+    const auto& ff = body.face_forces();
+    for (std::size_t f = 0; f < nf; ++f) acc[f] += ff[f];
+    acc_contacts += static_cast<double>(body.contacts());
+    if (++in_sample == every || done + 1 == total) {
+      const double inv = 1.0 / static_cast<double>(in_sample);
+      std::vector<Vec3> fs(nf);
+      Vec3 tot{};
+      for (std::size_t f = 0; f < nf; ++f) {
+        fs[f] = inv * acc[f];
+        tot += fs[f];
+        acc[f] = {};
+      }
+      const double t_mid = sim.time() - 0.5 * static_cast<double>(in_sample - 1) * sim.dt();
+      s.time_s.push_back(t_mid);
+      s.travel_m.push_back(scene.motion.speed_m_s * (t_mid - prep.start_time_s));
+      s.face_N.push_back(std::move(fs));
+      s.total_N.push_back(tot);
+      s.contacts.push_back(inv * acc_contacts);
+      acc_contacts = 0.0;
+      in_sample = 0;
+    }
+    if (o.progress && (done & 255) == 0) {
+      const auto now = Clock::now();
+      if (std::chrono::duration<double>(now - last_print).count() > 1.0) {
+        last_print = now;
+        const double el = std::chrono::duration<double>(now - t_wall0).count();
+        const double rate = static_cast<double>(done + 1) / el;
+        const double eta = static_cast<double>(total - done - 1) / rate;
+        std::fprintf(stderr, "\r[%s] step %ld/%ld  travel %.4g m  F = (%.3g, %.3g, %.3g) N  ETA %02ld:%02ld ",
+                     o.label.c_str(), done + 1, total, body.pose().origin.x - x0,
+                     s.total_N.empty() ? 0.0 : s.total_N.back().x,
+                     s.total_N.empty() ? 0.0 : s.total_N.back().y,
+                     s.total_N.empty() ? 0.0 : s.total_N.back().z, static_cast<long>(eta) / 60,
+                     static_cast<long>(eta) % 60);
+        std::fflush(stderr);
+      }
+    }
+  }
+  if (o.progress) std::fprintf(stderr, "\n");
+  r.particles = static_cast<long>(sim.particles().size());
+  r.removed_particles = prep.removed_particles;
+  r.volume_fraction = prep.volume_fraction;
+  r.wall_seconds = std::chrono::duration<double>(Clock::now() - t_wall0).count();
+  r.particle_steps_per_second =
+      r.wall_seconds > 0 ? static_cast<double>(done) * static_cast<double>(r.particles) / r.wall_seconds : 0;
+  if (r.status == ExperimentStatus::COMPLETED) ReduceSeries(scene, shape, prep.start_time_s, &r);
+  return r;
+}
+
+ExperimentResult RunExperiment(const ExperimentScene& scene, const SetUpOptions& setup,
+                               const RunExperimentOptions& options) {
+  PreparedExperiment prep = SetUpExperiment(scene, setup);
+  return RunExperiment(prep, options);
+}
+
+}  // namespace grft::dem
