@@ -6,3 +6,14 @@ if(TARGET grft_exe)
   target_compile_definitions(test_dem_cli PRIVATE GRFT_EXE="$<TARGET_FILE:grft_exe>")
   add_dependencies(test_dem_cli grft_exe)
 endif()
+# Experiments (issue 8): CI-size scenes of data/scenes/, beds cached in the build dir.
+add_grft_test(test_dem_experiment SOURCES experiment_test.cpp DEPENDS grft::dem)
+target_compile_definitions(test_dem_experiment PRIVATE
+  GRFT_TEST_CACHE_DIR="${CMAKE_CURRENT_BINARY_DIR}/dem-test-cache")
+if(TARGET grft_exe)
+  add_grft_test(test_dem_experiment_cli SOURCES experiment_cli_test.cpp
+                DEPENDS grft::dem grft::fit nlohmann_json::nlohmann_json)
+  target_compile_definitions(test_dem_experiment_cli PRIVATE GRFT_EXE="$<TARGET_FILE:grft_exe>"
+    GRFT_TEST_CACHE_DIR="${CMAKE_CURRENT_BINARY_DIR}/dem-test-cache")
+  add_dependencies(test_dem_experiment_cli grft_exe)
+endif()

@@ -5,13 +5,14 @@
 //   grft dem run  SCENE.toml [--set NAME=VALUE]... [--series F.csv] [--json]   (an experiment)
 //   grft dem table --scene SCENE.toml --sweep NAME=FROM:TO:STEP --out T.csv [--json]
 // SIGINT/SIGTERM: a checkpoint is written and the command exits with 130.
-#include <cstdio>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -301,7 +302,17 @@ void RunExperimentScene(const RunFlags& f) {
   so.threads = f.threads_set ? f.threads : -1;
   so.progress = !f.quiet;
   dem::InstallInterruptHandlers();
-  dem::PreparedExperiment prep = dem::SetUpExperiment(sc, so);
+  std::optional<dem::PreparedExperiment> prepared;
+  try {
+    prepared.emplace(dem::SetUpExperiment(sc, so));
+  } catch (const Error&) {
+    if (dem::InterruptRequested()) {
+      std::cerr << "grft: interrupted during the set-up (nothing written)\n";
+      std::exit(130);
+    }
+    throw;
+  }
+  dem::PreparedExperiment& prep = *prepared;
   dem::RunExperimentOptions ro;
   ro.progress = !f.quiet;
   ro.label = sc.name;
@@ -473,7 +484,19 @@ void RunTable(const TableFlags& f) {
     }
     dem::ExperimentScene sc = base;
     dem::SetSweptParameter(&sc, swept, values[i]);
-    dem::PreparedExperiment prep = dem::SetUpExperiment(sc, so);
+    auto interrupted = [&]() {
+      std::cerr << "grft: interrupted; " << done.rows() << " completed rows are kept in "
+                << sidecar << " (rerun the same command to resume)\n";
+      std::exit(130);
+    };
+    std::optional<dem::PreparedExperiment> prepared;
+    try {
+      prepared.emplace(dem::SetUpExperiment(sc, so));
+    } catch (const Error&) {
+      if (dem::InterruptRequested()) interrupted();
+      throw;
+    }
+    dem::PreparedExperiment& prep = *prepared;
     dt = prep.sim.dt();
     phi = prep.volume_fraction;
     bed_n = prep.bed_particles;
@@ -483,12 +506,7 @@ void RunTable(const TableFlags& f) {
     ro.label = sc.name + " " + swept + "=" + FormatNumber(values[i]) + " (" +
                std::to_string(i + 1) + "/" + std::to_string(values.size()) + ")";
     const dem::ExperimentResult r = dem::RunExperiment(prep, ro);
-    if (r.status == dem::ExperimentStatus::INTERRUPTED) {
-      std::cerr << "grft: " << r.message << "; " << done.rows()
-                << " completed rows are kept in " << sidecar
-                << " (rerun the same command to resume)\n";
-      std::exit(130);
-    }
+    if (r.status == dem::ExperimentStatus::INTERRUPTED) interrupted();
     done.AddRow(TableRow(sc, swept, r));
     done.SetMeta("scene_hash", base.text_hash);
     done.SetMeta("sweep", f.sweep);
