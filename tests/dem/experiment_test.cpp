@@ -37,7 +37,7 @@ SetUpOptions TestSetUp() {
 
 // Runs are shared between tests (the ψ = 90° rod at the default depth and
 // speed serves the depth, speed and ψ tests).
-const ExperimentResult& Run(const std::string& scene, const std::string& param = "",
+const ExperimentResult& Cached(const std::string& scene, const std::string& param = "",
                             double value = 0.0) {
   static std::map<std::string, ExperimentResult> cache;
   const std::string key = scene + "|" + param + "=" + FormatNumber(value);
@@ -194,9 +194,9 @@ TEST(ExperimentForces, FacesSumToTotalAndNewtonsThirdLaw) {
 
 TEST(ExperimentPhysics, RodDragGrowsLinearlyWithDepth) {
   // Fig. 8B: drag proportional to depth (granular hydrostatic pressure).
-  const BlockAverage f1 = Run("rod-drag-6mm-ci", "depth_m", 0.015).Get("F_perp_total_N");
-  const BlockAverage f2 = Run("rod-drag-6mm-ci").Get("F_perp_total_N");  // depth 0.025
-  const BlockAverage f3 = Run("rod-drag-6mm-ci", "depth_m", 0.035).Get("F_perp_total_N");
+  const BlockAverage f1 = Cached("rod-drag-6mm-ci", "depth_m", 0.015).Get("F_perp_total_N");
+  const BlockAverage f2 = Cached("rod-drag-6mm-ci").Get("F_perp_total_N");  // depth 0.025
+  const BlockAverage f3 = Cached("rod-drag-6mm-ci", "depth_m", 0.035).Get("F_perp_total_N");
   EXPECT_GT(f2.mean, f1.mean + Sigma2(f1, f2));
   EXPECT_GT(f3.mean, f2.mean + Sigma2(f2, f3));
   // Linear: the middle point lies on the line through the outer two within
@@ -214,16 +214,16 @@ TEST(ExperimentPhysics, RodDragGrowsLinearlyWithDepth) {
 
 TEST(ExperimentPhysics, RodDragNearlyIndependentOfSpeed) {
   // Fig. 8B / Sec. 2.3.1: over 0-40 cm/s the force changed by ~10 %.
-  const BlockAverage a = Run("rod-drag-6mm-ci").Get("F_perp_total_N");  // 10 cm/s
-  const BlockAverage b = Run("rod-drag-6mm-ci", "speed_m_s", 0.3).Get("F_perp_total_N");
+  const BlockAverage a = Cached("rod-drag-6mm-ci").Get("F_perp_total_N");  // 10 cm/s
+  const BlockAverage b = Cached("rod-drag-6mm-ci", "speed_m_s", 0.3).Get("F_perp_total_N");
   EXPECT_NEAR(b.mean, a.mean, 0.10 * a.mean + Sigma2(a, b)) << a.mean << " vs " << b.mean;
 }
 
 TEST(ExperimentPhysics, PerpRisesAndParFallsWithPsi) {
   // Fig. 12-13 (sidewalls): beyond ~20° F⊥ rises towards its plateau and F∥ falls.
-  const ExperimentResult& r20 = Run("rod-drag-6mm-ci", "psi_deg", 20);
-  const ExperimentResult& r60 = Run("rod-drag-6mm-ci", "psi_deg", 60);
-  const ExperimentResult& r90 = Run("rod-drag-6mm-ci");
+  const ExperimentResult& r20 = Cached("rod-drag-6mm-ci", "psi_deg", 20);
+  const ExperimentResult& r60 = Cached("rod-drag-6mm-ci", "psi_deg", 60);
+  const ExperimentResult& r90 = Cached("rod-drag-6mm-ci");
   const BlockAverage p20 = r20.Get("F_perp_side_N"), p60 = r60.Get("F_perp_side_N"),
                      p90 = r90.Get("F_perp_side_N");
   const BlockAverage q20 = r20.Get("F_par_side_N"), q60 = r60.Get("F_par_side_N"),
@@ -238,18 +238,18 @@ TEST(ExperimentPhysics, PerpRisesAndParFallsWithPsi) {
 
 TEST(ExperimentPhysics, LiftUpOnCylinderDownOnHalfCylinder) {
   // Fig. 42: F_z > 0 on a cylinder, F_z < 0 on a half-cylinder flat side down.
-  const BlockAverage cyl = Run("broadside-cylinder-6mm-ci").Get("lift_N");
-  const BlockAverage half = Run("broadside-half-cylinder-6mm-ci").Get("lift_N");
+  const BlockAverage cyl = Cached("broadside-cylinder-6mm-ci").Get("lift_N");
+  const BlockAverage half = Cached("broadside-half-cylinder-6mm-ci").Get("lift_N");
   EXPECT_GT(cyl.mean, 2.0 * cyl.standard_error) << cyl.mean << " +- " << cyl.standard_error;
   EXPECT_LT(half.mean, -2.0 * half.standard_error) << half.mean << " +- " << half.standard_error;
-  EXPECT_GT(Run("broadside-cylinder-6mm-ci").Get("drag_N").mean, 0.0);
+  EXPECT_GT(Cached("broadside-cylinder-6mm-ci").Get("drag_N").mean, 0.0);
 }
 
 TEST(ExperimentPhysics, PlateStressesAreCompressiveWithTheRightShearSign) {
   // Fig. 44: σ > 0 on the leading face; μ_peff = τ/σ < 0 for small α (grains
   // slide back along a plate looking down), > 0 for large α.
-  const ExperimentResult& lo = Run("plate-6mm-ci", "alpha_deg", 20);
-  const ExperimentResult& hi = Run("plate-6mm-ci", "alpha_deg", 150);
+  const ExperimentResult& lo = Cached("plate-6mm-ci", "alpha_deg", 20);
+  const ExperimentResult& hi = Cached("plate-6mm-ci", "alpha_deg", 150);
   EXPECT_GT(lo.Get("sigma_Pa").mean, 0.0);
   EXPECT_GT(hi.Get("sigma_Pa").mean, 0.0);
   EXPECT_LT(lo.Get("mu_peff").mean, -2.0 * lo.Get("mu_peff").standard_error);
