@@ -36,12 +36,13 @@ std::string ErrorOf(const std::function<void()>& f) {
 
 const char* kHeader =
     "# Time-averaged data for fix gout\n"
-    "# TimeStep v_gt v_gfx v_gfy v_gfz v_gcapx v_gcapy v_gcapz v_gnc v_gpx v_gpy v_gpz v_gvx "
-    "v_gvy v_gvz\n";
+    "# TimeStep v_gt v_gfx v_gfy v_gfz v_gnc v_gpx v_gpy v_gpz v_gvx v_gvy v_gvz v_gF0x v_gF0y "
+    "v_gF0z v_gF1x v_gF1y v_gF1z\n";
 
 std::string Row(long step, double fx) {
+  // step t F(3) contacts x(3) v(3) face0(3) face1(3)
   return std::to_string(step) + " " + std::to_string(step * 1e-5) + " " + std::to_string(fx) +
-         " 0 0.5 0.1 0 0 12 0.1 0 0.05 0.1 0 0\n";
+         " 0 0.5 12 0.1 0 0.05 0.1 0 0 " + std::to_string(fx - 0.1) + " 0 0.5 0.1 0 0\n";
 }
 
 }  // namespace
@@ -50,12 +51,14 @@ std::string Row(long step, double fx) {
 
 TEST(DemLammps, ParsesAveTimeOutput) {
   const std::string text = std::string(kHeader) + Row(10, -1.5) + Row(20, -2.5);
-  const IntruderSeries s = ParseLammpsForces(text, "f.txt", 20);
+  const IntruderSeries s = ParseLammpsForces(text, "f.txt", 20, 2, {1});
   ASSERT_EQ(s.size(), 2u);
   EXPECT_EQ(s.step[1], 20);
   EXPECT_DOUBLE_EQ(s.force_N[0].x, -1.5);
   EXPECT_DOUBLE_EQ(s.force_N[1].z, 0.5);
   EXPECT_DOUBLE_EQ(s.cap_force_N[0].x, 0.1);
+  ASSERT_EQ(s.face_N[0].size(), 2u);
+  EXPECT_DOUBLE_EQ(s.face_N[0][0].x, -1.6);
   EXPECT_DOUBLE_EQ(s.contacts[0], 12);
   EXPECT_DOUBLE_EQ(s.position_m[0].z, 0.05);
 }
@@ -63,14 +66,15 @@ TEST(DemLammps, ParsesAveTimeOutput) {
 TEST(DemLammps, TruncatedOutputIsAnError) {
   // The run was to end at step 30 but the file stops at 20.
   const std::string text = std::string(kHeader) + Row(10, -1.5) + Row(20, -2.5);
-  EXPECT_EQ(ErrorOf([&] { ParseLammpsForces(text, "f.txt", 30); }),
+  EXPECT_EQ(ErrorOf([&] { ParseLammpsForces(text, "f.txt", 30, 2); }),
             "f.txt: truncated: the last sample is at step 20 but the run ends at step 30 (LAMMPS "
             "stopped early or is still running; see log.lammps)");
   // A line cut in the middle.
   const std::string cut = std::string(kHeader) + Row(10, -1.5) + "20 0.0002 -2.5 0 0.5";
-  EXPECT_EQ(ErrorOf([&] { ParseLammpsForces(cut, "f.txt", 20); }),
-            "f.txt:4: 5 values, expected 15 (TimeStep v_gt v_gfx v_gfy v_gfz v_gcapx v_gcapy "
-            "v_gcapz v_gnc v_gpx v_gpy v_gpz v_gvx v_gvy v_gvz); a truncated or corrupt line");
+  EXPECT_EQ(ErrorOf([&] { ParseLammpsForces(cut, "f.txt", 20, 2); }),
+            "f.txt:4: 5 values, expected 18 (TimeStep v_gt v_gfx v_gfy v_gfz v_gnc v_gpx v_gpy "
+            "v_gpz v_gvx v_gvy v_gvz v_gF0x v_gF0y v_gF0z v_gF1x v_gF1y v_gF1z); a truncated or "
+            "corrupt line");
   EXPECT_EQ(ErrorOf([&] { ParseLammpsForces("", "f.txt", 20); }),
             "f.txt: empty file (LAMMPS wrote nothing; see its log.lammps)");
   EXPECT_EQ(ErrorOf([&] { ParseLammpsForces("# Time-averaged data for fix gout\n", "f.txt", 0); }),
@@ -82,22 +86,22 @@ TEST(DemLammps, MalformedOutputIsAnError) {
             "f.txt:1: not a LAMMPS fix ave/time file (expected '# Time-averaged data for fix "
             "...', got 'Step Temp')");
   const std::string nan = std::string(kHeader) + Row(10, -1.5) +
-                          "20 0.0002 nan 0 0.5 0.1 0 0 12 0.1 0 0.05 0.1 0 0\n";
-  EXPECT_EQ(ErrorOf([&] { ParseLammpsForces(nan, "f.txt", 20); }),
+                          "20 0.0002 nan 0 0.5 12 0.1 0 0.05 0.1 0 0 1 1 1 1 1 1\n";
+  EXPECT_EQ(ErrorOf([&] { ParseLammpsForces(nan, "f.txt", 20, 2); }),
             "f.txt:4: column v_gfx: 'nan' is not a finite number");
   const std::string word = std::string(kHeader) + Row(10, -1.5) +
-                           "20 0.0002 -2.5 0 0.5 0.1 0 0 12 0.1 0 0.05 0.1 0 ERROR\n";
-  EXPECT_EQ(ErrorOf([&] { ParseLammpsForces(word, "f.txt", 20); }),
+                           "20 0.0002 -2.5 0 0.5 12 0.1 0 0.05 0.1 0 ERROR 1 1 1 1 1 1\n";
+  EXPECT_EQ(ErrorOf([&] { ParseLammpsForces(word, "f.txt", 20, 2); }),
             "f.txt:4: column v_gvz: 'ERROR' is not a finite number");
   const std::string back = std::string(kHeader) + Row(20, -1.5) + Row(10, -2.5);
-  EXPECT_EQ(ErrorOf([&] { ParseLammpsForces(back, "f.txt", 0); }),
+  EXPECT_EQ(ErrorOf([&] { ParseLammpsForces(back, "f.txt", 0, 2); }),
             "f.txt:4: step 10 does not increase (previous 20)");
   const std::string cols =
       "# Time-averaged data for fix gout\n# TimeStep v_gt v_gfx\n10 0.0001 1\n";
   EXPECT_EQ(ErrorOf([&] { ParseLammpsForces(cols, "f.txt", 0); }),
             "f.txt:2: column header 'TimeStep v_gt v_gfx' differs from the expected 'TimeStep "
-            "v_gt v_gfx v_gfy v_gfz v_gcapx v_gcapy v_gcapz v_gnc v_gpx v_gpy v_gpz v_gvx v_gvy "
-            "v_gvz' (was the deck edited?)");
+            "v_gt v_gfx v_gfy v_gfz v_gnc v_gpx v_gpy v_gpz v_gvx v_gvy v_gvz v_gF0x v_gF0y "
+            "v_gF0z' (was the deck edited?)");
 }
 
 TEST(DemLammps, LogWithoutLoopTimeIsAnError) {

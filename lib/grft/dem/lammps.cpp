@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -115,11 +116,19 @@ std::vector<std::string> Split(const std::string& s) {
   return out;
 }
 
-const std::vector<std::string>& ForceColumns() {
-  static const std::vector<std::string> c = {"TimeStep", "v_gt",    "v_gfx",   "v_gfy",
-                                             "v_gfz",    "v_gcapx", "v_gcapy", "v_gcapz",
-                                             "v_gnc",    "v_gpx",   "v_gpy",   "v_gpz",
-                                             "v_gvx",    "v_gvy",   "v_gvz"};
+// Columns of intruder-force.txt: a fixed prefix, then the force on each face
+// (v_gF<face>x, y, z), as many faces as the body's shape has.
+const std::vector<std::string>& FixedColumns() {
+  static const std::vector<std::string> c = {"TimeStep", "v_gt",  "v_gfx", "v_gfy",
+                                             "v_gfz",    "v_gnc", "v_gpx", "v_gpy",
+                                             "v_gpz",    "v_gvx", "v_gvy", "v_gvz"};
+  return c;
+}
+
+std::vector<std::string> ForceColumns(int faces) {
+  std::vector<std::string> c = FixedColumns();
+  for (int f = 0; f < faces; ++f)
+    for (const char* k : {"x", "y", "z"}) c.push_back("v_gF" + std::to_string(f) + k);
   return c;
 }
 
@@ -254,10 +263,12 @@ bool LammpsRunSpec::IsValid(std::string* error) const {
   return true;
 }
 
-void IntruderSeries::Add(long s, double t, Vec3 f, Vec3 fcap, double nc, Vec3 x, Vec3 v) {
+void IntruderSeries::Add(long s, double t, Vec3 f, std::vector<Vec3> faces, Vec3 fcap, double nc,
+                         Vec3 x, Vec3 v) {
   step.push_back(s);
   time_s.push_back(t);
   force_N.push_back(f);
+  face_N.push_back(std::move(faces));
   cap_force_N.push_back(fcap);
   contacts.push_back(nc);
   position_m.push_back(x);
@@ -506,51 +517,77 @@ LammpsExportInfo ExportLammps(const Simulation& sim, const RigidIntruder* body,
       region = r.str();
     }
     in << "region gbody " << region << "\n";
-    // End-cap classification in the body frame, as grft assigns faces
-    // (intruder.hpp): the face whose supporting plane is farthest from inside.
+    // Per-face accounting as grft assigns faces (intruder.hpp): a contact
+    // belongs to the face whose supporting plane has the largest signed
+    // distance from the grain's centre (ties: the lower face index).
     const Vec3 ex = pose.ex, ey = pose.ey, ez = pose.ez;
     auto proj = [&](const char* name, Vec3 e) {
       in << "variable " << name << " atom " << e.x << "*(x-v_gox)+" << e.y << "*(y-v_goy)+" << e.z
          << "*(z-v_goz)\n";
     };
-    if (s.kind == ShapeKind::SPHERE) {
-      in << "variable gcap atom 0.0\n";
-    } else {
+    std::vector<std::string> dist;  // plane distance of each face (atom-style formula)
+    if (s.kind != ShapeKind::SPHERE) {
       proj("gbx", ex);
       proj("gby", ey);
       proj("gbz", ez);
-      if (s.kind == ShapeKind::CYLINDER)
-        in << "variable gcap atom (abs(v_gby)-" << s.half_length_m << ")>=(sqrt(v_gbx^2+v_gbz^2)-"
-           << s.radius_m << ")\n";
-      else
-        in << "variable gcap atom (abs(v_gby)-" << s.half_length_m << ")>=max(abs(v_gbx)-"
-           << s.hx_m << ",abs(v_gbz)-" << s.hz_m << ")\n";
+      const std::string L = Num(s.half_length_m);
+      if (s.kind == ShapeKind::CYLINDER) {
+        dist = {"sqrt(v_gbx^2+v_gbz^2)-" + Num(s.radius_m), "-v_gby-" + L, "v_gby-" + L};
+      } else {
+        const std::string hx = Num(s.hx_m), hz = Num(s.hz_m);
+        dist = {"v_gbx-" + hx, "-v_gbx-" + hx, "v_gbz-" + hz, "-v_gbz-" + hz,
+                "-v_gby-" + L, "v_gby-" + L};
+      }
     }
-    std::string sum_f[3], sum_cap[3], sum_n;
+    const int nf = body->FaceCount();
+    if (!dist.empty() && static_cast<int>(dist.size()) != nf)
+      throw Error("LAMMPS export: face count mismatch for " + ShapeKindToString(s.kind));
+    for (std::size_t f = 0; f < dist.size(); ++f)
+      in << "variable gd" << f << " atom " << dist[f] << "\n";
+    for (int f = 0; f < nf; ++f) {
+      std::string cond;
+      for (int j = 0; j < nf; ++j) {
+        if (j == f) continue;
+        cond += std::string(cond.empty() ? "" : "&&") + "(v_gd" + std::to_string(f) +
+                (j < f ? ">" : ">=") + "v_gd" + std::to_string(j) + ")";
+      }
+      in << "variable gi" << f << " atom " << (cond.empty() ? "1.0" : cond) << "\n";
+    }
+    std::string sum_f[3], sum_n;
+    std::vector<std::array<std::string, 3>> sum_face(static_cast<std::size_t>(nf));
+    const char* c = "xyz";
     for (std::size_t a = 0; a < ns; ++a) {
       const std::string id = "gw" + std::to_string(a + 1);
       const double Re = RegionEffectiveRadius(s, sc.species[a].radius_m);
       in << "fix " << id << " sp" << a + 1 << " wall/gran/region granular "
          << LammpsGranularArgs(body->Params(), Re, sc.species[a].mass_kg)
          << " region gbody contacts\n";
-      const char* c = "xyz";
-      for (int k = 0; k < 3; ++k)
-        in << "variable gc" << c[k] << a + 1 << " atom f_" << id << "[" << k + 2 << "]*v_gcap\n";
-      in << "compute gf" << a + 1 << " sp" << a + 1 << " reduce sum f_" << id << "[1] f_" << id
-         << "[2] f_" << id << "[3] f_" << id << "[4] v_gcx" << a + 1 << " v_gcy" << a + 1
-         << " v_gcz" << a + 1 << "\n";
+      std::string reduce = "compute gf" + std::to_string(a + 1) + " sp" + std::to_string(a + 1) +
+                           " reduce sum f_" + id + "[1] f_" + id + "[2] f_" + id + "[3] f_" + id +
+                           "[4]";
+      for (int f = 0; f < nf; ++f)
+        for (int k = 0; k < 3; ++k) {
+          const std::string v = "gF" + std::to_string(f) + c[k] + "_" + std::to_string(a + 1);
+          in << "variable " << v << " atom f_" << id << "[" << k + 2 << "]*v_gi" << f << "\n";
+          reduce += " v_" + v;
+        }
+      in << reduce << "\n";
       const std::string cf = "c_gf" + std::to_string(a + 1);
       for (int k = 0; k < 3; ++k) {
         sum_f[k] += (a ? "+" : "") + cf + "[" + std::to_string(k + 2) + "]";
-        sum_cap[k] += (a ? "+" : "") + cf + "[" + std::to_string(k + 5) + "]";
+        for (int f = 0; f < nf; ++f)
+          sum_face[static_cast<std::size_t>(f)][static_cast<std::size_t>(k)] +=
+              (a ? "+" : "") + cf + "[" + std::to_string(5 + 3 * f + k) + "]";
       }
       sum_n += (a ? "+" : "") + cf + "[1]";
     }
     // The force on the body is minus the sum of the wall forces on the grains.
-    const char* c = "xyz";
-    for (int k = 0; k < 3; ++k)
-      in << "variable gf" << c[k] << " equal -(" << sum_f[k] << ")\n"
-         << "variable gcap" << c[k] << " equal -(" << sum_cap[k] << ")\n";
+    for (int k = 0; k < 3; ++k) {
+      in << "variable gf" << c[k] << " equal -(" << sum_f[k] << ")\n";
+      for (int f = 0; f < nf; ++f)
+        in << "variable gF" << f << c[k] << " equal -("
+           << sum_face[static_cast<std::size_t>(f)][static_cast<std::size_t>(k)] << ")\n";
+    }
     in << "variable gnc equal " << sum_n << "\n";
   } else if (free_sphere) {
     // The granular force on the body: its total force minus its weight.
@@ -561,7 +598,7 @@ LammpsExportInfo ExportLammps(const Simulation& sim, const RigidIntruder* body,
     for (int k = 0; k < 3; ++k)
       in << "variable gf" << c[k] << " equal f" << c[k] << "[" << body_id << "]-(" << M * gg[k]
          << ")\n"
-         << "variable gcap" << c[k] << " equal 0.0\n"
+         << "variable gF0" << c[k] << " equal v_gf" << c[k] << "\n"
          << "variable gp" << c[k] << " equal " << c[k] << "[" << body_id << "]\n"
          << "variable gv" << c[k] << " equal v" << c[k] << "[" << body_id << "]\n";
     in << "compute gca gbody contact/atom\ncompute gcs gbody reduce sum c_gca\n"
@@ -569,7 +606,8 @@ LammpsExportInfo ExportLammps(const Simulation& sim, const RigidIntruder* body,
     axis = body->pose().ey;
   }
   if (body) {
-    std::vector<std::string> cols(ForceColumns().begin() + 1, ForceColumns().end());
+    const std::vector<std::string> all = ForceColumns(body->FaceCount());
+    const std::vector<std::string> cols(all.begin() + 1, all.end());
     // Each sample: the mean over the sample_every steps ending at a multiple of it.
     in << "fix gout all ave/time 1 " << spec.sample_every << " " << spec.sample_every << " "
        << Join(cols) << " file " << kLammpsForceFile << " format \" %.17g\"\n";
@@ -589,11 +627,23 @@ LammpsExportInfo ExportLammps(const Simulation& sim, const RigidIntruder* body,
       << "\nsample_every = " << spec.sample_every << "\nwindow_start_s = " << spec.window_start_s
       << "\nwindow_end_s = " << spec.window_end_s << "\nblocks = " << spec.blocks
       << "\natoms = " << n_atoms << "\nhas_intruder = " << (body ? "true" : "false")
+      << "\nfaces = " << (body ? body->FaceCount() : 0) << "\ncap_faces = [";
+    if (body) {
+      const std::vector<std::string> groups = body->shape().FaceGroups();
+      bool first_cap = true;
+      for (std::size_t f = 0; f < groups.size(); ++f)
+        if (groups[f] == "cap") {
+          m << (first_cap ? "" : ", ") << f;
+          first_cap = false;
+        }
+    }
+    m << "]"
       << "\ndrag_direction = " << TomlVec(drag_dir) << "\nbody_axis = " << TomlVec(axis)
       << "\nbody_mass_kg = " << (free_sphere ? body->motion().mass_kg : 0.0) << "\nmetadata = [\n";
     for (const auto& kv : spec.metadata)
       m << "  [" << TomlString(kv.first) << ", " << TomlString(kv.second) << "],\n";
     m << "]\n";
+    if (!spec.extra_toml.empty()) m << spec.extra_toml << "\n";
     WriteFileAtomic(dir / kLammpsMetaFile, m.str());
   }
   LammpsExportInfo info;
@@ -611,13 +661,22 @@ LammpsExportInfo ExportLammps(const Simulation& sim, const RigidIntruder* body,
 // Import
 
 IntruderSeries ParseLammpsForces(const std::string& text, const std::string& source,
-                                 long last_step) {
+                                 long last_step, int faces, const std::vector<int>& cap_faces) {
   std::vector<int> lines;
-  const auto rows = ParseAveTime(text, source, ForceColumns(), &lines);
+  const auto rows = ParseAveTime(text, source, ForceColumns(faces), &lines);
   IntruderSeries s;
-  for (const auto& r : rows)
-    s.Add(std::lround(r[0]), r[1], {r[2], r[3], r[4]}, {r[5], r[6], r[7]}, r[8], {r[9], r[10], r[11]},
-          {r[12], r[13], r[14]});
+  for (const auto& r : rows) {
+    std::vector<Vec3> fs(static_cast<std::size_t>(faces));
+    Vec3 cap;
+    for (int f = 0; f < faces; ++f) {
+      const std::size_t o = 12 + 3 * static_cast<std::size_t>(f);
+      fs[static_cast<std::size_t>(f)] = {r[o], r[o + 1], r[o + 2]};
+    }
+    for (int f : cap_faces)
+      if (f >= 0 && f < faces) cap += fs[static_cast<std::size_t>(f)];
+    s.Add(std::lround(r[0]), r[1], {r[2], r[3], r[4]}, std::move(fs), cap, r[5],
+          {r[6], r[7], r[8]}, {r[9], r[10], r[11]});
+  }
   if (last_step > 0 && (s.size() == 0 || s.step.back() < last_step))
     throw Error(source + ": truncated: the last sample is at step " +
                 (s.size() ? std::to_string(s.step.back()) : std::string("(none)")) +
@@ -643,6 +702,10 @@ LammpsExportMeta ReadLammpsExportMeta(const fs::path& dir) {
   m.blocks = static_cast<int>(doc.Number("blocks", 2, 1000));
   m.atoms = static_cast<long>(doc.Number("atoms", 0, 1e12));
   m.body_mass_kg = doc.Number("body_mass_kg", 0, 1e12);
+  m.faces = static_cast<int>(doc.Number("faces", 0, 1000));
+  if (const toml::array* a = doc.root()["cap_faces"].as_array())
+    for (const auto& e : *a)
+      if (auto v = e.value<int64_t>()) m.cap_faces.push_back(static_cast<int>(*v));
   auto vec = [&](const char* key) {
     const toml::array* a = doc.root()[key].as_array();
     if (!a || a->size() != 3) throw Error(doc.Where(key) + "must be an array of 3 numbers");
@@ -675,7 +738,8 @@ IntruderSeries ReadLammpsForces(const fs::path& dir) {
   if (!fs::exists(f))
     throw Error(f.string() + ": missing (LAMMPS has not run in " + dir.string() +
                 ", or failed: see " + (dir / kLammpsLogFile).string() + ")");
-  IntruderSeries s = ParseLammpsForces(ReadFile(f), f.string(), m.last_step);
+  IntruderSeries s =
+      ParseLammpsForces(ReadFile(f), f.string(), m.last_step, m.faces, m.cap_faces);
   return s;
 }
 
@@ -770,11 +834,13 @@ IntruderSeries RunGrftSeries(Simulation* sim, const RigidIntruder& body, long st
   const auto t0 = std::chrono::steady_clock::now();
   const long end = sim->step() + steps;
   Vec3 f, fc, x, v;
+  std::vector<Vec3> faces(static_cast<std::size_t>(body.FaceCount()));
   double nc = 0, t = 0;
   long n = 0;
   while (sim->step() < end) {
     sim->Advance(1);
     f += body.total_force();
+    for (std::size_t k = 0; k < faces.size(); ++k) faces[k] += body.face_forces()[k];
     fc += body.GroupForce("cap");
     nc += static_cast<double>(body.contacts());
     x += body.pose().origin;
@@ -783,7 +849,13 @@ IntruderSeries RunGrftSeries(Simulation* sim, const RigidIntruder& body, long st
     ++n;
     if (sim->step() % sample_every == 0) {
       const double w = 1.0 / static_cast<double>(n);
-      if (n == sample_every) s.Add(sim->step(), w * t, w * f, w * fc, w * nc, w * x, w * v);
+      std::vector<Vec3> mf(faces.size());
+      for (std::size_t k = 0; k < faces.size(); ++k) {
+        mf[k] = w * faces[k];
+        faces[k] = {};
+      }
+      if (n == sample_every)
+        s.Add(sim->step(), w * t, w * f, std::move(mf), w * fc, w * nc, w * x, w * v);
       f = fc = x = v = Vec3{};
       nc = t = 0;
       n = 0;

@@ -77,6 +77,9 @@ struct LammpsRunSpec {
   /// Extra `# key: value` metadata for the imported table (medium, depth_m,
   /// psi_deg, seed, ...), in order.
   std::vector<std::pair<std::string, std::string>> metadata;
+  /// Further TOML appended to grft-export.toml (the experiment's own keys,
+  /// for the import's reduction; see cmd_dem_lammps.cpp).
+  std::string extra_toml;
   bool IsValid(std::string* error) const;
 };
 
@@ -100,22 +103,27 @@ struct IntruderSeries {
   std::vector<long> step;
   std::vector<double> time_s;
   std::vector<Vec3> force_N;      ///< total force on the intruder (lab)
-  std::vector<Vec3> cap_force_N;  ///< part on the end caps (0 for a sphere)
+  std::vector<std::vector<Vec3>> face_N;  ///< [sample][face] (intruder.hpp's face labels)
+  std::vector<Vec3> cap_force_N;  ///< part on the end caps, both (0 for a sphere)
   std::vector<double> contacts;   ///< grains touching it
   std::vector<Vec3> position_m;   ///< body origin
   std::vector<Vec3> velocity_m_s;
   std::size_t size() const { return step.size(); }
-  void Add(long s, double t, Vec3 f, Vec3 fcap, double nc, Vec3 x, Vec3 v);
+  void Add(long s, double t, Vec3 f, std::vector<Vec3> faces, Vec3 fcap, double nc, Vec3 x,
+           Vec3 v);
 };
 
-/// Parses intruder-force.txt text (LAMMPS fix ave/time format: two or three
-/// `#` header lines, then one row of 15 numbers per sample). last_step > 0
+/// Parses intruder-force.txt text (LAMMPS fix ave/time format: two `#`
+/// header lines, then per sample the step, time, total force, contact
+/// count, position, velocity and 3 numbers per face of the body, `faces`
+/// of them; the cap force is summed from the faces named in `cap_faces`). last_step > 0
 /// demands a sample at that step (else the file is reported truncated).
 /// Throws grft::Error "source:line: ..." for a missing header, a wrong
 /// column list, a row with too few or too many values, a cell that is not a
 /// finite number, or steps that do not increase.
 IntruderSeries ParseLammpsForces(const std::string& text, const std::string& source,
-                                 long last_step);
+                                 long last_step, int faces = 1,
+                                 const std::vector<int>& cap_faces = {});
 
 /// What an export directory says about itself (grft-export.toml).
 struct LammpsExportMeta {
@@ -128,6 +136,8 @@ struct LammpsExportMeta {
   Vec3 drag_direction;  ///< unit direction of prescribed constant velocity (0 if none)
   Vec3 body_axis;       ///< body y axis in the lab (rod axis)
   double body_mass_kg = 0.0;
+  int faces = 0;                ///< faces of the body (columns of the force file)
+  std::vector<int> cap_faces;   ///< faces of group "cap"
   std::vector<std::pair<std::string, std::string>> metadata;
 };
 LammpsExportMeta ReadLammpsExportMeta(const std::filesystem::path& dir);
