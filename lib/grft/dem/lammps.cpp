@@ -914,6 +914,7 @@ Table ImportLammpsTable(const fs::path& dir) {
   if (runs.empty())
     throw Error(dir.string() + ": neither it nor a subdirectory holds " + kLammpsMetaFile +
                 " (write one with grft dem export-lammps)");
+  if (IsExperimentExport(runs.front())) return ImportLammpsExperimentTable(runs, dir);
   struct Row {
     double psi;
     std::vector<double> v;

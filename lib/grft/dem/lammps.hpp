@@ -48,6 +48,7 @@
 
 #include "grft/core/table.hpp"
 #include "grft/dem/averaging.hpp"
+#include "grft/dem/experiment.hpp"
 #include "grft/dem/intruder.hpp"
 #include "grft/dem/system.hpp"
 
@@ -190,12 +191,30 @@ SeriesAverages AverageSeries(const IntruderSeries& s, Vec3 drag_direction, doubl
 void DragComponents(Vec3 force, Vec3 drag_direction, Vec3 axis, double* f_perp, double* f_par);
 
 /// import-lammps: reads one export directory, or every immediate
-/// subdirectory holding a grft-export.toml, and reduces each run with
-/// BlockAverageInWindow over its steady window into one table row. Rod
-/// drag runs give the drag-table format `grft fit` reads (psi_deg, F_perp_N,
-/// F_par_N, F_perp_std_N, F_par_std_N, plus the end-cap part and lab
-/// components); the metadata of the export plus engine = LAMMPS.
+/// subdirectory holding a grft-export.toml, one table row per run.
+/// Exports of experiment scenes (ExportExperiment) are reduced by
+/// experiment.hpp's ReduceSeries (the same steady window and block
+/// averaging as grft's own runs) into the columns of `grft dem table`
+/// (rod_drag: psi_deg, F_perp_N, F_par_N, F_perp_std_N, F_par_std_N, ...:
+/// what `grft fit` reads). Other exports give psi_deg/F_perp_N/... (drag)
+/// or F_x_N/F_y_N/F_z_N means with BlockAverageInWindow over their window.
 Table ImportLammpsTable(const std::filesystem::path& dir);
+
+// --- experiment scenes (lammps_experiment.cpp) ---------------------------------
+
+/// The run spec of a prepared experiment: its motion steps, sampling,
+/// blocks, steady window (travel >= average_from_m) and table metadata, and
+/// the [experiment] keys the import needs to call ReduceSeries.
+LammpsRunSpec ExperimentLammpsSpec(const PreparedExperiment& prep);
+/// ExportLammps(prep.sim, prep.body, ExperimentLammpsSpec(prep), dir).
+LammpsExportInfo ExportExperiment(const PreparedExperiment& prep, const std::filesystem::path& dir);
+/// True when dir's grft-export.toml has an [experiment] table.
+bool IsExperimentExport(const std::filesystem::path& dir);
+/// Reduces the LAMMPS run in dir with ReduceSeries (as RunExperiment does).
+ExperimentResult ReduceLammpsExperiment(const std::filesystem::path& dir,
+                                        ExperimentScene* scene_out, double* start_time_s);
+Table ImportLammpsExperimentTable(const std::vector<std::filesystem::path>& runs,
+                                  const std::filesystem::path& dir);
 
 // --- the two-sphere mapping check ------------------------------------------
 

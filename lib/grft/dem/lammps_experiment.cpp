@@ -1,0 +1,273 @@
+// The glue between experiment scenes (experiment.hpp) and LAMMPS: export a
+// prepared experiment, and import LAMMPS runs of experiments into the same
+// table `grft dem table` writes, reduced by the same ReduceSeries (same
+// steady window, same block averaging).
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "grft/core/error.hpp"
+#include "grft/core/files.hpp"
+#include "grft/core/toml_util.hpp"
+#include "grft/dem/lammps.hpp"
+
+namespace fs = std::filesystem;
+
+namespace grft::dem {
+
+namespace {
+
+std::string Num(double v) {
+  std::ostringstream os;
+  os.precision(17);
+  os << v;
+  return os.str();
+}
+
+std::string Quote(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c == '\n' ? ' ' : c;
+  }
+  return out + "\"";
+}
+
+// (column, quantity, is_std) of a table row per kind: the layout of `grft dem
+// table` (tools/grft/cmd_dem.cpp), so that `grft fit` reads both alike.
+struct Col {
+  std::string column, quantity;
+  bool is_std;
+};
+std::vector<Col> KindCols(ExperimentKind k) {
+  std::vector<Col> v;
+  auto pair = [&](const std::string& c1, const std::string& q1, const std::string& c2,
+                  const std::string& q2, const std::string& s1, const std::string& s2) {
+    v.push_back({c1, q1, false});
+    v.push_back({c2, q2, false});
+    v.push_back({s1, q1, true});
+    v.push_back({s2, q2, true});
+  };
+  if (k == ExperimentKind::ROD_DRAG) {
+    pair("F_perp_N", "F_perp_side_N", "F_par_N", "F_par_side_N", "F_perp_std_N", "F_par_std_N");
+    pair("F_perp_cap_N", "F_perp_cap_N", "F_par_cap_N", "F_par_cap_N", "F_perp_cap_std_N",
+         "F_par_cap_std_N");
+    pair("F_perp_total_N", "F_perp_total_N", "F_par_total_N", "F_par_total_N",
+         "F_perp_total_std_N", "F_par_total_std_N");
+    v.push_back({"F_z_N", "F_z_total_N", false});
+    v.push_back({"F_z_std_N", "F_z_total_N", true});
+  } else if (k == ExperimentKind::PLATE_DRAG) {
+    pair("sigma_Pa", "sigma_Pa", "tau_Pa", "tau_Pa", "sigma_std_Pa", "tau_std_Pa");
+    v.push_back({"mu_peff", "mu_peff", false});
+    v.push_back({"mu_peff_std", "mu_peff", true});
+    pair("f_x_Pa", "f_x_Pa", "f_z_Pa", "f_z_Pa", "f_x_std_Pa", "f_z_std_Pa");
+    pair("F_x_N", "F_x_total_N", "F_z_N", "F_z_total_N", "F_x_std_N", "F_z_std_N");
+  } else {
+    pair("F_x_N", "F_x_N", "F_z_N", "F_z_N", "F_x_std_N", "F_z_std_N");
+  }
+  return v;
+}
+
+std::string KeyColumn(ExperimentKind k) {
+  return k == ExperimentKind::ROD_DRAG ? "psi_deg" : k == ExperimentKind::PLATE_DRAG ? "alpha_deg" : "depth_m";
+}
+
+}  // namespace
+
+LammpsRunSpec ExperimentLammpsSpec(const PreparedExperiment& prep) {
+  const ExperimentScene& sc = prep.scene;
+  LammpsRunSpec spec;
+  spec.steps = prep.motion_steps;
+  spec.sample_every = std::min(sc.run.sample_every, prep.motion_steps);
+  spec.blocks = sc.run.blocks;
+  spec.window_start_s = prep.start_time_s + sc.motion.AverageFrom() / sc.motion.speed_m_s;
+  spec.window_end_s = prep.end_time_s;
+  spec.name = sc.name;
+  auto meta = [&](const std::string& k, const std::string& v) { spec.metadata.emplace_back(k, v); };
+  meta("kind", ExperimentKindToString(sc.kind));
+  meta("scene", sc.source);
+  meta("scene_hash", sc.text_hash);
+  const IntruderSpec& in = sc.intruder;
+  if (sc.bed.prepared()) {
+    meta("medium", sc.bed.medium.name);
+    meta("packing", PackingToString(sc.bed.packing));
+    meta("bed_seed", std::to_string(sc.bed.seed));
+    meta("box_m", FormatNumber(sc.bed.lx_m) + " x " + FormatNumber(sc.bed.ly_m) + " x " +
+                      FormatNumber(sc.bed.height_m));
+  } else {
+    meta("bed_file", sc.bed.file);
+  }
+  if (prep.volume_fraction >= 0) meta("volume_fraction", FormatNumber(prep.volume_fraction));
+  meta("bed_particles", std::to_string(prep.bed_particles));
+  meta("depth_m", FormatNumber(in.depth_m));
+  meta("speed_m_s", FormatNumber(sc.motion.speed_m_s));
+  meta("travel_m", FormatNumber(sc.motion.travel_m));
+  meta("average_from_m", FormatNumber(sc.motion.AverageFrom()));
+  meta("shape", in.shape);
+  if (in.shape == "box") {
+    meta("rod_width_m", FormatNumber(in.width_m));
+    meta("rod_height_m", FormatNumber(in.height_m > 0 ? in.height_m : in.width_m));
+    meta("rod_length_m", FormatNumber(in.length_m));
+  } else if (in.shape == "plate") {
+    meta("plate_width_m", FormatNumber(in.width_m));
+    meta("plate_length_m", FormatNumber(in.length_m));
+    meta("plate_thickness_m", FormatNumber(in.thickness_m));
+  } else {
+    meta("radius_m", FormatNumber(in.radius_m));
+    meta("length_m", FormatNumber(in.length_m));
+  }
+  if (sc.kind == ExperimentKind::ROD_DRAG) meta("psi_deg", FormatNumber(in.psi_deg));
+  if (sc.kind == ExperimentKind::PLATE_DRAG) meta("alpha_deg", FormatNumber(in.alpha_deg));
+  meta("mu_body", FormatNumber(prep.body->Params().mu));
+  meta("dt_s", FormatNumber(prep.sim.dt()));
+  std::ostringstream x;
+  x << "[experiment]\n"
+    << "kind = " << Quote(ExperimentKindToString(sc.kind)) << "\nname = " << Quote(sc.name)
+    << "\nshape = " << Quote(in.shape) << "\nwidth_m = " << Num(in.width_m)
+    << "\nheight_m = " << Num(in.height_m) << "\nlength_m = " << Num(in.length_m)
+    << "\nradius_m = " << Num(in.radius_m) << "\nthickness_m = " << Num(in.thickness_m)
+    << "\nsegments = " << in.segments << "\npsi_deg = " << Num(in.psi_deg)
+    << "\nalpha_deg = " << Num(in.alpha_deg) << "\ndepth_m = " << Num(in.depth_m)
+    << "\nspeed_m_s = " << Num(sc.motion.speed_m_s) << "\ntravel_m = " << Num(sc.motion.travel_m)
+    << "\naverage_from_m = " << Num(sc.motion.AverageFrom()) << "\nblocks = " << sc.run.blocks
+    << "\nstart_time_s = " << Num(prep.start_time_s) << "\nparticles = " << prep.sim.particles().size()
+    << "\nremoved_particles = " << prep.removed_particles << "\n";
+  spec.extra_toml = x.str();
+  return spec;
+}
+
+LammpsExportInfo ExportExperiment(const PreparedExperiment& prep, const fs::path& dir) {
+  return ExportLammps(prep.sim, prep.body.get(), ExperimentLammpsSpec(prep), dir);
+}
+
+bool IsExperimentExport(const fs::path& dir) {
+  const TomlDoc doc = TomlDoc::FromFile(dir / kLammpsMetaFile);
+  return doc.Has("experiment.kind");
+}
+
+ExperimentResult ReduceLammpsExperiment(const fs::path& dir, ExperimentScene* scene_out,
+                                        double* start_time_s) {
+  const TomlDoc doc = TomlDoc::FromFile(dir / kLammpsMetaFile);
+  ExperimentScene sc;
+  sc.source = (dir / kLammpsMetaFile).string();
+  sc.kind = ExperimentKindFromString(doc.String("experiment.kind"), doc.Where("experiment.kind"));
+  sc.name = doc.String("experiment.name");
+  IntruderSpec& in = sc.intruder;
+  in.shape = doc.String("experiment.shape");
+  in.width_m = doc.Number("experiment.width_m", -1, 10);
+  in.height_m = doc.Number("experiment.height_m", -1, 10);
+  in.length_m = doc.Number("experiment.length_m", -1, 10);
+  in.radius_m = doc.Number("experiment.radius_m", -1, 10);
+  in.thickness_m = doc.Number("experiment.thickness_m", -1, 10);
+  in.segments = static_cast<int>(doc.Number("experiment.segments", 3, 10000));
+  in.psi_deg = doc.Number("experiment.psi_deg", 0, 90);
+  in.alpha_deg = doc.Number("experiment.alpha_deg", 0, 180);
+  in.depth_m = doc.Number("experiment.depth_m", 0, 10);
+  sc.motion.speed_m_s = doc.Number("experiment.speed_m_s", 1e-9, 100);
+  sc.motion.travel_m = doc.Number("experiment.travel_m", 0, 100);
+  sc.motion.average_from_m = doc.Number("experiment.average_from_m", 0, 100);
+  sc.run.blocks = static_cast<int>(doc.Number("experiment.blocks", 2, 1000));
+  const double start = doc.Number("experiment.start_time_s", 0, 1e12);
+  const Shape shape = in.MakeShape();
+  const IntruderSeries ls = ReadLammpsForces(dir);
+  if (!ls.face_N.empty() && static_cast<int>(ls.face_N[0].size()) != shape.FaceCount())
+    throw Error((dir / kLammpsForceFile).string() + ": " + std::to_string(ls.face_N[0].size()) +
+                " faces, the " + in.shape + " has " + std::to_string(shape.FaceCount()));
+  ExperimentResult r;
+  ForceSeries& s = r.series;
+  s.groups = shape.FaceGroups();
+  for (std::size_t k = 0; k < ls.size(); ++k) {
+    s.time_s.push_back(ls.time_s[k]);
+    s.travel_m.push_back(sc.motion.speed_m_s * (ls.time_s[k] - start));
+    s.face_N.push_back(ls.face_N[k]);
+    s.total_N.push_back(ls.force_N[k]);
+    s.contacts.push_back(ls.contacts[k]);
+  }
+  ReduceSeries(sc, shape, start, &r);
+  r.status = ExperimentStatus::COMPLETED;
+  r.message = "LAMMPS run in " + dir.string();
+  r.particles = static_cast<long>(doc.Number("experiment.particles", 0, 1e12));
+  r.removed_particles = static_cast<long>(doc.Number("experiment.removed_particles", 0, 1e12));
+  const fs::path log = dir / kLammpsLogFile;
+  if (fs::exists(log)) {
+    try {
+      r.wall_seconds = ParseLammpsLog(ReadFile(log), log.string()).loop_seconds;
+    } catch (const Error&) {
+      r.wall_seconds = 0;
+    }
+  }
+  if (scene_out) *scene_out = sc;
+  if (start_time_s) *start_time_s = start;
+  return r;
+}
+
+Table ImportLammpsExperimentTable(const std::vector<fs::path>& runs, const fs::path& dir) {
+  struct Row {
+    double key;
+    std::vector<double> v;
+  };
+  std::vector<Row> rows;
+  std::vector<std::pair<std::string, std::string>> common;
+  ExperimentKind kind = ExperimentKind::ROD_DRAG;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    ExperimentScene sc;
+    const ExperimentResult r = ReduceLammpsExperiment(runs[i], &sc, nullptr);
+    const LammpsExportMeta m = ReadLammpsExportMeta(runs[i]);
+    if (i == 0) {
+      kind = sc.kind;
+      common = m.metadata;
+    } else {
+      if (sc.kind != kind)
+        throw Error(runs[i].string() + ": a " + ExperimentKindToString(sc.kind) + " run among " +
+                    ExperimentKindToString(kind) + " runs");
+      std::vector<std::pair<std::string, std::string>> keep;
+      for (const auto& kv : common)
+        if (std::find(m.metadata.begin(), m.metadata.end(), kv) != m.metadata.end())
+          keep.push_back(kv);
+      common = keep;
+    }
+    Row row;
+    row.key = kind == ExperimentKind::ROD_DRAG     ? sc.intruder.psi_deg
+              : kind == ExperimentKind::PLATE_DRAG ? sc.intruder.alpha_deg
+                                                   : sc.intruder.depth_m;
+    row.v.push_back(row.key);
+    for (const Col& c : KindCols(kind)) {
+      const BlockAverage& b = r.Get(c.quantity);
+      row.v.push_back(c.is_std ? std::max(b.standard_error, 1e-9) : b.mean);
+    }
+    row.v.insert(row.v.end(), {r.drift_rel, static_cast<double>(r.particles),
+                               static_cast<double>(r.removed_particles), r.window_start_s,
+                               r.window_end_s, r.wall_seconds});
+    rows.push_back(std::move(row));
+  }
+  std::sort(rows.begin(), rows.end(), [](const Row& a, const Row& b) { return a.key < b.key; });
+  for (std::size_t i = 1; i < rows.size(); ++i)
+    if (rows[i].key == rows[i - 1].key)
+      throw Error(dir.string() + ": two runs at " + KeyColumn(kind) + " = " +
+                  FormatNumber(rows[i].key));
+  std::vector<std::string> cols{KeyColumn(kind)};
+  for (const Col& c : KindCols(kind)) cols.push_back(c.column);
+  for (const char* d : {"drift_rel", "particles", "removed_particles", "window_start_s",
+                        "window_end_s", "wall_s"})
+    cols.push_back(d);
+  Table t(cols);
+  t.SetMeta("source", "DEM: LAMMPS (pair_style granular, Eq. 29 mapped as in docs/dem-lammps.md), "
+                      "imported by grft dem import-lammps from " + dir.string());
+  t.SetMeta("synthetic", "false");
+  t.SetMeta("engine", "lammps");
+  for (const auto& kv : common)
+    if (kv.first != KeyColumn(kind)) t.SetMeta(kv.first, kv.second);
+  t.SetMeta("averaging",
+            "block average over the steady window (travel >= average_from_m), ReduceSeries of "
+            "lib/grft/dem/experiment.hpp as for grft's own tables; *_std_* = standard error");
+  if (kind == ExperimentKind::ROD_DRAG) {
+    t.SetMeta("part", "sidewall");
+    t.SetMeta("columns", "F_perp_N, F_par_N: sidewalls (Eq. 13); *_cap_*: the leading end cap in "
+                         "the rod frame (par along the axis); *_total_*: the whole rod");
+  }
+  t.SetMeta("wall_s", "LAMMPS loop time of each run");
+  for (const Row& r : rows) t.AddRow(r.v);
+  return t;
+}
+
+}  // namespace grft::dem
