@@ -1,6 +1,7 @@
 add_grft_test(test_dem_contact SOURCES contact_test.cpp DEPENDS grft::dem)
 add_grft_test(test_dem_engine SOURCES engine_test.cpp DEPENDS grft::dem)
 add_grft_test(test_dem_bed SOURCES bed_test.cpp DEPENDS grft::dem)
+add_grft_test(test_dem_intruder SOURCES intruder_test.cpp DEPENDS grft::dem)
 if(TARGET grft_exe)
   add_grft_test(test_dem_cli SOURCES cli_test.cpp DEPENDS grft::dem nlohmann_json::nlohmann_json)
   target_compile_definitions(test_dem_cli PRIVATE GRFT_EXE="$<TARGET_FILE:grft_exe>")

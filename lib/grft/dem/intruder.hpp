@@ -182,13 +182,17 @@ class RigidIntruder : public Intruder {
   double time_ = 0.0;
   std::vector<Vec3> face_forces_;
   long contacts_ = 0;
+  bool pending_kick_ = false;  // FREE: closing half kick due in ReceiveForces
+  double pending_dt_ = 0.0;
   Vec3 lo_, hi_;
   std::vector<std::string> groups_;
 };
 
 /// Removes the particles whose spheres overlap the body (signed distance <
 /// radius + margin), returning how many were removed. Used to insert an
-/// intruder into a settled bed.
+/// intruder into a settled bed: remove, then build a new Simulation from the
+/// remaining particles, AddIntruder, and RecomputeForces() so the body holds
+/// the force of its initial contacts (a FREE body kicks with it first).
 long RemoveOverlappingParticles(const RigidIntruder& body, double margin_m, Particles* particles,
                                 const std::vector<Species>& species);
 
