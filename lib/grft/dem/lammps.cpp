@@ -471,8 +471,9 @@ LammpsExportInfo ExportLammps(const Simulation& sim, const RigidIntruder* body,
     if (moving) {
       const Vec3 v = m.velocity_m_s, A = m.amplitude_m;
       const double w = 2.0 * kPi * m.frequency_Hz;
-      in << "variable gtau equal max(v_gt-" << m.start_time_s << ",0.0)\n"
-         << "variable gon equal v_gt>" << m.start_time_s << "\n";
+      // τ = max(t − t_start, 0) (LAMMPS's max() is a vector function: use a step)
+      in << "variable gon equal v_gt>" << m.start_time_s << "\n"
+         << "variable gtau equal (v_gt-" << m.start_time_s << ")*v_gon\n";
       const char* c = "xyz";
       const double vv[3] = {v.x, v.y, v.z}, aa[3] = {A.x, A.y, A.z};
       const double oo[3] = {o0.x, o0.y, o0.z};
@@ -544,17 +545,36 @@ LammpsExportInfo ExportLammps(const Simulation& sim, const RigidIntruder* body,
       throw Error("LAMMPS export: face count mismatch for " + ShapeKindToString(s.kind));
     for (std::size_t f = 0; f < dist.size(); ++f)
       in << "variable gd" << f << " atom " << dist[f] << "\n";
-    for (int f = 0; f < nf; ++f) {
+    // Only the faces the reductions need separately are classified (per atom,
+    // once per step through fix store/state: LAMMPS re-evaluates nested
+    // atom-style variables at every reference); the rest of the force goes to
+    // one face of the remaining group, so group sums and the total are exact:
+    //   BOX: caps 4, 5 (rest: side face 0);  CYLINDER: caps 1, 2 (rest: side 0);
+    //   PLATE: front 0 (rest: back 1);       SPHERE: none (rest: 0).
+    std::vector<int> cls;
+    int rest = 0;
+    if (s.kind == ShapeKind::BOX) cls = {4, 5};
+    if (s.kind == ShapeKind::CYLINDER) cls = {1, 2};
+    if (s.kind == ShapeKind::PLATE) {
+      cls = {0};
+      rest = 1;
+    }
+    std::string store;
+    for (std::size_t q = 0; q < cls.size(); ++q) {
+      const int f = cls[q];
       std::string cond;
       for (int j = 0; j < nf; ++j) {
         if (j == f) continue;
         cond += std::string(cond.empty() ? "" : "&&") + "(v_gd" + std::to_string(f) +
                 (j < f ? ">" : ">=") + "v_gd" + std::to_string(j) + ")";
       }
-      in << "variable gi" << f << " atom " << (cond.empty() ? "1.0" : cond) << "\n";
+      in << "variable gi" << f << " atom " << cond << "\n";
+      store += " v_gi" + std::to_string(f);
     }
+    if (!cls.empty())
+      in << "fix gst all store/state " << spec.sample_every << store << "\n";
     std::string sum_f[3], sum_n;
-    std::vector<std::array<std::string, 3>> sum_face(static_cast<std::size_t>(nf));
+    std::vector<std::array<std::string, 3>> sum_face(cls.size());
     const char* c = "xyz";
     for (std::size_t a = 0; a < ns; ++a) {
       const std::string id = "gw" + std::to_string(a + 1);
@@ -565,28 +585,37 @@ LammpsExportInfo ExportLammps(const Simulation& sim, const RigidIntruder* body,
       std::string reduce = "compute gf" + std::to_string(a + 1) + " sp" + std::to_string(a + 1) +
                            " reduce sum f_" + id + "[1] f_" + id + "[2] f_" + id + "[3] f_" + id +
                            "[4]";
-      for (int f = 0; f < nf; ++f)
+      for (std::size_t q = 0; q < cls.size(); ++q)
         for (int k = 0; k < 3; ++k) {
-          const std::string v = "gF" + std::to_string(f) + c[k] + "_" + std::to_string(a + 1);
-          in << "variable " << v << " atom f_" << id << "[" << k + 2 << "]*v_gi" << f << "\n";
+          const std::string v = "gF" + std::to_string(cls[q]) + c[k] + "_" + std::to_string(a + 1);
+          in << "variable " << v << " atom f_" << id << "[" << k + 2 << "]*f_gst["
+             << q + 1 << "]\n";
           reduce += " v_" + v;
         }
       in << reduce << "\n";
       const std::string cf = "c_gf" + std::to_string(a + 1);
       for (int k = 0; k < 3; ++k) {
         sum_f[k] += (a ? "+" : "") + cf + "[" + std::to_string(k + 2) + "]";
-        for (int f = 0; f < nf; ++f)
-          sum_face[static_cast<std::size_t>(f)][static_cast<std::size_t>(k)] +=
-              (a ? "+" : "") + cf + "[" + std::to_string(5 + 3 * f + k) + "]";
+        for (std::size_t q = 0; q < cls.size(); ++q)
+          sum_face[q][static_cast<std::size_t>(k)] +=
+              (a ? "+" : "") + cf + "[" + std::to_string(5 + 3 * q + static_cast<std::size_t>(k)) + "]";
       }
       sum_n += (a ? "+" : "") + cf + "[1]";
     }
     // The force on the body is minus the sum of the wall forces on the grains.
     for (int k = 0; k < 3; ++k) {
       in << "variable gf" << c[k] << " equal -(" << sum_f[k] << ")\n";
-      for (int f = 0; f < nf; ++f)
-        in << "variable gF" << f << c[k] << " equal -("
-           << sum_face[static_cast<std::size_t>(f)][static_cast<std::size_t>(k)] << ")\n";
+      std::string others;
+      for (std::size_t q = 0; q < cls.size(); ++q) {
+        in << "variable gF" << cls[q] << c[k] << " equal -(" << sum_face[q][static_cast<std::size_t>(k)]
+           << ")\n";
+        others += "-v_gF" + std::to_string(cls[q]) + c[k];
+      }
+      for (int f = 0; f < nf; ++f) {
+        if (std::find(cls.begin(), cls.end(), f) != cls.end()) continue;
+        in << "variable gF" << f << c[k] << " equal "
+           << (f == rest ? "v_gf" + std::string(1, c[k]) + others : std::string("0.0")) << "\n";
+      }
     }
     in << "variable gnc equal " << sum_n << "\n";
   } else if (free_sphere) {
@@ -608,8 +637,10 @@ LammpsExportInfo ExportLammps(const Simulation& sim, const RigidIntruder* body,
   if (body) {
     const std::vector<std::string> all = ForceColumns(body->FaceCount());
     const std::vector<std::string> cols(all.begin() + 1, all.end());
-    // Each sample: the mean over the sample_every steps ending at a multiple of it.
-    in << "fix gout all ave/time 1 " << spec.sample_every << " " << spec.sample_every << " "
+    // Each sample: the values at a step that is a multiple of sample_every
+    // (instantaneous: averaging every step would evaluate the per-face
+    // atom-style variables every step, which triples LAMMPS's run time).
+    in << "fix gout all ave/time " << spec.sample_every << " 1 " << spec.sample_every << " "
        << Join(cols) << " file " << kLammpsForceFile << " format \" %.17g\"\n";
   }
   in << "thermo_style custom step time atoms ke cpu\nthermo_modify lost error norm no\n"
@@ -827,9 +858,10 @@ LammpsRunInfo RunLammps(const std::string& lmp, const fs::path& dir, const std::
 // grft side and reductions
 
 IntruderSeries RunGrftSeries(Simulation* sim, const RigidIntruder& body, long steps,
-                             long sample_every, double* seconds) {
-  // Each sample is the mean over the sample_every steps ending at a multiple
-  // of sample_every (what `fix ave/time 1 N N` writes in the exported deck).
+                             long sample_every, double* seconds, bool mean_over_steps) {
+  // Instantaneous samples at absolute steps that are multiples of
+  // sample_every (what the exported deck writes), or (mean_over_steps) the
+  // mean over the sample_every steps ending there (experiment.hpp's style).
   IntruderSeries s;
   const auto t0 = std::chrono::steady_clock::now();
   const long end = sim->step() + steps;
@@ -838,7 +870,17 @@ IntruderSeries RunGrftSeries(Simulation* sim, const RigidIntruder& body, long st
   double nc = 0, t = 0;
   long n = 0;
   while (sim->step() < end) {
+    if (!mean_over_steps) {
+      const long next = std::min(end, (sim->step() / sample_every + 1) * sample_every);
+      if (next - sim->step() > 1) sim->Advance(next - sim->step() - 1);
+    }
     sim->Advance(1);
+    if (!mean_over_steps) {
+      f = fc = x = v = Vec3{};
+      for (Vec3& q : faces) q = {};
+      nc = t = 0;
+      n = 0;
+    }
     f += body.total_force();
     for (std::size_t k = 0; k < faces.size(); ++k) faces[k] += body.face_forces()[k];
     fc += body.GroupForce("cap");
@@ -854,7 +896,7 @@ IntruderSeries RunGrftSeries(Simulation* sim, const RigidIntruder& body, long st
         mf[k] = w * faces[k];
         faces[k] = {};
       }
-      if (n == sample_every)
+      if (!mean_over_steps || n == sample_every)
         s.Add(sim->step(), w * t, w * f, std::move(mf), w * fc, w * nc, w * x, w * v);
       f = fc = x = v = Vec3{};
       nc = t = 0;

@@ -68,7 +68,7 @@ std::string LammpsGranularArgs(const ContactParams& p, double r_eff_m, double m_
 /// What to run after the exported state and how to reduce it.
 struct LammpsRunSpec {
   long steps = 0;          ///< steps to run from the exported state
-  long sample_every = 10;  ///< steps per force sample (each sample is their mean)
+  long sample_every = 10;  ///< force sample interval [steps] (values at multiples of it)
   /// Steady window [s, absolute simulation time] for the block averages of the
   /// import (the experiment's own window; negative: whole run).
   double window_start_s = -1.0;
@@ -167,13 +167,13 @@ LammpsRunInfo RunLammps(const std::string& lmp, const std::filesystem::path& dir
 /// Parses the last "Loop time of ..." line of a log.
 LammpsRunInfo ParseLammpsLog(const std::string& log, const std::string& source);
 
-/// Advances sim by `steps`, sampling the body: each sample is the mean over
-/// the sample_every steps ending at an absolute step that is a multiple of
-/// sample_every (the same samples the exported deck writes with `fix
-/// ave/time 1 N N`; experiment.hpp's ForceSeries also averages each sample).
+/// Advances sim by `steps`, sampling the body at the absolute steps that
+/// are multiples of sample_every: the values at that step (what the
+/// exported deck writes), or with mean_over_steps the mean over the
+/// sample_every steps ending there (experiment.hpp's ForceSeries style).
 /// Writes the wall-clock time of the run to *seconds when not null.
 IntruderSeries RunGrftSeries(Simulation* sim, const RigidIntruder& body, long steps,
-                             long sample_every, double* seconds);
+                             long sample_every, double* seconds, bool mean_over_steps = false);
 
 /// Block averages of one series over the spec's window.
 struct SeriesAverages {
