@@ -19,3 +19,5 @@ if(TARGET grft_exe)
   add_dependencies(test_dem_experiment_cli grft_exe)
 endif()
 add_grft_test(test_dem_lammps SOURCES lammps_test.cpp DEPENDS grft::dem)
+target_compile_definitions(test_dem_lammps PRIVATE
+  GRFT_TEST_CACHE_DIR="${CMAKE_CURRENT_BINARY_DIR}/dem-test-cache")

@@ -215,3 +215,33 @@ TEST(DemLammps, RegionCurvatureMapping) {
     EXPECT_NEAR(fz / (k * std::pow(delta, 1.5)), 1.0, 1e-9) << c.region;
   }
 }
+
+TEST(DemLammps, RodDragMeanDragAgreesWithin5Percent) {
+  // The CI-size rod drag of data/scenes/ (issue 8), dragged a little further
+  // (4.5 cm, window 1.2-4.5 cm) so that each engine's standard error is
+  // ~2-4 %; the same exported state runs in both engines. Each engine's
+  // standard error is printed; the ratio must be within 5 % of 1.
+  const std::string lmp = FindLmpOrEmpty("");
+  if (lmp.empty()) GTEST_SKIP() << "lmp not found (set GRFT_LMP or install lammps)";
+  ExperimentScene sc =
+      LoadExperimentScene(std::string(GRFT_SOURCE_DIR) + "/data/scenes/rod-drag-6mm-ci.toml");
+  sc.motion.travel_m = 0.045;
+  SetUpOptions so;
+  so.cache_dir = GRFT_TEST_CACHE_DIR;
+  PreparedExperiment prep = SetUpExperiment(sc, so);
+  const LammpsRunSpec spec = ExperimentLammpsSpec(prep);
+  const fs::path dir = TmpDir("rod");
+  const EngineComparison c = CompareEngines(&prep.sim, *prep.body, spec, lmp, dir);
+  std::printf("[ rod drag ] %s\n", c.BriefReport().c_str());
+  EXPECT_GT(c.grft.drag.mean, 0.1);
+  EXPECT_LT(c.grft.drag.standard_error / c.grft.drag.mean, 0.05);
+  EXPECT_LT(c.lammps.drag.standard_error / c.lammps.drag.mean, 0.05);
+  EXPECT_NEAR(c.drag_ratio, 1.0, 0.05);
+  // Importing the LAMMPS run gives the drag-table row grft fit reads.
+  const grft::Table t = ImportLammpsTable(dir);
+  ASSERT_EQ(t.rows(), 1u);
+  EXPECT_EQ(t.At(0, t.ColumnIndex("psi_deg")), 90.0);
+  EXPECT_GT(t.At(0, t.ColumnIndex("F_perp_N")), 0.0);
+  EXPECT_GT(t.At(0, t.ColumnIndex("F_perp_std_N")), 0.0);
+  EXPECT_EQ(t.Meta("engine"), "lammps");
+}

@@ -770,7 +770,8 @@ IntruderSeries ReadLammpsForces(const fs::path& dir) {
     throw Error(f.string() + ": missing (LAMMPS has not run in " + dir.string() +
                 ", or failed: see " + (dir / kLammpsLogFile).string() + ")");
   IntruderSeries s =
-      ParseLammpsForces(ReadFile(f), f.string(), m.last_step, m.faces, m.cap_faces);
+      ParseLammpsForces(ReadFile(f), f.string(), m.last_step / m.sample_every * m.sample_every,
+                        m.faces, m.cap_faces);
   return s;
 }
 
