@@ -279,7 +279,7 @@ void ValidateCmd(const std::string& which, const ValidateFlags& f) {
               {"mean_over_peak", m.mean_over_peak},
               {"peak_force_N", m.peak_force_N},
               {"half_cycles", m.half_cycles}};
-      text << e << ": |F_x| reaches 80 % of its half-cycle peak " << FormatNumber(m.peak_force_N)
+      text << e << ": |F_x| reaches 80 % of its plateau " << FormatNumber(m.peak_force_N)
            << " N after " << FormatNumber(1e3 * m.recovery_travel_m) << " ± "
            << FormatNumber(1e3 * m.recovery_travel_se_m) << " mm of travel ("
            << FormatNumber(100 * m.recovery_fraction) << " % of 2A); mean/peak "

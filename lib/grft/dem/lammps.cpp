@@ -868,6 +868,7 @@ IntruderSeries RunGrftSeries(Simulation* sim, const RigidIntruder& body, long st
   const long end = sim->step() + steps;
   Vec3 f, fc, x, v;
   std::vector<Vec3> faces(static_cast<std::size_t>(body.FaceCount()));
+  const std::vector<std::string> groups = body.shape().FaceGroups();
   double nc = 0, t = 0;
   long n = 0;
   while (sim->step() < end) {
@@ -884,7 +885,8 @@ IntruderSeries RunGrftSeries(Simulation* sim, const RigidIntruder& body, long st
     }
     f += body.total_force();
     for (std::size_t k = 0; k < faces.size(); ++k) faces[k] += body.face_forces()[k];
-    fc += body.GroupForce("cap");
+    for (std::size_t k = 0; k < faces.size(); ++k)
+      if (groups[k] == "cap") fc += body.face_forces()[k];
     nc += static_cast<double>(body.contacts());
     x += body.pose().origin;
     v += body.velocity();

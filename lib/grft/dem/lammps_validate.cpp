@@ -20,7 +20,7 @@ constexpr double kG = 9.81;
 // A fresh simulation of the bed with the body inserted (overlapping grains
 // removed) and registered, with a time step for v_max.
 PreparedRun Insert(const Simulation& bed, std::shared_ptr<RigidIntruder> body, double v_max,
-                   double steps_per_contact, int threads) {
+                   double steps_per_contact, int threads, double max_overlap_fraction = 0.05) {
   Scene sc = bed.scene();
   Particles p = bed.particles();
   PreparedRun r{Simulation(sc, p, bed.options()), nullptr, 0, 0, 0, 0};
@@ -29,6 +29,7 @@ PreparedRun Insert(const Simulation& bed, std::shared_ptr<RigidIntruder> body, d
   eo.dt_s = ChooseTimeStep(sc, v_max, steps_per_contact);
   eo.max_impact_speed_m_s = v_max;
   eo.threads = threads;
+  eo.max_overlap_fraction = max_overlap_fraction;
   r.sim = Simulation(sc, p, eo);
   // Continue the clock of the bed (in whole steps of the new dt).
   r.sim.Restore(r.sim.particles(), static_cast<long>(std::ceil(bed.time() / eo.dt_s)), 0,
@@ -152,7 +153,8 @@ PreparedRun SetUpSphereImpact(const ImpactOptions& o) {
   ContactParams cp = bed.scene().medium.ParticleBody();
   if (o.mu_body >= 0) cp.mu = o.mu_body;
   auto body = std::make_shared<RigidIntruder>(Shape::Sphere(o.radius_m), pose, m, cp, "sphere");
-  PreparedRun r = Insert(bed, body, std::max(o.speed_m_s, 0.5), o.steps_per_contact, o.threads);
+  PreparedRun r = Insert(bed, body, std::max(o.speed_m_s, 0.5), o.steps_per_contact, o.threads,
+                         o.max_overlap_fraction);
   r.body->SetState(pose, m.initial_velocity_m_s, r.sim.time());  // undo any kick of RecomputeForces
   r.surface_z_m = SurfaceHeight(bed);
   r.start_time_s = r.sim.time();
@@ -163,36 +165,53 @@ PreparedRun SetUpSphereImpact(const ImpactOptions& o) {
 OscillationMetrics AnalyzeOscillation(const IntruderSeries& s, double A, double f,
                                       double start_time_s, double level) {
   OscillationMetrics out;
-  if (s.size() < 4) throw Error("oscillation analysis: fewer than 4 samples");
+  if (s.size() < 8) throw Error("oscillation analysis: fewer than 8 samples");
   const double T = 1.0 / f;
-  std::vector<double> travel, ratio, peak;
+  // |F_x| smoothed by a centred moving average over 5 samples (single
+  // samples fluctuate by tens of percent in a bed of a few thousand grains).
+  std::vector<double> sm(s.size());
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const std::size_t lo = i < 2 ? 0 : i - 2, hi = std::min(s.size() - 1, i + 2);
+    double sum = 0;
+    for (std::size_t j = lo; j <= hi; ++j) sum += std::fabs(s.force_N[j].x);
+    sm[i] = sum / static_cast<double>(hi - lo + 1);
+  }
+  std::vector<double> travel, ratio, plateau;
   for (int k = 0;; ++k) {
+    // Half cycle k runs from the reversal at t0 (x at an extreme) to the next.
     const double t0 = start_time_s + (0.25 + 0.5 * k) * T, t1 = t0 + 0.5 * T;
     if (t1 > s.time_s.back() + 1e-12) break;
+    const double x_rev = A * std::sin(2 * kPi * f * (t0 - start_time_s));
     std::vector<std::size_t> idx;
+    std::vector<double> tr;
     for (std::size_t i = 0; i < s.size(); ++i)
-      if (s.time_s[i] >= t0 && s.time_s[i] < t1) idx.push_back(i);
-    if (idx.size() < 4) continue;
-    double fmax = 0, fsum = 0;
-    for (std::size_t i : idx) {
-      fmax = std::max(fmax, std::fabs(s.force_N[i].x));
-      fsum += std::fabs(s.force_N[i].x);
+      if (s.time_s[i] >= t0 && s.time_s[i] < t1) {
+        idx.push_back(i);
+        tr.push_back(std::fabs(A * std::sin(2 * kPi * f * (s.time_s[i] - start_time_s)) - x_rev));
+      }
+    if (idx.size() < 8) continue;
+    // Plateau: the mean |F_x| over the second half of the travel (> A from
+    // the reversal), where a speed-independent law predicts the full force.
+    double psum = 0, all = 0;
+    long pn = 0;
+    for (std::size_t q = 0; q < idx.size(); ++q) {
+      all += std::fabs(s.force_N[idx[q]].x);
+      if (tr[q] > A) {
+        psum += std::fabs(s.force_N[idx[q]].x);
+        ++pn;
+      }
     }
-    // The reversal is at the extreme x = x0 ± A, reached at t0.
-    const double x_rev = s.position_m[idx.front()].x;
-    double tr = NAN;
-    for (std::size_t i : idx)
-      if (std::fabs(s.force_N[i].x) >= level * fmax) {
-        const double tau = s.time_s[i] - start_time_s;
-        const double x_now = A * std::sin(2 * kPi * f * tau);
-        const double x_at_rev = A * std::sin(2 * kPi * f * (t0 - start_time_s));
-        tr = std::fabs(x_now - x_at_rev);
+    if (pn == 0) continue;
+    const double fp = psum / static_cast<double>(pn);
+    double rec = NAN;
+    for (std::size_t q = 0; q < idx.size(); ++q)
+      if (sm[idx[q]] >= level * fp) {
+        rec = tr[q];
         break;
       }
-    (void)x_rev;
-    travel.push_back(tr);
-    ratio.push_back(fsum / static_cast<double>(idx.size()) / fmax);
-    peak.push_back(fmax);
+    travel.push_back(rec);
+    ratio.push_back(all / static_cast<double>(idx.size()) / fp);
+    plateau.push_back(fp);
   }
   out.half_cycles = static_cast<int>(travel.size());
   if (travel.empty()) throw Error("oscillation analysis: no complete half cycle after the first reversal");
@@ -210,7 +229,7 @@ OscillationMetrics AnalyzeOscillation(const IntruderSeries& s, double A, double 
   }
   out.recovery_fraction = out.recovery_travel_m / (2 * A);
   out.mean_over_peak = mean(ratio);
-  out.peak_force_N = mean(peak);
+  out.peak_force_N = mean(plateau);
   return out;
 }
 

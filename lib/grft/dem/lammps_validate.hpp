@@ -67,22 +67,28 @@ struct ImpactOptions {
   double duration_s = 0.06;    ///< simulated after release
   double mu_body = -1.0;       ///< negative: the medium's mu_body
   double steps_per_contact = 12.0;
+  /// The grains under a 385 g sphere decelerating at ~10 g carry ~2 N each:
+  /// δ = (F/k)^{2/3} ≈ 8 % of a 6 mm diameter with k = 2e5 (Table 4), so the
+  /// overlap guard is raised from the default 5 %.
+  double max_overlap_fraction = 0.15;
   int threads = 1;
   bool progress = false;
   bool IsValid(std::string* error) const;
 };
 PreparedRun SetUpSphereImpact(const ImpactOptions& o);
 
-/// Transient weakening after the reversals of an oscillating rod: for each
-/// half cycle after the first, the travel from the reversal at which |F_x|
-/// first reaches `level` × that half cycle's largest |F_x|, and the mean |F_x|
-/// over the half cycle / that largest |F_x| (1 for the square wave).
+/// Transient weakening after the reversals of an oscillating rod. For each
+/// half cycle after the first (reversal to reversal, travel 0 → 2A), the
+/// plateau F_p = mean |F_x| over the travel beyond A (where the speed-
+/// independent law gives its full value), the travel from the reversal at
+/// which |F_x| (moving average over 5 samples) first reaches level × F_p,
+/// and the mean |F_x| over the whole half cycle / F_p (square wave: 1).
 struct OscillationMetrics {
   double recovery_travel_m = 0.0;   ///< mean over the half cycles
   double recovery_travel_se_m = 0.0;
   double recovery_fraction = 0.0;   ///< recovery_travel / (2A)
-  double mean_over_peak = 0.0;      ///< ⟨|F|⟩ / max |F| per half cycle (square wave: 1)
-  double peak_force_N = 0.0;        ///< mean of the half cycles' max |F_x|
+  double mean_over_peak = 0.0;      ///< ⟨|F_x|⟩ / F_p (square wave: 1)
+  double peak_force_N = 0.0;        ///< F_p, mean over the half cycles
   int half_cycles = 0;
 };
 OscillationMetrics AnalyzeOscillation(const IntruderSeries& s, double amplitude_m,
