@@ -150,7 +150,7 @@ struct ValidateFlags {
               out, lmp, dir;
   std::uint64_t seed = 7;
   double amplitude_m = 0.0159, frequency_Hz = 4.0, cycles = 2.0, depth_m = 0.03;
-  double speed_m_s = 1.4, duration_s = 0.06;
+  double speed_m_s = 1.4, duration_s = 0.15;
   long sample_every = 10;
   int threads = 1;
   bool lammps = false, json = false, quiet = false;
@@ -253,6 +253,7 @@ void ValidateCmd(const std::string& which, const ValidateFlags& f) {
     lammps_s = dem::RunLammps(lmp, dir).loop_seconds;
     ls = dem::ReadLammpsForces(dir);
   }
+  const double z_start = run.body->pose().origin.z;
   double grft_s = 0;
   const dem::IntruderSeries gs = dem::RunGrftSeries(&run.sim, *run.body, run.steps, f.sample_every, &grft_s);
   WriteSeriesCsv(gs, f.out, "grft dem validate " + which + " (grft DEM)", meta);
@@ -291,9 +292,11 @@ void ValidateCmd(const std::string& which, const ValidateFlags& f) {
       const double a = dem::PeakDecelerationG(s, run.body->motion().mass_kg);
       double zmin = 1e300;
       for (const auto& x : s.position_m) zmin = std::min(zmin, x.z);
-      j[e] = {{"peak_deceleration_g", a}, {"penetration_m", run.body->pose().origin.z - zmin}};
+      j[e] = {{"peak_deceleration_g", a}, {"penetration_m", z_start - zmin},
+              {"final_speed_m_s", s.size() ? std::fabs(s.velocity_m_s.back().z) : 0.0}};
       text << e << ": peak deceleration " << FormatNumber(a) << " g at impact speed "
-           << FormatNumber(f.speed_m_s) << " m/s\n";
+           << FormatNumber(f.speed_m_s) << " m/s; penetration " << FormatNumber(z_start - zmin)
+           << " m\n";
     });
   }
   if (f.json) std::cout << j.dump(2) << "\n";
@@ -346,7 +349,7 @@ void AddDemLammpsCommands(CLI::App& app) {
   v->require_subcommand(1);
   for (const std::string which : {"osc-rod", "impact"}) {
     auto vf = std::make_shared<ValidateFlags>();
-    if (which == "impact") vf->box = "0.14x0.14x0.07";
+    if (which == "impact") vf->box = "0.15x0.15x0.15";  // deeper than the sphere sinks at 3 m/s
     CLI::App* s = v->add_subcommand(
         which, which == "osc-rod"
                    ? "10 cm x 1.6 cm square rod oscillating normal to its axis, x = A sin(2 pi f t)"

@@ -64,7 +64,7 @@ struct ImpactOptions {
   double mass_kg = 0.385;
   double speed_m_s = 1.4;      ///< impact speed (downward)
   double gap_m = 0.002;        ///< start: this far above the highest grain under it
-  double duration_s = 0.06;    ///< simulated after release
+  double duration_s = 0.15;    ///< simulated after release
   double mu_body = -1.0;       ///< negative: the medium's mu_body
   double steps_per_contact = 12.0;
   /// The grains under a 385 g sphere decelerating at ~10 g carry ~2 N each:
