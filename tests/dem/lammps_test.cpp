@@ -12,6 +12,7 @@
 #include "grft/core/error.hpp"
 #include "grft/core/files.hpp"
 #include "grft/dem/lammps.hpp"
+#include "grft/dem/lammps_validate.hpp"
 
 namespace fs = std::filesystem;
 using namespace grft::dem;
@@ -244,4 +245,34 @@ TEST(DemLammps, RodDragMeanDragAgreesWithin5Percent) {
   EXPECT_GT(t.At(0, t.ColumnIndex("F_perp_N")), 0.0);
   EXPECT_GT(t.At(0, t.ColumnIndex("F_perp_std_N")), 0.0);
   EXPECT_EQ(t.Meta("engine"), "lammps");
+}
+
+TEST(DemLammps, OscillationMetricsOfASquareWaveAndARamp) {
+  // x = A sin(2π f t); a speed-independent law gives F = −F0 sign(ẋ) (mean/peak
+  // = 1, no recovery travel); a force that recovers linearly over a travel ℓ
+  // after each reversal reaches 80 % after 0.8 ℓ.
+  const double A = 0.0159, f = 4.0, F0 = 2.0, ell = 0.005;
+  for (int ramp = 0; ramp < 2; ++ramp) {
+    IntruderSeries s;
+    for (int k = 0; k < 1000; ++k) {
+      const double t = 0.1 + k * 5e-4;  // motion starts at 0.1 s, two cycles
+      const double ph = 2 * M_PI * f * (t - 0.1);
+      const double x = A * std::sin(ph), v = std::cos(ph);
+      // travel since the last reversal (x at ±A)
+      const double travel = v > 0 ? x + A : A - x;
+      const double mag = ramp ? F0 * std::min(1.0, travel / ell) : F0;
+      s.Add(k, t, {v > 0 ? -mag : mag, 0, 0}, {}, {}, 0, {x, 0, 0}, {});
+    }
+    const OscillationMetrics m = AnalyzeOscillation(s, A, f, 0.1, 0.8);
+    SCOPED_TRACE(ramp ? "ramp" : "square");
+    EXPECT_EQ(m.half_cycles, 3);
+    EXPECT_NEAR(m.peak_force_N, F0, 1e-9);
+    if (ramp) {
+      EXPECT_NEAR(m.recovery_travel_m, 0.8 * ell, 0.1 * ell);
+      EXPECT_LT(m.mean_over_peak, 0.95);
+    } else {
+      EXPECT_LT(m.recovery_travel_m, 1e-3);
+      EXPECT_NEAR(m.mean_over_peak, 1.0, 1e-9);
+    }
+  }
 }

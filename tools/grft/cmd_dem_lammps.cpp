@@ -147,7 +147,7 @@ void CompareCmd(const SceneFlags& f) {
 
 struct ValidateFlags {
   std::string medium = "data/media/plastic-6mm.toml", box = "0.12x0.14x0.06", bed_cache,
-              out, lmp, dir;
+              out, lmp, dir, analyze;
   std::uint64_t seed = 7;
   double amplitude_m = 0.0159, frequency_Hz = 4.0, cycles = 2.0, depth_m = 0.03;
   double speed_m_s = 1.4, duration_s = 0.15;
@@ -194,7 +194,36 @@ std::string Stem(const std::string& out) {
   return out.size() > 4 && out.substr(out.size() - 4) == ".csv" ? out.substr(0, out.size() - 4) : out;
 }
 
+nlohmann::json OscJson(const dem::OscillationMetrics& m) {
+  return {{"recovery_travel_m", m.recovery_travel_m},
+          {"recovery_travel_se_m", m.recovery_travel_se_m},
+          {"recovery_fraction_of_2A", m.recovery_fraction},
+          {"mean_over_peak", m.mean_over_peak},
+          {"peak_force_N", m.peak_force_N},
+          {"half_cycles", m.half_cycles}};
+}
+
+// Re-analyses a series written by `validate osc-rod` (its start_time_s metadata).
+void AnalyzeCmd(const ValidateFlags& f) {
+  const Table t = ReadCsv(f.analyze);
+  if (!t.HasMeta("start_time_s"))
+    throw Error(f.analyze + ": no '# start_time_s' metadata (not written by grft dem validate)");
+  const double start = std::stod(t.Meta("start_time_s"));
+  dem::IntruderSeries s;
+  const auto& tt = t.Column("time_s");
+  const auto& x = t.Column("x_m");
+  const auto& fx = t.Column("F_x_N");
+  for (std::size_t k = 0; k < t.rows(); ++k)
+    s.Add(static_cast<long>(k), tt[k], {fx[k], 0, 0}, {}, {}, 0, {x[k], 0, 0}, {});
+  const dem::OscillationMetrics m =
+      dem::AnalyzeOscillation(s, f.amplitude_m, f.frequency_Hz, start, 0.8);
+  nlohmann::json j = OscJson(m);
+  j["series"] = f.analyze;
+  std::cout << j.dump(2) << "\n";
+}
+
 void ValidateCmd(const std::string& which, const ValidateFlags& f) {
+  if (!f.analyze.empty()) return AnalyzeCmd(f);
   if (f.out.empty()) throw Error("--out FILE.csv is required");
   const auto parent = fs::absolute(f.out).parent_path();
   if (!fs::is_directory(parent))
@@ -274,13 +303,8 @@ void ValidateCmd(const std::string& which, const ValidateFlags& f) {
     engines([&](const std::string& e, const dem::IntruderSeries& s) {
       const dem::OscillationMetrics m =
           dem::AnalyzeOscillation(s, f.amplitude_m, f.frequency_Hz, run.start_time_s, 0.8);
-      j[e] = {{"recovery_travel_m", m.recovery_travel_m},
-              {"recovery_travel_se_m", m.recovery_travel_se_m},
-              {"recovery_fraction_of_2A", m.recovery_fraction},
-              {"mean_over_peak", m.mean_over_peak},
-              {"peak_force_N", m.peak_force_N},
-              {"half_cycles", m.half_cycles}};
-      text << e << ": |F_x| reaches 80 % of its plateau " << FormatNumber(m.peak_force_N)
+      j[e] = OscJson(m);
+      text << e << ": |F_x| reaches 80 % of its peak " << FormatNumber(m.peak_force_N)
            << " N after " << FormatNumber(1e3 * m.recovery_travel_m) << " ± "
            << FormatNumber(1e3 * m.recovery_travel_se_m) << " mm of travel ("
            << FormatNumber(100 * m.recovery_fraction) << " % of 2A); mean/peak "
@@ -365,12 +389,15 @@ void AddDemLammpsCommands(CLI::App& app) {
       s->add_option("--frequency-hz", vf->frequency_Hz, "f")->capture_default_str();
       s->add_option("--cycles", vf->cycles, "cycles simulated")->capture_default_str();
       s->add_option("--depth-m", vf->depth_m, "rod mid-point depth")->capture_default_str();
+      s->add_option("--analyze", vf->analyze,
+                    "only analyse a series this command wrote (with its --frequency-hz, "
+                    "--amplitude-m)");
     } else {
       s->add_option("--speed-m-s", vf->speed_m_s, "impact speed")->capture_default_str();
       s->add_option("--duration-s", vf->duration_s, "simulated time")->capture_default_str();
     }
     s->add_option("--threads", vf->threads, "grft threads")->capture_default_str();
-    s->add_option("--out", vf->out, "force series (.csv); LAMMPS's goes to OUT-lammps.csv")->required();
+    s->add_option("--out", vf->out, "force series (.csv); LAMMPS's goes to OUT-lammps.csv");
     s->add_flag("--lammps", vf->lammps, "also run LAMMPS on the same state");
     s->add_option("--lmp", vf->lmp, "LAMMPS executable");
     s->add_option("--dir", vf->dir, "LAMMPS run folder (default OUT-lammps/)");

@@ -30,7 +30,12 @@ for c in "4 0.0159" "1 0.0159" "4 0.0020"; do
   nice -n 10 "$grft" dem validate osc-rod --bed-cache "$outdir/osc-bed.grftbed" \
     --frequency-hz "$1" --amplitude-m "$2" --cycles 2 $lammps \
     --out "$outdir/$name.csv" --json --quiet > "$outdir/$name.json"
-  echo "$name: $(tr -d '\n ' < "$outdir/$name.json" | head -c 400)"
+  for e in "" -lammps; do
+    [[ -f "$outdir/$name$e.csv" ]] || continue
+    "$grft" dem validate osc-rod --analyze "$outdir/$name$e.csv" --frequency-hz "$1" \
+      --amplitude-m "$2" > "$outdir/$name$e-metrics.json"
+    echo "$name$e: $(tr -d '\n ' < "$outdir/$name$e-metrics.json")"
+  done
 done
 # Figure: F_x against the phase t f (from the start of the motion), grft
 # solid, LAMMPS dashed (f = 4 Hz, A = 1.59 cm).

@@ -167,11 +167,15 @@ OscillationMetrics AnalyzeOscillation(const IntruderSeries& s, double A, double 
   OscillationMetrics out;
   if (s.size() < 8) throw Error("oscillation analysis: fewer than 8 samples");
   const double T = 1.0 / f;
-  // |F_x| smoothed by a centred moving average over 5 samples (single
-  // samples fluctuate by tens of percent in a bed of a few thousand grains).
+  // |F_x| smoothed by a centred moving average over 1/25 of a half cycle
+  // (single samples fluctuate by tens of percent in a bed of a few thousand
+  // grains).
+  const double dts = (s.time_s.back() - s.time_s.front()) / static_cast<double>(s.size() - 1);
+  const std::size_t half =
+      static_cast<std::size_t>(std::max(1.0, std::round(0.5 * T / dts / 25.0 / 2.0)));
   std::vector<double> sm(s.size());
   for (std::size_t i = 0; i < s.size(); ++i) {
-    const std::size_t lo = i < 2 ? 0 : i - 2, hi = std::min(s.size() - 1, i + 2);
+    const std::size_t lo = i < half ? 0 : i - half, hi = std::min(s.size() - 1, i + half);
     double sum = 0;
     for (std::size_t j = lo; j <= hi; ++j) sum += std::fabs(s.force_N[j].x);
     sm[i] = sum / static_cast<double>(hi - lo + 1);
@@ -190,19 +194,14 @@ OscillationMetrics AnalyzeOscillation(const IntruderSeries& s, double A, double 
         tr.push_back(std::fabs(A * std::sin(2 * kPi * f * (s.time_s[i] - start_time_s)) - x_rev));
       }
     if (idx.size() < 8) continue;
-    // Plateau: the mean |F_x| over the second half of the travel (> A from
-    // the reversal), where a speed-independent law predicts the full force.
-    double psum = 0, all = 0;
-    long pn = 0;
-    for (std::size_t q = 0; q < idx.size(); ++q) {
-      all += std::fabs(s.force_N[idx[q]].x);
-      if (tr[q] > A) {
-        psum += std::fabs(s.force_N[idx[q]].x);
-        ++pn;
-      }
+    // Peak: the largest smoothed |F_x| of the half cycle (a speed-independent
+    // law predicts this value over the whole half cycle).
+    double fp = 0, all = 0;
+    for (std::size_t i : idx) {
+      fp = std::max(fp, sm[i]);
+      all += std::fabs(s.force_N[i].x);
     }
-    if (pn == 0) continue;
-    const double fp = psum / static_cast<double>(pn);
+    if (!(fp > 0)) continue;
     double rec = NAN;
     for (std::size_t q = 0; q < idx.size(); ++q)
       if (sm[idx[q]] >= level * fp) {

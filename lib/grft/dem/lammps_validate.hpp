@@ -78,11 +78,11 @@ struct ImpactOptions {
 PreparedRun SetUpSphereImpact(const ImpactOptions& o);
 
 /// Transient weakening after the reversals of an oscillating rod. For each
-/// half cycle after the first (reversal to reversal, travel 0 → 2A), the
-/// plateau F_p = mean |F_x| over the travel beyond A (where the speed-
-/// independent law gives its full value), the travel from the reversal at
-/// which |F_x| (moving average over 5 samples) first reaches level × F_p,
-/// and the mean |F_x| over the whole half cycle / F_p (square wave: 1).
+/// half cycle after the first (reversal to reversal, travel 0 → 2A): the
+/// peak F_p of |F_x| smoothed over 1/25 of a half cycle, the travel from the
+/// reversal at which the smoothed |F_x| first reaches level × F_p, and the
+/// mean |F_x| over the half cycle / F_p (the square wave of a speed-
+/// independent law: 1).
 struct OscillationMetrics {
   double recovery_travel_m = 0.0;   ///< mean over the half cycles
   double recovery_travel_se_m = 0.0;
