@@ -276,3 +276,38 @@ TEST(DemLammps, OscillationMetricsOfASquareWaveAndARamp) {
     }
   }
 }
+
+TEST(DemLammps, ExportRejectsWhatLammpsCannotExpress) {
+  const Medium m = LoadMedium(grft::dem::testing::MediumPath("plastic-6mm"));
+  Scene sc = grft::dem::testing::OneSpeciesScene(m);
+  EngineOptions eo;
+  eo.dt_s = ChooseTimeStep(sc, 1.0, 20);
+  Particles p;
+  p.Add({0, 0, 0}, {0, 0, 0}, 0);
+  const Simulation sim(sc, p, eo);
+  LammpsRunSpec spec;
+  spec.steps = 10;
+  spec.sample_every = 5;
+  const fs::path dir = TmpDir("reject");
+  const RigidIntruder prism(Shape::HalfCylinder(0.01, 0.02, 8), Pose{}, Motion{},
+                            m.ParticleBody(), "half");
+  EXPECT_EQ(ErrorOf([&] { ExportLammps(sim, &prism, spec, dir); }),
+            "LAMMPS export: intruder 'half' is a prism; LAMMPS regions express box, plate, "
+            "cylinder and sphere intruders only");
+  Motion free;
+  free.kind = Motion::Kind::FREE;
+  free.mass_kg = 0.1;
+  const RigidIntruder box(Shape::Box(0.01, 0.02, 0.01), Pose{}, free, m.ParticleBody(), "rod");
+  EXPECT_EQ(ErrorOf([&] { ExportLammps(sim, &box, spec, dir); }),
+            "LAMMPS export: intruder 'rod' has FREE motion but is a box; only a FREE sphere can "
+            "be exported (as a LAMMPS atom), other shapes need PRESCRIBED or FIXED motion");
+  Scene tilted = sc;
+  tilted.walls.push_back({{0.6, 0, 0.8}, 0.0, 0.0, "tilted"});
+  const Simulation sim2(tilted, p, eo);
+  EXPECT_EQ(ErrorOf([&] { ExportLammps(sim2, nullptr, spec, dir); }),
+            "LAMMPS export: wall 'tilted' with normal (0.6, 0, 0.8) is not axis-aligned; fix "
+            "wall/gran expresses xplane/yplane/zplane walls only");
+  spec.sample_every = 20;
+  EXPECT_EQ(ErrorOf([&] { ExportLammps(sim, nullptr, spec, dir); }),
+            "LAMMPS export: sample_every = 20 is outside [1, steps = 10]");
+}
