@@ -7,17 +7,20 @@
 #
 #   tools/scripts/dem-validate-osc.sh [--outdir out/dem-validate] [--no-lammps]
 #       [--grft build/tools/grft/grft] [--figure docs/figures/dem-osc-force.png]
+#       [--plot-only]   (analyse and plot the series already in OUTDIR)
 set -euo pipefail
 outdir=out/dem-validate
 grft=${GRFT:-build/tools/grft/grft}
 lammps=--lammps
 figure=docs/figures/dem-osc-force.png
+run=1
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --outdir) outdir=$2; shift 2;;
     --grft) grft=$2; shift 2;;
     --no-lammps) lammps=""; shift;;
     --figure) figure=$2; shift 2;;
+    --plot-only) run=0; shift;;
     -h|--help) sed -n '2,10p' "$0"; exit 0;;
     *) echo "dem-validate-osc.sh: unknown argument '$1' (see --help)" >&2; exit 2;;
   esac
@@ -27,10 +30,10 @@ mkdir -p "$outdir"
 for c in "4 0.0159" "1 0.0159" "4 0.0020"; do
   set -- $c
   name=osc-f$1-A$2
-  nice -n 10 "$grft" dem validate osc-rod --bed-cache "$outdir/osc-bed.grftbed" \
+  [[ $run == 1 ]] && nice -n 10 "$grft" dem validate osc-rod --bed-cache "$outdir/osc-bed.grftbed" \
     --frequency-hz "$1" --amplitude-m "$2" --cycles 2 $lammps \
     --out "$outdir/$name.csv" --json --quiet > "$outdir/$name.json"
-  for e in "" -lammps; do
+  for e in "" "-lammps"; do
     [[ -f "$outdir/$name$e.csv" ]] || continue
     "$grft" dem validate osc-rod --analyze "$outdir/$name$e.csv" --frequency-hz "$1" \
       --amplitude-m "$2" > "$outdir/$name$e-metrics.json"
