@@ -21,3 +21,9 @@ endif()
 add_grft_test(test_dem_lammps SOURCES lammps_test.cpp DEPENDS grft::dem)
 target_compile_definitions(test_dem_lammps PRIVATE
   GRFT_TEST_CACHE_DIR="${CMAKE_CURRENT_BINARY_DIR}/dem-test-cache")
+if(TARGET grft_exe)
+  add_grft_test(test_dem_lammps_cli SOURCES lammps_cli_test.cpp DEPENDS grft::dem)
+  target_compile_definitions(test_dem_lammps_cli PRIVATE GRFT_EXE="$<TARGET_FILE:grft_exe>"
+    GRFT_TEST_CACHE_DIR="${CMAKE_CURRENT_BINARY_DIR}/dem-test-cache")
+  add_dependencies(test_dem_lammps_cli grft_exe)
+endif()
