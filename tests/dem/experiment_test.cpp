@@ -105,9 +105,9 @@ TEST(ExperimentScene, EveryKeyIsChecked) {
   EXPECT_EQ(s.bed.file, "x.grftbed");
 
   std::string e = ErrorOf(std::string(kGood) + "speeed = 3\n");
-  EXPECT_NE(e.find("s.toml:15: unknown key 'motion.speeed'"), std::string::npos) << e;
+  EXPECT_NE(e.find("s.toml:14: unknown key 'motion.speeed'"), std::string::npos) << e;
   e = ErrorOf(std::string(kGood) + "[runn]\n");
-  EXPECT_NE(e.find("s.toml:15: unknown scene section 'runn'"), std::string::npos) << e;
+  EXPECT_NE(e.find("s.toml:14: unknown scene section 'runn'"), std::string::npos) << e;
   std::string t = kGood;
   t.replace(t.find("psi_deg = 45"), 12, "psi_deg = 95");
   e = ErrorOf(t);
@@ -194,9 +194,9 @@ TEST(ExperimentForces, FacesSumToTotalAndNewtonsThirdLaw) {
 
 TEST(ExperimentPhysics, RodDragGrowsLinearlyWithDepth) {
   // Fig. 8B: drag proportional to depth (granular hydrostatic pressure).
-  const BlockAverage f1 = Cached("rod-drag-6mm-ci", "depth_m", 0.015).Get("F_perp_total_N");
-  const BlockAverage f2 = Cached("rod-drag-6mm-ci").Get("F_perp_total_N");  // depth 0.025
-  const BlockAverage f3 = Cached("rod-drag-6mm-ci", "depth_m", 0.035).Get("F_perp_total_N");
+  const BlockAverage f1 = Cached("rod-drag-6mm-ci", "depth_m", 0.014).Get("F_perp_total_N");
+  const BlockAverage f2 = Cached("rod-drag-6mm-ci").Get("F_perp_total_N");  // depth 0.022
+  const BlockAverage f3 = Cached("rod-drag-6mm-ci", "depth_m", 0.030).Get("F_perp_total_N");
   EXPECT_GT(f2.mean, f1.mean + Sigma2(f1, f2));
   EXPECT_GT(f3.mean, f2.mean + Sigma2(f2, f3));
   // Linear: the middle point lies on the line through the outer two within
@@ -206,9 +206,9 @@ TEST(ExperimentPhysics, RodDragGrowsLinearlyWithDepth) {
                                                        0.5 * std::hypot(f1.standard_error, f3.standard_error));
   EXPECT_NEAR(f2.mean, mid, tol) << f1.mean << " " << f2.mean << " " << f3.mean;
   // ... and nearly proportional: the line's intercept at the surface is
-  // small next to the force at the middle depth (|F(0)| < 35 % of F(2.5 cm)).
-  const double slope = (f3.mean - f1.mean) / 0.02;
-  const double intercept = f2.mean - slope * 0.025;
+  // small next to the force at the middle depth (|F(0)| < 35 % of F(2.2 cm)).
+  const double slope = (f3.mean - f1.mean) / 0.016;
+  const double intercept = f2.mean - slope * 0.022;
   EXPECT_LT(std::fabs(intercept), 0.35 * f2.mean) << "F(0) = " << intercept;
 }
 

@@ -13,7 +13,40 @@
 # interruption). Writes OUTDIR/NAME.csv (+ -endcap.csv), OUTDIR/NAME.toml (the
 # fitted set: sidewall and end cap), OUTDIR/NAME-predict.json and
 # OUTDIR/NAME.png.
+#
+#   tools/scripts/dem-pipeline.sh --plate data/dem/plastic-6mm-plate.csv [--out F.png]
+#
+# plots a plate table instead: sigma(alpha), tau(alpha) and mu_peff(alpha)
+# with their standard errors (Fig. 44), and the lab tractions f_x, f_z (Fig. 45).
 set -euo pipefail
+
+if [[ "${1:-}" == "--plate" ]]; then
+  plate=${2:?"--plate needs a table"}
+  out=${plate%.csv}.png
+  [[ "${3:-}" == "--out" ]] && out=${4:?"--out needs a file"}
+  [[ -f "$plate" ]] || { echo "dem-pipeline.sh: plate table '$plate' not found" >&2; exit 2; }
+  mu=$(awk -F': ' '/^# mu_body:/{print $2}' "$plate")
+  gnuplot <<GP
+set terminal pngcairo size 1100,420 font "sans,10"
+set output "$out"
+set datafile separator ","
+set multiplot layout 1,2 title "$(basename "$plate"): DEM plate drag (leading face)"
+set xlabel "alpha (deg)"; set xrange [0:180]; set xtics 30; set key top right
+set ylabel "stress (Pa)"; set grid
+set title "normal and shear stress; lab tractions"
+plot "$plate" u 1:2:4 w yerrorlines pt 7 lc rgb "#c0392b" t "sigma", \
+     "" u 1:3:5 w yerrorlines pt 5 lc rgb "#2e86c1" t "tau", \
+     "" u 1:8 w lp dt 2 pt 4 lc rgb "#7f8c8d" t "f_x", \
+     "" u 1:9 w lp dt 2 pt 6 lc rgb "#27ae60" t "f_z", 0 lc rgb "black" notitle
+set title "mu_peff = tau / sigma (dashed: +- mu_body = ${mu:-?})"
+set ylabel "mu_peff"; set key bottom right
+plot "$plate" u 1:6:7 w yerrorlines pt 7 lc rgb "#8e44ad" t "mu_peff", \
+     ${mu:-0} dt 2 lc rgb "black" notitle, -${mu:-0} dt 2 lc rgb "black" notitle
+unset multiplot
+GP
+  echo "dem-pipeline: figure $out"
+  exit 0
+fi
 
 scene=data/scenes/rod-drag-6mm-full.toml
 sweep=psi_deg=0:90:10
@@ -88,7 +121,7 @@ sa(CF,CL,x) = CF*cos(x*d2r) + CL*(1-sin(x*d2r))
 cp(CF,CL,x) = CF*sin(x*d2r) + CL*(1-cos(x*d2r))
 ca(CS,g,x)  = CS*sin(atan(g*cos(x*d2r)))
 set title "sidewalls"
-plot "$table" u 1:2:4 skip 0 w yerrorbars pt 7 lc rgb "#c0392b" t "F_perp DEM", \
+plot "$table" u 1:2:4 w yerrorbars pt 7 lc rgb "#c0392b" t "F_perp DEM", \
      "" u 1:3:5 w yerrorbars pt 5 lc rgb "#2e86c1" t "F_par DEM", \
      sp(${P[fit,sidewall,C_S_N]},${P[fit,sidewall,gamma]},x) lw 2 lc rgb "#c0392b" t "F_perp fit", \
      sa(${P[fit,sidewall,C_F_N]},${P[fit,sidewall,C_L_N]},x) lw 2 lc rgb "#2e86c1" t "F_par fit", \
