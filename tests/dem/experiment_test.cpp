@@ -205,11 +205,16 @@ TEST(ExperimentPhysics, RodDragGrowsLinearlyWithDepth) {
   const double tol = 0.10 * f2.mean + 2.0 * std::hypot(f2.standard_error,
                                                        0.5 * std::hypot(f1.standard_error, f3.standard_error));
   EXPECT_NEAR(f2.mean, mid, tol) << f1.mean << " " << f2.mean << " " << f3.mean;
-  // ... and nearly proportional: the line's intercept at the surface is
-  // small next to the force at the middle depth (|F(0)| < 35 % of F(2.2 cm)).
+  // ... and proportional: the line's value at the surface, F(0) = F(2.2 cm)
+  // − slope · 2.2 cm, is zero within 10 % of F(2.2 cm) plus 2σ of F(0)
+  // (σ² = σ2² + (2.2/1.6)² (σ1² + σ3²)).
   const double slope = (f3.mean - f1.mean) / 0.016;
   const double intercept = f2.mean - slope * 0.022;
-  EXPECT_LT(std::fabs(intercept), 0.35 * f2.mean) << "F(0) = " << intercept;
+  const double k = 0.022 / 0.016;
+  const double sd0 = std::sqrt(f2.standard_error * f2.standard_error +
+                               k * k * (f1.standard_error * f1.standard_error +
+                                        f3.standard_error * f3.standard_error));
+  EXPECT_LT(std::fabs(intercept), 0.10 * f2.mean + 2.0 * sd0) << "F(0) = " << intercept;
 }
 
 TEST(ExperimentPhysics, RodDragNearlyIndependentOfSpeed) {
