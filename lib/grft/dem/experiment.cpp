@@ -566,7 +566,13 @@ void ReduceSeries(const ExperimentScene& scene, const Shape& shape, double /*sta
   } else if (scene.kind == ExperimentKind::PLATE_DRAG) {
     const double a = scene.intruder.alpha_deg * kDeg;
     const Vec3 nn{std::sin(a), 0, -std::cos(a)}, t{std::cos(a), 0, std::sin(a)};
-    const int front = FaceIndex(shape, "front");
+    // The leading face: the plate's "front" group (its +x face, whose
+    // outward normal is n).
+    int front = -1;
+    const auto groups = shape.FaceGroups();
+    for (std::size_t f = 0; f < groups.size() && front < 0; ++f)
+      if (groups[f] == "front") front = static_cast<int>(f);
+    if (front < 0) throw Error(scene.name + ": the plate has no 'front' face group");
     const double area = shape.FaceAreas().at(static_cast<std::size_t>(front));
     std::vector<std::vector<double>> v(6, std::vector<double>(n));
     for (std::size_t k = 0; k < n; ++k) {
