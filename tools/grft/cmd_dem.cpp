@@ -448,15 +448,17 @@ void RunTable(const TableFlags& f) {
     return s;
   }();
 
-  // Resume: rows completed earlier (same scene file, sweep and overrides).
+  // Resume: rows completed earlier with the same scene file, swept parameter
+  // and overrides are reused by value (so a sweep may also be refined or
+  // coarsened: only its missing values are computed).
   Table done(cols);
   if (std::filesystem::exists(sidecar)) {
     Table old = ReadCsv(sidecar);
-    if (old.Meta("scene_hash") != base.text_hash || old.Meta("sweep") != f.sweep ||
-        old.Meta("set") != set_str || old.columns() != cols)
-      throw Error(sidecar + ": a partial table from a different scene, sweep or --set (scene_hash " +
-                  old.Meta("scene_hash") + " vs " + base.text_hash + ", sweep '" + old.Meta("sweep") +
-                  "' vs '" + f.sweep + "'); delete it to start over");
+    if (old.Meta("scene_hash") != base.text_hash || old.Meta("set") != set_str ||
+        old.columns() != cols)
+      throw Error(sidecar + ": a partial table from a different scene, swept parameter or --set "
+                  "(scene_hash " + old.Meta("scene_hash") + " vs " + base.text_hash + ", set '" +
+                  old.Meta("set") + "' vs '" + set_str + "'); delete it to start over");
     done = old;
   }
   const std::size_t swept_col = 0;  // the swept value is the first column
@@ -603,7 +605,10 @@ void RunTable(const TableFlags& f) {
     endcap = stem + "-endcap.csv";
     WriteCsv(cap, endcap);
   }
-  std::filesystem::remove(sidecar);
+  // The sidecar goes once every row it holds is in the output; rows of
+  // values outside this sweep keep it (they are reused by a later sweep).
+  const bool extra_rows = done.rows() > out.rows();
+  if (!extra_rows) std::filesystem::remove(sidecar);
   if (f.json) {
     nlohmann::json j;
     j["out"] = f.out;
@@ -620,6 +625,9 @@ void RunTable(const TableFlags& f) {
     std::cout << "wrote " << f.out << " (" << out.rows() << " rows: " << computed << " computed, "
               << skipped << " resumed; " << swept << " = " << FmtList(values) << ")\n";
     if (!endcap.empty()) std::cout << "wrote " << endcap << " (end-cap part)\n";
+    if (extra_rows)
+      std::cout << "kept " << sidecar << ": it holds " << (done.rows() - out.rows())
+                << " rows outside this sweep\n";
   }
 }
 
