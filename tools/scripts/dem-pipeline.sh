@@ -27,7 +27,7 @@ if [[ "${1:-}" == "--plate" ]]; then
   [[ -f "$plate" ]] || { echo "dem-pipeline.sh: plate table '$plate' not found" >&2; exit 2; }
   mu=$(awk -F': ' '/^# mu_body:/{print $2}' "$plate")
   gnuplot <<GP
-set terminal pngcairo size 1100,420 font "sans,10"
+set terminal pngcairo size 1100,420 font "sans,10" noenhanced
 set output "$out"
 set datafile separator ","
 set multiplot layout 1,2 title "$(basename "$plate"): DEM plate drag (leading face)"
@@ -109,7 +109,7 @@ for set in fit base; do
 done
 gp="$outdir/$name.gp"
 cat > "$gp" <<GP
-set terminal pngcairo size 1100,460 font "sans,10"
+set terminal pngcairo size 1100,460 font "sans,10" noenhanced
 set output "$outdir/$name.png"
 set multiplot layout 1,2 title "$(basename "$table"): DEM (points), fitted Eq. 13 (solid), thesis Table 2 (dashed)"
 d2r = pi/180
