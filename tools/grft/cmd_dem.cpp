@@ -403,6 +403,26 @@ std::vector<double> TableRow(const dem::ExperimentScene& sc, const std::string& 
   return row;
 }
 
+// "FROM:TO:STEP" or a list "V1,V2,..." (strictly increasing).
+std::vector<double> ParseSweepValues(const std::string& spec, const std::string& flag) {
+  if (spec.find(',') == std::string::npos) return ParseRange(spec, flag);
+  std::vector<double> v;
+  std::size_t start = 0;
+  while (start <= spec.size()) {
+    const std::size_t end = std::min(spec.find(',', start), spec.size());
+    const std::string part = spec.substr(start, end - start);
+    char* stop = nullptr;
+    const double x = std::strtod(part.c_str(), &stop);
+    if (part.empty() || stop != part.c_str() + part.size() || !std::isfinite(x))
+      throw Error(flag + " " + spec + ": '" + part + "' is not a number (expected FROM:TO:STEP or V1,V2,...)");
+    if (!v.empty() && !(x > v.back()))
+      throw Error(flag + " " + spec + ": the values must increase strictly");
+    v.push_back(x);
+    start = end + 1;
+  }
+  return v;
+}
+
 struct TableFlags {
   std::string scene, sweep, out, bed_cache;
   std::vector<std::string> set;
@@ -429,7 +449,7 @@ void RunTable(const TableFlags& f) {
   if (eq == std::string::npos)
     throw Error("--sweep '" + f.sweep + "': expected NAME=FROM:TO:STEP, e.g. psi_deg=0:90:10");
   const std::string swept = f.sweep.substr(0, eq);
-  const std::vector<double> values = ParseRange(f.sweep.substr(eq + 1), "--sweep " + swept);
+  const std::vector<double> values = ParseSweepValues(f.sweep.substr(eq + 1), "--sweep " + swept);
   for (double v : values) {
     dem::ExperimentScene t = base;
     dem::SetSweptParameter(&t, swept, v);  // throws for a bad name or value
@@ -640,7 +660,7 @@ void AddDemTableCommand(CLI::App* dem) {
                "(the format grft fit reads; resumable row by row)");
   table->add_option("--scene", t->scene, "experiment scene (data/scenes/*.toml)")->required();
   table->add_option("--sweep", t->sweep,
-                    "NAME=FROM:TO:STEP with NAME psi_deg, alpha_deg, depth_m or speed_m_s")
+                    "NAME=FROM:TO:STEP or NAME=V1,V2,... with NAME psi_deg, alpha_deg, depth_m or speed_m_s")
       ->required();
   table->add_option("--out", t->out, "table to write (.csv); rod psi sweeps also write "
                                      "OUT-endcap.csv")
