@@ -119,6 +119,38 @@ int FaceIndex(const Shape& shape, const std::string& name) {
   throw Error("experiment: the " + ShapeKindToString(shape.kind) + " has no face '" + name + "'");
 }
 
+// Plate face accounting for σ and τ (docs/dem-experiments.md, "Plate faces"):
+// the intruder assigns a contact at an edge of the thin plate to the face
+// with the largest plane distance, so a grain touching the leading edge of a
+// 0.6 mm plate at up to 45° from the face normal counts on the face, and its
+// normal force, tilted along t, would enter τ. For the plate's stresses only
+// contacts whose normal is the face normal (the grain's centre projects onto
+// the face) count on "front"/"back"; edge contacts go to the edge faces
+// (group "edge"). The total force is unchanged.
+class StrictPlateFaces : public Intruder {
+ public:
+  explicit StrictPlateFaces(std::shared_ptr<RigidIntruder> body) : body_(std::move(body)) {}
+  void Bounds(Vec3* lo, Vec3* hi) const override { body_->Bounds(lo, hi); }
+  bool Query(Vec3 centre, double radius, SurfaceContact* out) const override {
+    if (!body_->Query(centre, radius, out)) return false;
+    if (out->face == 0 || out->face == 1) {  // PLATE: 0 "x+" (front), 1 "x-" (back)
+      const Vec3 nb = body_->pose().DirToBody(out->normal);
+      if (std::fabs(nb.x) < 1.0 - 1e-9)  // edge contact: to the edge it leans towards
+        out->face = std::fabs(nb.z) >= std::fabs(nb.y) ? (nb.z > 0 ? 2 : 3) : (nb.y > 0 ? 5 : 4);
+    }
+    return true;
+  }
+  ContactParams Params() const override { return body_->Params(); }
+  int FaceCount() const override { return body_->FaceCount(); }
+  void ReceiveForces(const std::vector<Vec3>& f, long contacts) override {
+    body_->ReceiveForces(f, contacts);
+  }
+  void AdvanceTo(double t) override { body_->AdvanceTo(t); }
+
+ private:
+  std::shared_ptr<RigidIntruder> body_;
+};
+
 std::string CacheDir(const SetUpOptions& o) {
   if (!o.cache_dir.empty()) return o.cache_dir;
   if (const char* env = std::getenv("GRFT_DEM_CACHE"); env && *env) return env;
@@ -471,7 +503,10 @@ PreparedExperiment SetUpExperiment(const ExperimentScene& scene, const SetUpOpti
   if (p.size() == 0) throw Error(where() + "no grains are left after inserting the body");
 
   Simulation sim(sc, std::move(p), eo);
-  sim.AddIntruder(body);
+  if (scene.kind == ExperimentKind::PLATE_DRAG)
+    sim.AddIntruder(std::make_shared<StrictPlateFaces>(body));
+  else
+    sim.AddIntruder(body);
   sim.RecomputeForces();
   // Relaxation with the body held (its motion starts at start_time_s): the
   // grains above the body's cavity settle onto it (docs/dem-experiments.md).
