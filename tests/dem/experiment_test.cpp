@@ -259,6 +259,14 @@ TEST(ExperimentPhysics, PlateStressesAreCompressiveWithTheRightShearSign) {
   EXPECT_GT(hi.Get("sigma_Pa").mean, 0.0);
   EXPECT_LT(lo.Get("mu_peff").mean, -2.0 * lo.Get("mu_peff").standard_error);
   EXPECT_GT(hi.Get("mu_peff").mean, 2.0 * hi.Get("mu_peff").standard_error);
+  // Coulomb bound: each face contact's friction is at most μ_body times its
+  // normal force and its normal is the face normal, so |τ| <= μ_body σ holds
+  // exactly for the sums and means; near α = 0 and α > 135° grains slide
+  // along the face and μ_peff is close to ∓μ_body (Fig. 44B).
+  const double mu = LoadExperimentScene(ScenePath("plate-6mm-ci")).bed.medium.mu_body;
+  for (const ExperimentResult* r : {&lo, &hi})
+    EXPECT_LE(std::fabs(r->Get("tau_Pa").mean), mu * r->Get("sigma_Pa").mean * (1 + 1e-9));
+  EXPECT_NEAR(hi.Get("mu_peff").mean, mu, 0.05 + 2.0 * hi.Get("mu_peff").standard_error);
   // Lab traction of the leading face: f_x = −σ sin α + τ cos α (docs/lift.md).
   const double a = 20.0 * M_PI / 180.0;
   EXPECT_NEAR(lo.Get("f_x_Pa").mean,
