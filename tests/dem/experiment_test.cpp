@@ -105,9 +105,9 @@ TEST(ExperimentScene, EveryKeyIsChecked) {
   EXPECT_EQ(s.bed.file, "x.grftbed");
 
   std::string e = ErrorOf(std::string(kGood) + "speeed = 3\n");
-  EXPECT_NE(e.find("s.toml:15: unknown key 'motion.speeed'"), std::string::npos) << e;
+  EXPECT_NE(e.find("s.toml:14: unknown key 'motion.speeed'"), std::string::npos) << e;
   e = ErrorOf(std::string(kGood) + "[runn]\n");
-  EXPECT_NE(e.find("s.toml:15: unknown scene section 'runn'"), std::string::npos) << e;
+  EXPECT_NE(e.find("s.toml:14: unknown scene section 'runn'"), std::string::npos) << e;
   std::string t = kGood;
   t.replace(t.find("psi_deg = 45"), 12, "psi_deg = 95");
   e = ErrorOf(t);
@@ -194,9 +194,9 @@ TEST(ExperimentForces, FacesSumToTotalAndNewtonsThirdLaw) {
 
 TEST(ExperimentPhysics, RodDragGrowsLinearlyWithDepth) {
   // Fig. 8B: drag proportional to depth (granular hydrostatic pressure).
-  const BlockAverage f1 = Cached("rod-drag-6mm-ci", "depth_m", 0.015).Get("F_perp_total_N");
-  const BlockAverage f2 = Cached("rod-drag-6mm-ci").Get("F_perp_total_N");  // depth 0.025
-  const BlockAverage f3 = Cached("rod-drag-6mm-ci", "depth_m", 0.035).Get("F_perp_total_N");
+  const BlockAverage f1 = Cached("rod-drag-6mm-ci", "depth_m", 0.014).Get("F_perp_total_N");
+  const BlockAverage f2 = Cached("rod-drag-6mm-ci").Get("F_perp_total_N");  // depth 0.022
+  const BlockAverage f3 = Cached("rod-drag-6mm-ci", "depth_m", 0.030).Get("F_perp_total_N");
   EXPECT_GT(f2.mean, f1.mean + Sigma2(f1, f2));
   EXPECT_GT(f3.mean, f2.mean + Sigma2(f2, f3));
   // Linear: the middle point lies on the line through the outer two within
@@ -205,11 +205,16 @@ TEST(ExperimentPhysics, RodDragGrowsLinearlyWithDepth) {
   const double tol = 0.10 * f2.mean + 2.0 * std::hypot(f2.standard_error,
                                                        0.5 * std::hypot(f1.standard_error, f3.standard_error));
   EXPECT_NEAR(f2.mean, mid, tol) << f1.mean << " " << f2.mean << " " << f3.mean;
-  // ... and nearly proportional: the line's intercept at the surface is
-  // small next to the force at the middle depth (|F(0)| < 35 % of F(2.5 cm)).
-  const double slope = (f3.mean - f1.mean) / 0.02;
-  const double intercept = f2.mean - slope * 0.025;
-  EXPECT_LT(std::fabs(intercept), 0.35 * f2.mean) << "F(0) = " << intercept;
+  // ... and proportional: the line's value at the surface, F(0) = F(2.2 cm)
+  // − slope · 2.2 cm, is zero within 10 % of F(2.2 cm) plus 2σ of F(0)
+  // (σ² = σ2² + (2.2/1.6)² (σ1² + σ3²)).
+  const double slope = (f3.mean - f1.mean) / 0.016;
+  const double intercept = f2.mean - slope * 0.022;
+  const double k = 0.022 / 0.016;
+  const double sd0 = std::sqrt(f2.standard_error * f2.standard_error +
+                               k * k * (f1.standard_error * f1.standard_error +
+                                        f3.standard_error * f3.standard_error));
+  EXPECT_LT(std::fabs(intercept), 0.10 * f2.mean + 2.0 * sd0) << "F(0) = " << intercept;
 }
 
 TEST(ExperimentPhysics, RodDragNearlyIndependentOfSpeed) {
@@ -254,6 +259,14 @@ TEST(ExperimentPhysics, PlateStressesAreCompressiveWithTheRightShearSign) {
   EXPECT_GT(hi.Get("sigma_Pa").mean, 0.0);
   EXPECT_LT(lo.Get("mu_peff").mean, -2.0 * lo.Get("mu_peff").standard_error);
   EXPECT_GT(hi.Get("mu_peff").mean, 2.0 * hi.Get("mu_peff").standard_error);
+  // Coulomb bound: each face contact's friction is at most μ_body times its
+  // normal force and its normal is the face normal, so |τ| <= μ_body σ holds
+  // exactly for the sums and means; near α = 0 and α > 135° grains slide
+  // along the face and μ_peff is close to ∓μ_body (Fig. 44B).
+  const double mu = LoadExperimentScene(ScenePath("plate-6mm-ci")).bed.medium.mu_body;
+  for (const ExperimentResult* r : {&lo, &hi})
+    EXPECT_LE(std::fabs(r->Get("tau_Pa").mean), mu * r->Get("sigma_Pa").mean * (1 + 1e-9));
+  EXPECT_NEAR(hi.Get("mu_peff").mean, mu, 0.05 + 2.0 * hi.Get("mu_peff").standard_error);
   // Lab traction of the leading face: f_x = −σ sin α + τ cos α (docs/lift.md).
   const double a = 20.0 * M_PI / 180.0;
   EXPECT_NEAR(lo.Get("f_x_Pa").mean,

@@ -403,6 +403,26 @@ std::vector<double> TableRow(const dem::ExperimentScene& sc, const std::string& 
   return row;
 }
 
+// "FROM:TO:STEP" or a list "V1,V2,..." (strictly increasing).
+std::vector<double> ParseSweepValues(const std::string& spec, const std::string& flag) {
+  if (spec.find(',') == std::string::npos) return ParseRange(spec, flag);
+  std::vector<double> v;
+  std::size_t start = 0;
+  while (start <= spec.size()) {
+    const std::size_t end = std::min(spec.find(',', start), spec.size());
+    const std::string part = spec.substr(start, end - start);
+    char* stop = nullptr;
+    const double x = std::strtod(part.c_str(), &stop);
+    if (part.empty() || stop != part.c_str() + part.size() || !std::isfinite(x))
+      throw Error(flag + " " + spec + ": '" + part + "' is not a number (expected FROM:TO:STEP or V1,V2,...)");
+    if (!v.empty() && !(x > v.back()))
+      throw Error(flag + " " + spec + ": the values must increase strictly");
+    v.push_back(x);
+    start = end + 1;
+  }
+  return v;
+}
+
 struct TableFlags {
   std::string scene, sweep, out, bed_cache;
   std::vector<std::string> set;
@@ -429,7 +449,7 @@ void RunTable(const TableFlags& f) {
   if (eq == std::string::npos)
     throw Error("--sweep '" + f.sweep + "': expected NAME=FROM:TO:STEP, e.g. psi_deg=0:90:10");
   const std::string swept = f.sweep.substr(0, eq);
-  const std::vector<double> values = ParseRange(f.sweep.substr(eq + 1), "--sweep " + swept);
+  const std::vector<double> values = ParseSweepValues(f.sweep.substr(eq + 1), "--sweep " + swept);
   for (double v : values) {
     dem::ExperimentScene t = base;
     dem::SetSweptParameter(&t, swept, v);  // throws for a bad name or value
@@ -448,15 +468,17 @@ void RunTable(const TableFlags& f) {
     return s;
   }();
 
-  // Resume: rows completed earlier (same scene file, sweep and overrides).
+  // Resume: rows completed earlier with the same scene file, swept parameter
+  // and overrides are reused by value (so a sweep may also be refined or
+  // coarsened: only its missing values are computed).
   Table done(cols);
   if (std::filesystem::exists(sidecar)) {
     Table old = ReadCsv(sidecar);
-    if (old.Meta("scene_hash") != base.text_hash || old.Meta("sweep") != f.sweep ||
-        old.Meta("set") != set_str || old.columns() != cols)
-      throw Error(sidecar + ": a partial table from a different scene, sweep or --set (scene_hash " +
-                  old.Meta("scene_hash") + " vs " + base.text_hash + ", sweep '" + old.Meta("sweep") +
-                  "' vs '" + f.sweep + "'); delete it to start over");
+    if (old.Meta("scene_hash") != base.text_hash || old.Meta("set") != set_str ||
+        old.columns() != cols)
+      throw Error(sidecar + ": a partial table from a different scene, swept parameter or --set "
+                  "(scene_hash " + old.Meta("scene_hash") + " vs " + base.text_hash + ", set '" +
+                  old.Meta("set") + "' vs '" + set_str + "'); delete it to start over");
     done = old;
   }
   const std::size_t swept_col = 0;  // the swept value is the first column
@@ -603,7 +625,10 @@ void RunTable(const TableFlags& f) {
     endcap = stem + "-endcap.csv";
     WriteCsv(cap, endcap);
   }
-  std::filesystem::remove(sidecar);
+  // The sidecar goes once every row it holds is in the output; rows of
+  // values outside this sweep keep it (they are reused by a later sweep).
+  const bool extra_rows = done.rows() > out.rows();
+  if (!extra_rows) std::filesystem::remove(sidecar);
   if (f.json) {
     nlohmann::json j;
     j["out"] = f.out;
@@ -620,6 +645,9 @@ void RunTable(const TableFlags& f) {
     std::cout << "wrote " << f.out << " (" << out.rows() << " rows: " << computed << " computed, "
               << skipped << " resumed; " << swept << " = " << FmtList(values) << ")\n";
     if (!endcap.empty()) std::cout << "wrote " << endcap << " (end-cap part)\n";
+    if (extra_rows)
+      std::cout << "kept " << sidecar << ": it holds " << (done.rows() - out.rows())
+                << " rows outside this sweep\n";
   }
 }
 
@@ -632,7 +660,7 @@ void AddDemTableCommand(CLI::App* dem) {
                "(the format grft fit reads; resumable row by row)");
   table->add_option("--scene", t->scene, "experiment scene (data/scenes/*.toml)")->required();
   table->add_option("--sweep", t->sweep,
-                    "NAME=FROM:TO:STEP with NAME psi_deg, alpha_deg, depth_m or speed_m_s")
+                    "NAME=FROM:TO:STEP or NAME=V1,V2,... with NAME psi_deg, alpha_deg, depth_m or speed_m_s")
       ->required();
   table->add_option("--out", t->out, "table to write (.csv); rod psi sweeps also write "
                                      "OUT-endcap.csv")
