@@ -551,6 +551,8 @@ LammpsExportInfo ExportLammps(const Simulation& sim, const RigidIntruder* body,
     // one face of the remaining group, so group sums and the total are exact:
     //   BOX: caps 4, 5 (rest: side face 0);  CYLINDER: caps 1, 2 (rest: side 0);
     //   PLATE: front 0 (rest: back 1);       SPHERE: none (rest: 0).
+    // (The rest is not split further: the reductions use only the total,
+    // the side group, the leading cap and the plate's front.)
     std::vector<int> cls;
     int rest = 0;
     if (s.kind == ShapeKind::BOX) cls = {4, 5};
@@ -562,6 +564,15 @@ LammpsExportInfo ExportLammps(const Simulation& sim, const RigidIntruder* body,
     std::string store;
     for (std::size_t q = 0; q < cls.size(); ++q) {
       const int f = cls[q];
+      if (s.kind == ShapeKind::PLATE) {
+        // experiment.cpp's plate accounting (StrictPlateFaces): a contact
+        // counts on the front only when its normal is the face normal, i.e.
+        // the grain's centre projects onto the face; edge contacts go to the edges.
+        in << "variable gi" << f << " atom (v_gbx>0)&&(abs(v_gby)<=" << s.half_length_m
+           << ")&&(abs(v_gbz)<=" << s.hz_m << ")\n";
+        store += " v_gi" + std::to_string(f);
+        continue;
+      }
       std::string cond;
       for (int j = 0; j < nf; ++j) {
         if (j == f) continue;
@@ -588,8 +599,9 @@ LammpsExportInfo ExportLammps(const Simulation& sim, const RigidIntruder* body,
       for (std::size_t q = 0; q < cls.size(); ++q)
         for (int k = 0; k < 3; ++k) {
           const std::string v = "gF" + std::to_string(cls[q]) + c[k] + "_" + std::to_string(a + 1);
-          in << "variable " << v << " atom f_" << id << "[" << k + 2 << "]*f_gst["
-             << q + 1 << "]\n";
+          // one stored value makes store/state a per-atom vector, more an array
+          in << "variable " << v << " atom f_" << id << "[" << k + 2 << "]*f_gst"
+             << (cls.size() == 1 ? std::string() : "[" + std::to_string(q + 1) + "]") << "\n";
           reduce += " v_" + v;
         }
       in << reduce << "\n";
