@@ -218,15 +218,26 @@ TEST(DemLammps, RegionCurvatureMapping) {
 }
 
 TEST(DemLammps, RodDragMeanDragAgreesWithin5Percent) {
-  // The CI-size rod drag of data/scenes/ (issue 8), dragged a little further
-  // (4.5 cm, window 1.2-4.5 cm) so that each engine's standard error is
-  // ~2-4 %; the same exported state runs in both engines. Each engine's
-  // standard error is printed; the ratio must be within 5 % of 1.
+  // A CI-size rod drag: the bed of data/scenes/rod-drag-6mm-ci.toml (issue
+  // 8) with the rod set here (so that the test does not move with that
+  // scene): a 1.2 cm square rod 4.5 cm long, 3 cm deep, dragged broadside
+  // 5 cm at 10 cm/s, steady window 1.2-5 cm. The same exported state runs in
+  // both engines; each engine's standard error (10 blocks) is printed and
+  // must be below 4 %; the ratio of the mean drags must be within 5 % of 1.
   const std::string lmp = FindLmpOrEmpty("");
   if (lmp.empty()) GTEST_SKIP() << "lmp not found (set GRFT_LMP or install lammps)";
   ExperimentScene sc =
       LoadExperimentScene(std::string(GRFT_SOURCE_DIR) + "/data/scenes/rod-drag-6mm-ci.toml");
-  sc.motion.travel_m = 0.045;
+  sc.intruder.shape = "box";
+  sc.intruder.width_m = 0.012;
+  sc.intruder.height_m = 0.012;
+  sc.intruder.length_m = 0.045;
+  sc.intruder.psi_deg = 90;
+  sc.intruder.depth_m = 0.03;
+  sc.intruder.clearance_m = 0.01;
+  sc.motion.speed_m_s = 0.1;
+  sc.motion.travel_m = 0.05;
+  sc.motion.average_from_m = 0.012;
   SetUpOptions so;
   so.cache_dir = GRFT_TEST_CACHE_DIR;
   PreparedExperiment prep = SetUpExperiment(sc, so);
@@ -235,8 +246,8 @@ TEST(DemLammps, RodDragMeanDragAgreesWithin5Percent) {
   const EngineComparison c = CompareEngines(&prep.sim, *prep.body, spec, lmp, dir);
   std::printf("[ rod drag ] %s\n", c.BriefReport().c_str());
   EXPECT_GT(c.grft.drag.mean, 0.1);
-  EXPECT_LT(c.grft.drag.standard_error / c.grft.drag.mean, 0.05);
-  EXPECT_LT(c.lammps.drag.standard_error / c.lammps.drag.mean, 0.05);
+  EXPECT_LT(c.grft.drag.standard_error / c.grft.drag.mean, 0.04);
+  EXPECT_LT(c.lammps.drag.standard_error / c.lammps.drag.mean, 0.04);
   EXPECT_NEAR(c.drag_ratio, 1.0, 0.05);
   // Importing the LAMMPS run gives the drag-table row grft fit reads.
   const grft::Table t = ImportLammpsTable(dir);
