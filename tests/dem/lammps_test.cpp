@@ -322,3 +322,42 @@ TEST(DemLammps, ExportRejectsWhatLammpsCannotExpress) {
   EXPECT_EQ(ErrorOf([&] { ExportLammps(sim, nullptr, spec, dir); }),
             "LAMMPS export: sample_every = 20 is outside [1, steps = 10]");
 }
+
+TEST(DemLammps, FreeSphereImpactAgrees) {
+  // The Fig. 21 sphere (6.35 cm, 385 g, FREE motion; a LAMMPS atom of its
+  // own type) at 1.4 m/s into a small 6 mm bed, the first 15 ms (the peak
+  // comes 3-5 ms after release, before the two trajectories separate): peak
+  // deceleration and the sphere's travel agree to 1e-3.
+  const std::string lmp = FindLmpOrEmpty("");
+  if (lmp.empty()) GTEST_SKIP() << "lmp not found (set GRFT_LMP or install lammps)";
+  ImpactOptions o;
+  o.bed.medium = LoadMedium(grft::dem::testing::MediumPath("plastic-6mm"));
+  o.bed.lx_m = 0.09;
+  o.bed.ly_m = 0.09;
+  o.bed.height_m = 0.04;
+  o.bed.seed = 5;
+  o.bed.steps_per_contact = 10;
+  o.bed.ke_threshold = 1e-3;
+  o.bed.max_settle_time_s = 0.6;
+  o.bed_cache = std::string(GRFT_TEST_CACHE_DIR) + "/lammps-impact-bed.grftbed";
+  o.speed_m_s = 1.4;
+  o.duration_s = 0.015;
+  PreparedRun run = SetUpSphereImpact(o);
+  LammpsRunSpec spec;
+  spec.steps = run.steps;
+  spec.sample_every = 5;
+  const fs::path dir = TmpDir("impact");
+  const LammpsExportInfo info = ExportLammps(run.sim, run.body.get(), spec, dir);
+  EXPECT_TRUE(info.intruder_is_atom);
+  RunLammps(lmp, dir);
+  const IntruderSeries ls = ReadLammpsForces(dir);
+  const double z0 = run.body->pose().origin.z;
+  const IntruderSeries gs = RunGrftSeries(&run.sim, *run.body, run.steps, 5, nullptr);
+  ASSERT_EQ(gs.size(), ls.size());
+  const double pg = PeakDecelerationG(gs, o.mass_kg), pl = PeakDecelerationG(ls, o.mass_kg);
+  std::printf("[ impact ] peak deceleration grft %.6g g, LAMMPS %.6g g; travel grft %.6g m, "
+              "LAMMPS %.6g m\n", pg, pl, z0 - gs.position_m.back().z, z0 - ls.position_m.back().z);
+  EXPECT_GT(pg, 1.0);
+  EXPECT_NEAR(pl / pg, 1.0, 1e-3);
+  EXPECT_NEAR((z0 - ls.position_m.back().z) / (z0 - gs.position_m.back().z), 1.0, 1e-3);
+}

@@ -883,6 +883,16 @@ IntruderSeries RunGrftSeries(Simulation* sim, const RigidIntruder& body, long st
   const std::vector<std::string> groups = body.shape().FaceGroups();
   double nc = 0, t = 0;
   long n = 0;
+  // LAMMPS's fix ave/time also writes the initial state when its step is a
+  // multiple of sample_every (at setup); so does this.
+  if (!mean_over_steps && sim->step() % sample_every == 0) {
+    std::vector<Vec3> f0 = body.face_forces();
+    Vec3 c0;
+    for (std::size_t k = 0; k < f0.size(); ++k)
+      if (groups[k] == "cap") c0 += f0[k];
+    s.Add(sim->step(), sim->time(), body.total_force(), std::move(f0), c0,
+          static_cast<double>(body.contacts()), body.pose().origin, body.velocity());
+  }
   while (sim->step() < end) {
     if (!mean_over_steps) {
       const long next = std::min(end, (sim->step() / sample_every + 1) * sample_every);
