@@ -10,3 +10,8 @@ endif()
 # sqrt() without errno handling inlines to one instruction (IEEE-exact either
 # way, so results do not change).
 target_compile_options(grft_dem PRIVATE -fno-math-errno)
+# FP operations never trap here (no FP exceptions are enabled), which lets the
+# compiler if-convert and vectorise the branch-free Eq. 29 batch loop
+# (system.cpp, PairBatch). Values are unchanged: it only permits evaluating
+# both sides of a select.
+target_compile_options(grft_dem PRIVATE -fno-trapping-math)

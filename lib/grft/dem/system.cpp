@@ -6,6 +6,10 @@
 
 #include "grft/core/error.hpp"
 
+#ifdef GRFT_HAVE_OPENMP
+#include <omp.h>
+#endif
+
 namespace grft::dem {
 
 void Particles::Add(Vec3 pos, Vec3 vel, std::uint8_t sp, std::uint8_t fl) {
@@ -174,6 +178,64 @@ void Simulation::Rebuild(bool allow_reorder) {
   ++builds_;
 }
 
+namespace {
+
+// The contacts of a batch of consecutive particles, gathered so that Eq. 29
+// can be evaluated for all of them in one branch-free loop that the compiler
+// vectorises (SSE2 on any x86-64: two contacts per sqrt/div instruction).
+// The arithmetic is operation for operation that of ContactForce()
+// (contact.hpp), and IEEE sqrt/div are correctly rounded in packed form too,
+// so a contact's force has the same bits as from ContactForce()
+// (DemEngine.BatchedForcesMatchContactForceBitwise).
+struct PairBatch {
+  static constexpr int kCap = 256;  // contacts (and particles) per batch
+  alignas(64) double dx[kCap], dy[kCap], dz[kCap];  // x_i − x_j
+  alignas(64) double wx[kCap], wy[kCap], wz[kCap];  // v_i − v_j
+  alignas(64) double rs[kCap], r2[kCap], inv_d[kCap];
+  alignas(64) double ox[kCap], oy[kCap], oz[kCap], ov[kCap];  // force on i, overlap/d
+  std::uint32_t k[kCap];                         // half-list entry of the contact
+  int first[kCap + 1];                           // contacts of the batch's q-th particle
+
+  // Eq. 29 with the regularised Coulomb friction of contact.hpp.
+  template <bool kFriction>
+  void Forces(const ContactParams& p, int m) {
+    const double kk = p.k, gn = p.gn, mu = p.mu, xt = p.x_t;
+#ifdef GRFT_HAVE_OPENMP
+#pragma omp simd
+#endif
+    for (int c = 0; c < m; ++c) {
+      const double r = std::sqrt(r2[c]);
+      const double ir = 1.0 / r;
+      const double nx = ir * dx[c], ny = ir * dy[c], nz = ir * dz[c];
+      const double delta = rs[c] - r;
+      const double sd = std::sqrt(delta);
+      const double vn = wx[c] * nx + wy[c] * ny + wz[c] * nz;
+      double fn = (kk * delta - gn * vn) * sd;  // Eq. 29, normal
+      fn = fn > 0.0 ? fn : 0.0;                 // never attractive
+      double fx = fn * nx, fy = fn * ny, fz = fn * nz;
+      if constexpr (kFriction) {
+        const double tx = wx[c] - vn * nx, ty = wy[c] - vn * ny, tz = wz[c] - vn * nz;
+        const double gt = xt * gn * sd;
+        const double vt2 = tx * tx + ty * ty + tz * tz;
+        const double fs = mu * fn;  // Coulomb limit (Eq. 29)
+        // Both branches of TangentialForce, then a select (no branch):
+        // viscous below the sliding speed, Coulomb sliding above.
+        const double slide = fs / std::sqrt(vt2);
+        const bool viscous = gt * gt * vt2 <= fs * fs;
+        fx += viscous ? -gt * tx : -slide * tx;
+        fy += viscous ? -gt * ty : -slide * ty;
+        fz += viscous ? -gt * tz : -slide * tz;
+      }
+      ox[c] = fx;
+      oy[c] = fy;
+      oz[c] = fz;
+      ov[c] = delta * inv_d[c];
+    }
+  }
+};
+
+}  // namespace
+
 void Simulation::ComputeForces(bool kick) {
   const double h = 0.5 * opt_.dt_s;
   const double* im = inv_mass_.data();
@@ -211,49 +273,131 @@ void Simulation::ComputeForces(bool kick) {
   int bad = 0;
   // Intruder forces (after the pair passes) must enter before the kick.
   const bool fuse_kick = kick && intruders_.empty();
-#pragma omp parallel num_threads(opt_.threads) reduction(max : max_ov) reduction(max : bad)
-  {
-  // Pass 1: each pair (i < j) once, from i's half list; its force on i is
-  // stored per list entry and summed into f_i in list order.
-#pragma omp for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
+  double inv_diam[256];  // 1 / (2 r) per species: overlap as a fraction of the smaller diameter
+  for (std::size_t q = 0; q < scene_.species.size(); ++q) inv_diam[q] = 0.5 / radius[q];
+  // Gravity (and the preparation drag), then the pair forces in list order,
+  // then the walls: the fixed order of every f_i.
+  auto finish_row = [&](std::size_t i, const PairBatch* batch, int c0, int c1, Vec3 fi,
+                        double* mov) {
     const Vec3 xi = x[i];
     const Vec3 vi = v[i];
     const double ri = radius[sp[i]];
-    const double mi = mass[sp[i]];
-    Vec3 fi = mi * g;
-    if (c_bg > 0.0) fi -= (c_bg * mi) * vi;
+    if (batch)
+      for (int c = c0; c < c1; ++c) fi += Vec3{batch->ox[c], batch->oy[c], batch->oz[c]};
     double fn;
-    for (std::uint32_t k = off[i]; k < off[i + 1]; ++k) {
-      const std::uint32_t j = idx[k];
-      const Vec3 d = xi - x[j];
-      const double rj = radius[sp[j]];
-      const double rs = ri + rj;
-      const double r2 = Dot(d, d);
-      if (r2 >= rs * rs) {
-        pf[k] = Vec3{};
-        continue;
-      }
-      const double r = std::sqrt(r2);
-      const double delta = rs - r;
-      const Vec3 nrm = (1.0 / r) * d;
-      const Vec3 fc = ContactForce(pp, nrm, delta, vi - v[j], &fn);  // Eq. 29
-      pf[k] = fc;
-      fi += fc;
-      const double ov = delta / (2.0 * std::min(ri, rj));
-      if (ov > max_ov) max_ov = ov;
-    }
     for (std::size_t w = 0; w < nw; ++w) {
       const double s = Dot(wn[w], xi) - woff[w];
       if (s >= ri) continue;
       const double delta = ri - s;
       fi += ContactForce(pw[w], wn[w], delta, vi, &fn);  // Eq. 29, static wall
       const double ov = delta / (2.0 * ri);
-      if (ov > max_ov) max_ov = ov;
+      if (ov > *mov) *mov = ov;
     }
     f[i] = fi;
+  };
+  auto body_force = [&](std::size_t i) {
+    const double mi = mass[sp[i]];
+    Vec3 fi = mi * g;
+    if (c_bg > 0.0) fi -= (c_bg * mi) * v[i];
+    return fi;
+  };
+#pragma omp parallel num_threads(opt_.threads) reduction(max : max_ov) reduction(max : bad)
+  {
+  // Pass 1: each pair (i < j) once, from i's half list; its force on i is
+  // stored per list entry and summed into f_i in list order. Each thread
+  // takes a contiguous range of particles (as schedule(static)) and works
+  // through it in batches (PairBatch): gather the contacts (stage A),
+  // evaluate Eq. 29 for all of them in one vectorised loop (B), then store
+  // the pair forces and sum them per particle in list order (C). Batch
+  // boundaries change no sum, so the result does not depend on the thread
+  // count.
+  std::size_t i_begin = 0, i_end = n;
+#ifdef GRFT_HAVE_OPENMP
+  {
+    const std::size_t nt = static_cast<std::size_t>(omp_get_num_threads());
+    const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
+    i_begin = n * t / nt;
+    i_end = n * (t + 1) / nt;
   }
-  // Pass 2 (after the implicit barrier): each j subtracts the forces of the
+#endif
+  PairBatch batch;
+  std::size_t i = i_begin;
+  while (i < i_end) {
+    const std::size_t ib = i;
+    const std::uint32_t row = off[i + 1] - off[i];
+    if (row > static_cast<std::uint32_t>(PairBatch::kCap)) {
+      // A row longer than a batch (only in pathological packings): scalar.
+      Vec3 fi = body_force(i);
+      const Vec3 xi = x[i];
+      const double ri = radius[sp[i]];
+      double fn;
+      for (std::uint32_t k = off[i]; k < off[i + 1]; ++k) {
+        const std::uint32_t j = idx[k];
+        const Vec3 d = xi - x[j];
+        const double rs = ri + radius[sp[j]];
+        const double r2 = Dot(d, d);
+        if (r2 >= rs * rs) {
+          pf[k] = Vec3{};
+          continue;
+        }
+        const double r = std::sqrt(r2);
+        const Vec3 fc = ContactForce(pp, (1.0 / r) * d, rs - r, v[i] - v[j], &fn);  // Eq. 29
+        pf[k] = fc;
+        fi += fc;
+        max_ov = std::max(max_ov, (rs - r) * std::max(inv_diam[sp[i]], inv_diam[sp[j]]));
+      }
+      finish_row(i, nullptr, 0, 0, fi, &max_ov);
+      ++i;
+      continue;
+    }
+    // Stage A: gather the contacts of particles [ib, i) (branch-free append).
+    int m = 0, np = 0;
+    for (; i < i_end && np < PairBatch::kCap; ++i, ++np) {
+      const std::uint32_t k0 = off[i], k1 = off[i + 1];
+      if (m + static_cast<int>(k1 - k0) > PairBatch::kCap) break;
+      batch.first[np] = m;
+      const Vec3 xi = x[i];
+      const Vec3 vi = v[i];
+      const double ri = radius[sp[i]];
+      const double wi = inv_diam[sp[i]];
+      for (std::uint32_t k = k0; k < k1; ++k) {
+        const std::uint32_t j = idx[k];
+        const Vec3 d = xi - x[j];
+        const double rs = ri + radius[sp[j]];
+        const double r2 = Dot(d, d);
+        const Vec3 vr = vi - v[j];
+        pf[k] = Vec3{};
+        batch.dx[m] = d.x;
+        batch.dy[m] = d.y;
+        batch.dz[m] = d.z;
+        batch.wx[m] = vr.x;
+        batch.wy[m] = vr.y;
+        batch.wz[m] = vr.z;
+        batch.rs[m] = rs;
+        batch.r2[m] = r2;
+        batch.inv_d[m] = std::max(wi, inv_diam[sp[j]]);
+        batch.k[m] = k;
+        m += r2 < rs * rs ? 1 : 0;
+      }
+    }
+    batch.first[np] = m;
+    // Stage B: Eq. 29 for every contact of the batch.
+    if (pp.mu > 0.0)
+      batch.Forces<true>(pp, m);
+    else
+      batch.Forces<false>(pp, m);
+    // Stage C: store the pair forces; sum per particle in list order.
+    for (int c = 0; c < m; ++c) {
+      pf[batch.k[c]] = Vec3{batch.ox[c], batch.oy[c], batch.oz[c]};
+      if (batch.ov[c] > max_ov) max_ov = batch.ov[c];
+    }
+    for (int q = 0; q < np; ++q) {
+      const std::size_t iq = ib + static_cast<std::size_t>(q);
+      finish_row(iq, &batch, batch.first[q], batch.first[q + 1], body_force(iq), &max_ov);
+    }
+  }
+#pragma omp barrier
+  // Pass 2 (after the barrier): each j subtracts the forces of the
   // pairs that name it, in increasing i. Both passes are per particle with a
   // fixed order, so the sums do not depend on the thread count.
 #pragma omp for schedule(static)
