@@ -99,6 +99,57 @@ TEST(DemBed, MemoryPerParticleIsUnder300Bytes) {
   EXPECT_LT(bpp, 300.0);
 }
 
+// The φ measurement against a closed form: an FCC crystal of touching
+// spheres has φ = π/(3√2) = 0.74048. A window cuts the crystal's layers at
+// arbitrary heights, so one window deviates by the layering (up to ~1 %);
+// averaged over lattice shifts spread uniformly over a period the exact
+// in-window volume (SphereVolumeInBox) must give the closed form.
+TEST(DemBed, VolumeFractionOfAnFccCrystalIsExact) {
+  const Medium m = LoadMedium(testing::MediumPath("plastic-6mm"));
+  Scene sc;
+  sc.medium = m;
+  sc.species.push_back({0.5 * m.diameter_small_m, m.MassOf(m.diameter_small_m)});
+  const double r = sc.species[0].radius_m;
+  const double a = std::sqrt(2.0) * 2.0 * r * (1.0 + 1e-9);  // cube edge, touching spheres
+  const double lx = 10 * a, lz = 9 * a;
+  sc.box_m = {lx, lx, lz};
+  AddBoxWalls(&sc, lx, lx, 0.0, 0.0);
+  EngineOptions eo;
+  eo.dt_s = ChooseTimeStep(sc, 1.0, 20);
+  const double basis[4][3] = {{0, 0, 0}, {0.5, 0.5, 0}, {0.5, 0, 0.5}, {0, 0.5, 0.5}};
+  const int shifts = 8;
+  double sum = 0, lo_phi = 1, hi_phi = 0;
+  for (int t = 0; t < shifts; ++t) {
+    const double sx = (t + 0.5) / shifts, sy = std::fmod(0.37 + 0.61 * t, 1.0),
+                 sz = std::fmod(0.11 + 0.29 * t, 1.0);
+    Particles p;
+    for (int i = -1; i < 11; ++i)
+      for (int j = -1; j < 11; ++j)
+        for (int k = -1; k < 10; ++k)
+          for (const auto& b : basis) {
+            const Vec3 x{(i + b[0] + sx) * a, (j + b[1] + sy) * a, (k + b[2] + sz) * a};
+            if (x.x >= r && x.x <= lx - r && x.y >= r && x.y <= lx - r && x.z >= r && x.z <= lz - r)
+              p.Add(x, {}, 0);
+          }
+    const Simulation s(sc, p, eo);
+    const double phi = MeasureBed(s).volume_fraction;
+    sum += phi;
+    lo_phi = std::min(lo_phi, phi);
+    hi_phi = std::max(hi_phi, phi);
+  }
+  const double phi_fcc = M_PI / (3.0 * std::sqrt(2.0));
+  std::printf("FCC: mean phi over %d shifts = %.5f (closed form %.5f), single windows %.4f-%.4f\n",
+              shifts, sum / shifts, phi_fcc, lo_phi, hi_phi);
+  EXPECT_NEAR(sum / shifts / phi_fcc, 1.0, 0.003);
+  EXPECT_NEAR(lo_phi / phi_fcc, 1.0, 0.02);
+  EXPECT_NEAR(hi_phi / phi_fcc, 1.0, 0.02);
+  // A sphere cut by one face: the cap formula; whole and absent spheres.
+  const Vec3 lo{0, 0, 0}, hi{1, 1, 1};
+  EXPECT_NEAR(SphereVolumeInBox({0.5, 0.5, 0.5}, 0.1, lo, hi), 4.0 / 3.0 * M_PI * 1e-3, 1e-15);
+  EXPECT_NEAR(SphereVolumeInBox({0.5, 0.5, 0.0}, 0.1, lo, hi), 2.0 / 3.0 * M_PI * 1e-3, 1e-15);
+  EXPECT_EQ(SphereVolumeInBox({0.5, 0.5, -0.2}, 0.1, lo, hi), 0.0);
+}
+
 TEST(DemBed, BadBoxAndPackingAreRejected) {
   BedOptions o = SmallBed(Packing::LOOSE, 1);
   o.lx_m = 0.01;

@@ -51,6 +51,80 @@ Vec3 Momentum(const Simulation& s) {
   return P;
 }
 
+// The batched, vectorised pair pass (system.cpp, PairBatch) must give the
+// same bits as the scalar Eq. 29 kernel ContactForce() summed in the same
+// order: gravity, the half-list entries of i in list order, walls, then minus
+// the entries naming i in increasing i. A compressed cluster (overlaps up
+// to ~3 %) with random velocities has sliding and viscous (sub-v*) contacts
+// and spans several batches.
+TEST(DemEngine, BatchedForcesMatchContactForceBitwise) {
+  Medium m = LoadMedium(MediumPath("plastic-6mm"));
+  Scene sc = OneSpeciesScene(m);
+  sc.species.push_back({0.5 * m.diameter_large_m, m.MassOf(m.diameter_large_m)});
+  sc.gravity = {0, 0, -9.81};
+  const double a = 0.985 * m.diameter_large_m;
+  AddBoxWalls(&sc, 8 * a, 8 * a, 0.3, 0.0);
+  std::mt19937_64 rng(3);
+  auto u = [&]() { return static_cast<double>(rng() >> 11) * (1.0 / 9007199254740992.0) - 0.5; };
+  Particles p;
+  for (int i = 0; i < 8; ++i)
+    for (int j = 0; j < 8; ++j)
+      for (int k = 0; k < 6; ++k) {
+        const double sv = (i + j) % 3 == 0 ? 1e-3 : 0.3;  // slow grains: viscous friction
+        p.Add({a * (i + 0.5) + 0.02 * a * u(), a * (j + 0.5) + 0.02 * a * u(),
+               a * (k + 0.5) + 0.02 * a * u()},
+              {sv * u(), sv * u(), sv * u()}, static_cast<std::uint8_t>((i + j + k) % 2));
+      }
+  EngineOptions eo;
+  eo.max_impact_speed_m_s = 1.0;
+  eo.dt_s = ChooseTimeStep(sc, 1.0, 40);
+  eo.max_overlap_fraction = 0.1;
+  Simulation s(sc, p, eo);
+  s.RecomputeForces();
+  const Particles& q = s.particles();
+  const auto& nl = s.neighbors();
+  const ContactParams pp = s.scene().ParticleParticle();
+  const std::size_t n = q.size();
+  std::vector<Vec3> f(n), pf(nl.indices().size());
+  int viscous = 0, sliding = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Species& si = s.scene().species[q.species[i]];
+    Vec3 fi = si.mass_kg * s.scene().gravity;
+    for (std::uint32_t k = nl.offsets()[i]; k < nl.offsets()[i + 1]; ++k) {
+      const std::uint32_t j = nl.indices()[k];
+      const Vec3 d = q.x[i] - q.x[j];
+      const double rs = si.radius_m + s.scene().species[q.species[j]].radius_m;
+      if (Dot(d, d) >= rs * rs) continue;
+      const double r = std::sqrt(Dot(d, d));
+      const Vec3 nrm = (1.0 / r) * d;
+      double fn;
+      pf[k] = ContactForce(pp, nrm, rs - r, q.v[i] - q.v[j], &fn);
+      fi += pf[k];
+      const Vec3 vr = q.v[i] - q.v[j];
+      const Vec3 vt = vr - Dot(vr, nrm) * nrm;
+      const double gt = pp.x_t * pp.gn * std::sqrt(rs - r);
+      (gt * Norm(vt) <= pp.mu * fn ? viscous : sliding) += 1;
+    }
+    for (const PlaneWall& w : s.scene().walls) {
+      const double dist = Dot(w.normal, q.x[i]) - w.offset_m;
+      if (dist >= si.radius_m) continue;
+      const ContactParams pw{m.hardness_k, m.damping_gn, w.mu, m.tangential_damping_ratio};
+      double fn;
+      fi += ContactForce(pw, w.normal, si.radius_m - dist, q.v[i], &fn);
+    }
+    f[i] = fi;
+  }
+  for (std::size_t j = 0; j < n; ++j)
+    for (std::uint32_t r = nl.rev_offsets()[j]; r < nl.rev_offsets()[j + 1]; ++r)
+      f[j] -= pf[nl.rev_pairs()[r]];
+  std::printf("contacts: %d viscous, %d sliding; %zu list entries\n", viscous, sliding,
+              nl.indices().size());
+  EXPECT_GT(viscous, 20);
+  EXPECT_GT(sliding, 20);
+  EXPECT_GT(nl.indices().size(), 600u);  // several batches of 256
+  EXPECT_EQ(0, std::memcmp(f.data(), q.f.data(), n * sizeof(Vec3)));
+}
+
 TEST(DemEngine, FreeGranularGasConservesMomentumAndLosesEnergy) {
   Simulation s = Gas(1);
   const Vec3 p0 = Momentum(s);

@@ -5,13 +5,21 @@
 // side by side in the same run. Also checks the parameter mapping with a
 // two-sphere collision (head-on and oblique) in both codes.
 //
-//   bench_dem [--bed FILE] [--box LXxLYxLZ] [--steps N] [--lmp PATH] [benchmark flags]
+//   bench_dem [--bed FILE] [--box LXxLYxLZ] [--steps N] [--lmp PATH] [--rounds R]
+//             [benchmark flags]
+//
+// --rounds R (the protocol for the reported numbers): R rounds, each running
+// grft with 1 thread, grft with 2 threads and LAMMPS once, in an order that
+// rotates from round to round, so that all three see the same machine load;
+// the ratios are formed within each round and their medians reported (the
+// machine is shared and noisy: a single run is not a measurement).
 //
 // The bed is prepared once (grft dem bed --box 0.30x0.15x0.12 --packing loose
 // --seed 7) and cached in FILE (default: bench_dem_bed.grftbed in the
 // working directory). Report ratios, not absolute times.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <chrono>
 #include <ctime>
 #include <cmath>
@@ -23,6 +31,7 @@
 #include <regex>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "grft/core/error.hpp"
 #include "grft/core/files.hpp"
@@ -38,6 +47,7 @@ std::string g_bed = "bench_dem_bed.grftbed";
 std::string g_box = "0.30x0.15x0.12";
 std::string g_lmp = "/usr/bin/lmp";
 long g_steps = 2000;
+int g_rounds = 0;
 double g_rate[3] = {0, 0, 0};      // wall clock: grft 1 thread, grft 2 threads, LAMMPS
 double g_rate_cpu[3] = {0, 0, 0};  // per CPU second (robust on a loaded machine)
 
@@ -166,7 +176,7 @@ std::string RunLmp(const std::string& dir, const std::string& input) {
   return log;
 }
 
-void BM_Lammps(benchmark::State& state) {
+std::string LammpsDeck(std::string* dir_out) {
   const LoadedState& st = Bed();
   const Scene& sc = st.scene;
   const std::string dir = (fs::temp_directory_path() / "grft_bench_lammps").string();
@@ -187,19 +197,34 @@ void BM_Lammps(benchmark::State& state) {
      << "fix 4 all wall/gran granular " << w << " xplane 0.0 " << sc.box_m.x << "\n"
      << "fix 5 all wall/gran granular " << w << " yplane 0.0 " << sc.box_m.y << "\n"
      << "timestep " << st.options.dt_s << "\nthermo 1000\nrun " << g_steps << "\n";
+  *dir_out = dir;
+  return in.str();
+}
+
+// One LAMMPS run: its loop time (wall) and loop time x its reported CPU use.
+void TimeLammps(double* wall, double* cpu) {
+  std::string dir;
+  const std::string deck = LammpsDeck(&dir);
+  const std::string log = RunLmp(dir, deck);
+  std::smatch mm;
+  if (!std::regex_search(log, mm, std::regex("Loop time of ([0-9.eE+-]+) on")))
+    throw grft::Error("LAMMPS log has no 'Loop time' line");
+  *wall = std::stod(mm[1]);
+  std::smatch mc;
+  double cpu_frac = 1.0;  // LAMMPS prints "NN.N% CPU use with 1 MPI tasks"
+  if (std::regex_search(log, mc, std::regex("([0-9.]+)% CPU use"))) cpu_frac = std::stod(mc[1]) / 100.0;
+  *cpu = *wall * cpu_frac;
+}
+
+void BM_Lammps(benchmark::State& state) {
+  const LoadedState& st = Bed();
   double seconds = 0, cpu = 0;
   for (auto _ : state) {
-    const std::string log = RunLmp(dir, in.str());
-    std::smatch mm;
-    if (!std::regex_search(log, mm, std::regex("Loop time of ([0-9.eE+-]+) on")))
-      throw grft::Error("LAMMPS log has no 'Loop time' line");
-    const double el = std::stod(mm[1]);
-    std::smatch mc;
-    double cpu_frac = 1.0;  // LAMMPS prints "NN.N% CPU use with 1 MPI tasks"
-    if (std::regex_search(log, mc, std::regex("([0-9.]+)% CPU use"))) cpu_frac = std::stod(mc[1]) / 100.0;
+    double el = 0, c = 0;
+    TimeLammps(&el, &c);
     state.SetIterationTime(el);
     seconds += el;
-    cpu += el * cpu_frac;
+    cpu += c;
   }
   g_rate_cpu[2] = static_cast<double>(state.iterations()) * static_cast<double>(g_steps) *
                   static_cast<double>(st.particles.size()) / cpu;
@@ -208,6 +233,58 @@ void BM_Lammps(benchmark::State& state) {
                       static_cast<double>(st.particles.size()) / seconds;
   g_rate[2] = rate;
   state.counters["particle_steps_per_s"] = rate;
+}
+
+// One timed grft run: wall seconds, CPU seconds (process).
+void TimeGrft(int threads, double* wall, double* cpu) {
+  const LoadedState& st = Bed();
+  Simulation s = RestoreSimulation(st, threads);
+  const auto t0 = std::chrono::steady_clock::now();
+  const double c0 = ProcessCpuSeconds();
+  s.Advance(g_steps);
+  *cpu = ProcessCpuSeconds() - c0;
+  *wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  g_bytes = s.MemoryBytes();
+  g_n = st.particles.size();
+}
+
+double LoadAverage() {
+  std::ifstream in("/proc/loadavg");
+  double l = -1;
+  in >> l;
+  return l;
+}
+
+double Median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t m = v.size() / 2;
+  return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
+}
+
+// Interleaved rounds (see the header); prints every round and the medians.
+void Rounds(int rounds) {
+  std::vector<double> r1w, r1c, r21;
+  std::printf("round  load  grft1[Mps/s]  grft2[Mps/s]  lammps[Mps/s]  grft1/lmp(wall)  grft1/lmp(cpu)  2thr/1thr\n");
+  for (int r = 0; r < rounds; ++r) {
+    double w1 = 0, c1 = 0, w2 = 0, c2 = 0, wl = 0, cl = 0;
+    const double load = LoadAverage();
+    for (int q = 0; q < 3; ++q) {
+      const int which = (q + r) % 3;
+      if (which == 0) TimeGrft(1, &w1, &c1);
+      if (which == 1) TimeGrft(2, &w2, &c2);
+      if (which == 2) TimeLammps(&wl, &cl);
+    }
+    const double ps = static_cast<double>(g_steps) * static_cast<double>(g_n);
+    r1w.push_back(wl / w1);
+    r1c.push_back(cl / c1);
+    r21.push_back(w1 / w2);
+    std::printf("%5d  %4.1f  %12.3f  %12.3f  %13.3f  %15.2f  %14.2f  %9.2f\n", r, load,
+                1e-6 * ps / w1, 1e-6 * ps / w2, 1e-6 * ps / wl, r1w.back(), r1c.back(), r21.back());
+    std::fflush(stdout);
+  }
+  std::printf("medians over %d rounds: grft(1 thread)/LAMMPS(1 proc) %.2f (wall), %.2f (per CPU s); "
+              "speed-up 1 -> 2 threads %.2f (wall)\n",
+              rounds, Median(r1w), Median(r1c), Median(r21));
 }
 
 // Two-sphere check: relative velocity after a head-on (e) and an oblique
@@ -277,12 +354,19 @@ int main(int argc, char** argv) {
     else if (a == "--box") val(&g_box);
     else if (a == "--lmp") val(&g_lmp);
     else if (a == "--steps") { val(&tmp); g_steps = std::stol(tmp); }
+    else if (a == "--rounds") { val(&tmp); g_rounds = std::stoi(tmp); }
     else rest.push_back(argv[i]);
   }
   int n = static_cast<int>(rest.size());
   benchmark::Initialize(&n, rest.data());
   try {
     MappingCheck();
+    if (g_rounds > 0) {
+      Rounds(g_rounds);
+      std::printf("N = %zu, %ld steps, dt = %.4g s; bytes/particle = %.1f\n", g_n, g_steps,
+                  Bed().options.dt_s, static_cast<double>(g_bytes) / static_cast<double>(g_n));
+      return 0;
+    }
     benchmark::RunSpecifiedBenchmarks();
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_dem: %s\n", e.what());

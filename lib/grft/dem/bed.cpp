@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "grft/core/error.hpp"
+#include "grft/core/quadrature.hpp"
 #include "grft/dem/run.hpp"
 
 namespace grft::dem {
@@ -52,6 +53,8 @@ bool BedOptions::IsValid(std::string* error) const {
     return fail("max_settle_time_s = " + FormatNumber(max_settle_time_s) + " is outside [1e-3, 1e4] s");
   if (!in(steps_per_contact, 10, 1e4))
     return fail("steps_per_contact = " + FormatNumber(steps_per_contact) + " is outside [10, 1e4]");
+  if (!in(settle_spring_ratio, 0, 10))
+    return fail("settle_spring_ratio = " + FormatNumber(settle_spring_ratio) + " is outside [0, 10]");
   if (!in(background_damping_per_s, 0, 1e4))
     return fail("background_damping_per_s = " + FormatNumber(background_damping_per_s) +
                 " is outside [0, 1e4]");
@@ -181,6 +184,7 @@ Simulation PrepareBed(const BedOptions& o, BedResult* result) {
   sc.mu_pp_override = o.packing == Packing::LOOSE ? o.mu_settle_loose : o.mu_settle_close;
   if (sc.mu_pp_override < 0) sc.mu_pp_override = o.medium.mu_pp;
   sc.background_damping_per_s = o.background_damping_per_s;
+  sc.prep_tangential_spring_k = o.settle_spring_ratio * o.medium.hardness_k;
   Simulation sim(sc, std::move(p), eo);
   const Species& s0 = sim.scene().species[0];
   const double ke = o.ke_threshold * s0.mass_kg * g * 2.0 * s0.radius_m;
@@ -189,12 +193,15 @@ Simulation PrepareBed(const BedOptions& o, BedResult* result) {
   // 4. the medium's own friction, no drag
   sim.mutable_scene().mu_pp_override = -1.0;
   sim.mutable_scene().background_damping_per_s = 0.0;
+  sim.mutable_scene().prep_tangential_spring_k = 0.0;
+  const BedInfo settled = MeasureBed(sim);
   sim.RecomputeForces();
   RunResult r2;
   if (r1.status != RunStatus::INTERRUPTED)
     r2 = Settle(sim, 0.02, o.max_settle_time_s, ke, o.progress, "dem bed: relax");
   res.settle_time_s = sim.time();
   res.info = MeasureBed(sim);
+  res.settled_volume_fraction = settled.volume_fraction;
   if (r1.status == RunStatus::INTERRUPTED || r2.status == RunStatus::INTERRUPTED) {
     res.status = BedStatus::NOT_SETTLED;
     res.message = "interrupted";
@@ -210,6 +217,52 @@ Simulation PrepareBed(const BedOptions& o, BedResult* result) {
   }
   if (result) *result = res;
   return sim;
+}
+
+namespace {
+// Volume of the part of a sphere of radius r (centre at the origin) with
+// x > u and y > v: ∫_u^r (area of the disk of radius √(r² − x²) beyond the
+// chord at y = v) dx, by 32-point Gauss–Legendre (the integrand is smooth
+// except for a square-root edge; relative error < 1e-4, far below φ's
+// statistical error).
+double TwoFaceOverlap(double r, double u, double v) {
+  static const GaussLegendre gl(32);
+  const double a = std::max(u, -r);
+  if (a >= r) return 0.0;
+  return gl.Integrate(
+      [&](double x) {
+        const double rho2 = std::max(r * r - x * x, 0.0), rho = std::sqrt(rho2);
+        if (v >= rho) return 0.0;
+        if (v <= -rho) return M_PI * rho2;
+        return rho2 * std::acos(v / rho) - v * std::sqrt(rho2 - v * v);
+      },
+      a, r);
+}
+}  // namespace
+
+double SphereVolumeInBox(Vec3 c, double r, Vec3 lo, Vec3 hi) {
+  // Signed distances of the centre from the six faces (> 0: inside); per
+  // axis the nearer face (the window is wider than 2r, so at most one face
+  // per axis cuts the sphere).
+  const double lo_c[3] = {c.x - lo.x, c.y - lo.y, c.z - lo.z};
+  const double hi_c[3] = {hi.x - c.x, hi.y - c.y, hi.z - c.z};
+  double dist[3];
+  for (int a = 0; a < 3; ++a) {
+    dist[a] = std::min(lo_c[a], hi_c[a]);
+    if (dist[a] <= -r) return 0.0;  // entirely outside
+  }
+  // Inclusion–exclusion: sphere − caps beyond each face + the parts beyond
+  // two faces (subtracted twice). The parts beyond three faces (corners of
+  // the window) are neglected: a relative error of order 8 r³ / V_window.
+  double v = 4.0 / 3.0 * M_PI * r * r * r;
+  for (int a = 0; a < 3; ++a) {
+    if (dist[a] >= r) continue;
+    const double hcap = r - dist[a];  // height of the cap beyond the face
+    v -= M_PI * hcap * hcap * (3.0 * r - hcap) / 3.0;
+    for (int b = a + 1; b < 3; ++b)
+      if (dist[b] < r) v += TwoFaceOverlap(r, dist[a], dist[b]);
+  }
+  return std::max(v, 0.0);
 }
 
 BedInfo MeasureBed(const Simulation& sim) {
@@ -235,20 +288,19 @@ BedInfo MeasureBed(const Simulation& sim) {
   const double mx = std::min(2.0 * d, 0.25 * lx), my = std::min(2.0 * d, 0.25 * ly);
   for (int pass = 0; pass < 2; ++pass) {
     const double z0 = std::min(2.0 * d, 0.25 * h), top = h - std::min(3.0 * d, 0.25 * h);
-    const double x0 = mx, x1 = lx - mx, y0 = my, y1 = ly - my;
+    const Vec3 lo{mx, my, z0}, hi{lx - mx, ly - my, top};
     double vol = 0.0;
     long count = 0;
-    if (x1 > x0 && y1 > y0 && top > z0) {
+    if (hi.x > lo.x && hi.y > lo.y && hi.z > lo.z) {
       for (std::size_t i = 0; i < p.size(); ++i) {
+        const double r = sc.species[p.species[i]].radius_m;
+        vol += SphereVolumeInBox(p.x[i], r, lo, hi);
         const Vec3 x = p.x[i];
-        if (x.x >= x0 && x.x < x1 && x.y >= y0 && x.y < y1 && x.z >= z0 && x.z < top) {
-          const double r = sc.species[p.species[i]].radius_m;
-          vol += 4.0 / 3.0 * M_PI * r * r * r;
+        if (x.x >= lo.x && x.x < hi.x && x.y >= lo.y && x.y < hi.y && x.z >= lo.z && x.z < hi.z)
           ++count;
-        }
       }
       if (count == 0) break;
-      info.volume_fraction = vol / ((x1 - x0) * (y1 - y0) * (top - z0));
+      info.volume_fraction = vol / ((hi.x - lo.x) * (hi.y - lo.y) * (hi.z - lo.z));
       info.window_particles = count;
       info.height_m = vol_total / (lx * ly * info.volume_fraction);
       h = info.height_m;

@@ -55,6 +55,9 @@ struct BedOptions {
   double mu_settle_loose = 0.5;
   double mu_settle_close = -1.0;   ///< negative: the medium's μ_pp
   double background_damping_per_s = 10.0;
+  /// Tangential-spring stiffness during settling (stage 3) as a fraction of
+  /// the medium's k (static friction, contact.hpp); 0: Eq. 29's friction only.
+  double settle_spring_ratio = 1.0;
   double ke_threshold = 1e-4;      ///< in units of m g d per particle
   double max_settle_time_s = 2.0;  ///< simulated time limit per settling stage
   double steps_per_contact = 40.0;
@@ -84,14 +87,26 @@ struct BedResult {
   BedInfo info;
   long relax_iterations = -1;
   double settle_time_s = -1.0;
+  /// φ at the end of stage 3 (settling friction), before the relaxation
+  /// with the medium's own law.
+  double settled_volume_fraction = -1.0;
   std::string BriefReport() const;
 };
 
 /// Prepares a bed; the simulation holds it afterwards (real μ_pp, no drag).
 Simulation PrepareBed(const BedOptions& options, BedResult* result);
 
-/// Measures a bed in its container (box lx, ly from the scene).
+/// Measures a bed in its container (box lx, ly from the scene). φ is the
+/// particle volume inside the interior window (each sphere's part inside
+/// it: SphereVolumeInBox) over the window volume.
 BedInfo MeasureBed(const Simulation& sim);
+
+/// Volume of the part of a sphere (centre c, radius r) inside the box
+/// [lo, hi] (each side longer than 2r): the sphere minus the caps beyond
+/// each face (π h² (3r − h)/3), plus the parts beyond two faces at the box's
+/// edges (subtracted twice); the parts beyond three faces (corners) are
+/// neglected, an error of order 8 r³ / box volume.
+double SphereVolumeInBox(Vec3 c, double r, Vec3 lo, Vec3 hi);
 
 /// Total vertical force transmitted by particle–particle contacts across the
 /// horizontal plane at height z (pairs with centres on either side) [N].

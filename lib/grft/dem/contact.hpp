@@ -21,9 +21,15 @@
 // v* = μ F_n / γ_t ≈ μ k δ / (x_t G_n) (about 3 mm/s for the 6 mm medium at
 // bed-bottom loads with x_t = 20).
 //
-// No rotation (Sec. 3.2.1: "Rotation was not considered"). A history
-// (tangential spring) model would add one Vec3 of state per neighbor-list
-// entry and a second kernel next to TangentialForce(); nothing else changes.
+// No rotation (Sec. 3.2.1: "Rotation was not considered").
+//
+// Static friction for bed preparation only (not part of Eq. 29, not used in
+// runs): TangentialSpringForce() adds a tangential spring (Cundall & Strack
+// 1979) with one Vec3 of state per neighbor-list entry, the accumulated
+// tangential displacement ξ. Eq. 29's friction has no static part, so a
+// loaded contact creeps at v = F_t/γ_t and a settling bed keeps compacting;
+// with the spring a contact can hold a tangential load up to μ F_n at rest,
+// which is what lets a poured bed arrest at a loose packing (bed.hpp).
 #pragma once
 
 #include <cmath>
@@ -74,6 +80,31 @@ inline Vec3 ContactForce(const ContactParams& p, Vec3 n, double delta, Vec3 v_re
     f += TangentialForce(p, fn, sqrt_delta, vt);
   }
   return f;
+}
+
+/// Tangential force with static friction (preparation only, see the header):
+///   ξ ← (ξ − (ξ·n) n) + v_t dt        (kept in the current tangent plane)
+///   F_t = −k_t δ^{1/2} ξ − γ_t v_t,    γ_t = x_t G_n δ^{1/2} as above,
+///   |F_t| ≤ μ F_n (Coulomb; on sliding ξ is reset so that equality holds).
+/// k_t δ^{1/2} is a Hertz–Mindlin-like stiffness ∝ the contact radius; with
+/// k_t = k it is 2/3 of the normal stiffness dF_n/dδ = 1.5 k δ^{1/2}, so the
+/// tangential oscillation is resolved by the same time step.
+/// v_rel = v_i − v_partner with n from the partner to i; *xi is the state.
+inline Vec3 TangentialSpringForce(const ContactParams& p, double k_t, double fn,
+                                  double sqrt_delta, Vec3 n, Vec3 vt, double dt, Vec3* xi) {
+  Vec3 s = *xi - Dot(*xi, n) * n;
+  s += dt * vt;
+  const double kts = k_t * sqrt_delta;
+  const double gamma_t = p.x_t * p.gn * sqrt_delta;
+  Vec3 ft = -kts * s - gamma_t * vt;
+  const double fs = p.mu * fn;
+  const double f2 = Dot(ft, ft);
+  if (f2 > fs * fs) {  // sliding: Coulomb limit, spring stretched to match
+    ft = (fs / std::sqrt(f2)) * ft;
+    s = (-1.0 / kts) * (ft + gamma_t * vt);
+  }
+  *xi = s;
+  return ft;
 }
 
 // ---------------------------------------------------------------------------

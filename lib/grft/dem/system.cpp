@@ -38,6 +38,9 @@ bool Scene::IsValid(std::string* error) const {
     if (std::fabs(Norm(w.normal) - 1.0) > 1e-12 || !std::isfinite(w.offset_m) || !(w.mu >= 0))
       return fail("scene: wall '" + w.label + "' needs a unit normal, a finite offset and mu >= 0");
   if (!IsFinite(gravity)) return fail("scene: gravity is not finite");
+  if (!(prep_tangential_spring_k >= 0 && std::isfinite(prep_tangential_spring_k)))
+    return fail("scene: prep_tangential_spring_k = " + FormatNumber(prep_tangential_spring_k) +
+                " must be finite and >= 0");
   if (!(background_damping_per_s >= 0 && std::isfinite(background_damping_per_s)))
     return fail("scene: background_damping_per_s = " + FormatNumber(background_damping_per_s) +
                 " must be finite and >= 0");
@@ -150,6 +153,7 @@ void Simulation::Rebuild(bool allow_reorder) {
   if (allow_reorder && opt_.reorder_every_builds > 0 && builds_ > 0 &&
       builds_ % opt_.reorder_every_builds == 0) {
     const auto order = nl_.SpatialOrder(p_.x, 2.0 * scene_.MaxRadius() + skin_m_);
+    if (scene_.prep_tangential_spring_k > 0.0) reorder_ = order;
     Particles q;
     q.x.resize(n);
     q.v.resize(n);
@@ -173,9 +177,51 @@ void Simulation::Rebuild(bool allow_reorder) {
     inv_mass_[i] = (p_.flags[i] & kFixed) ? 0.0 : 1.0 / scene_.species[p_.species[i]].mass_kg;
   std::vector<double> radius_of;
   for (const Species& s : scene_.species) radius_of.push_back(s.radius_m);
+  // Preparation with static friction: keep the old lists to carry ξ over.
+  const bool carry = scene_.prep_tangential_spring_k > 0.0 &&
+                     spring_.size() == nl_.indices().size() && !spring_.empty();
+  std::vector<std::uint32_t> old_off, old_idx;
+  std::vector<Vec3> old_spring;
+  if (carry) {
+    old_off = nl_.offsets();
+    old_idx = nl_.indices();
+    old_spring.swap(spring_);
+  }
   nl_.Build(p_.x, p_.species, radius_of, skin_m_, opt_.threads, /*full=*/false);
   ResizeExact(pair_force_, nl_.indices().size());
+  if (carry) CarrySpringState(old_off, old_idx, old_spring, reorder_);
+  reorder_.clear();
   ++builds_;
+}
+
+void Simulation::CarrySpringState(const std::vector<std::uint32_t>& old_off,
+                                  const std::vector<std::uint32_t>& old_idx,
+                                  const std::vector<Vec3>& old_spring,
+                                  const std::vector<std::uint32_t>& old_of_new) {
+  const auto& off = nl_.offsets();
+  const auto& idx = nl_.indices();
+  spring_.assign(idx.size(), Vec3{});
+  auto old_index = [&](std::uint32_t i) { return old_of_new.empty() ? i : old_of_new[i]; };
+  auto find = [&](std::uint32_t a, std::uint32_t b) -> long {
+    for (std::uint32_t q = old_off[a]; q < old_off[a + 1]; ++q)
+      if (old_idx[q] == b) return q;
+    return -1;
+  };
+  const std::size_t n = off.size() - 1;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint32_t oi = old_index(static_cast<std::uint32_t>(i));
+    for (std::uint32_t k = off[i]; k < off[i + 1]; ++k) {
+      const std::uint32_t oj = old_index(idx[k]);
+      // ξ of entry (i, j) is the displacement of i relative to j.
+      if (oi < oj) {
+        const long q = find(oi, oj);
+        if (q >= 0) spring_[k] = old_spring[static_cast<std::size_t>(q)];
+      } else {
+        const long q = find(oj, oi);
+        if (q >= 0) spring_[k] = -old_spring[static_cast<std::size_t>(q)];
+      }
+    }
+  }
 }
 
 namespace {
@@ -273,6 +319,14 @@ void Simulation::ComputeForces(bool kick) {
   int bad = 0;
   // Intruder forces (after the pair passes) must enter before the kick.
   const bool fuse_kick = kick && intruders_.empty();
+  const double k_spring = scene_.prep_tangential_spring_k;
+  const bool spring = k_spring > 0.0 && pp.mu > 0.0;
+  if (!spring) {
+    std::vector<Vec3>().swap(spring_);
+  } else if (spring_.size() != nl_.indices().size()) {
+    spring_.assign(nl_.indices().size(), Vec3{});
+  }
+  Vec3* xi_state = spring_.data();
   double inv_diam[256];  // 1 / (2 r) per species: overlap as a fraction of the smaller diameter
   for (std::size_t q = 0; q < scene_.species.size(); ++q) inv_diam[q] = 0.5 / radius[q];
   // Gravity (and the preparation drag), then the pair forces in list order,
@@ -325,8 +379,10 @@ void Simulation::ComputeForces(bool kick) {
   while (i < i_end) {
     const std::size_t ib = i;
     const std::uint32_t row = off[i + 1] - off[i];
-    if (row > static_cast<std::uint32_t>(PairBatch::kCap)) {
-      // A row longer than a batch (only in pathological packings): scalar.
+    if (spring || row > static_cast<std::uint32_t>(PairBatch::kCap)) {
+      // Scalar path: bed preparation with static friction (the spring state
+      // ξ of entry k belongs to row i only), or a row longer than a batch
+      // (only in pathological packings).
       Vec3 fi = body_force(i);
       const Vec3 xi = x[i];
       const double ri = radius[sp[i]];
@@ -338,10 +394,23 @@ void Simulation::ComputeForces(bool kick) {
         const double r2 = Dot(d, d);
         if (r2 >= rs * rs) {
           pf[k] = Vec3{};
+          if (spring) xi_state[k] = Vec3{};  // contact lost: the spring relaxes
           continue;
         }
         const double r = std::sqrt(r2);
-        const Vec3 fc = ContactForce(pp, (1.0 / r) * d, rs - r, v[i] - v[j], &fn);  // Eq. 29
+        const Vec3 nrm = (1.0 / r) * d;
+        Vec3 fc;
+        if (spring) {
+          const double delta = rs - r;
+          const double sd = std::sqrt(delta);
+          const Vec3 vr = v[i] - v[j];
+          const double vn = Dot(vr, nrm);
+          fn = NormalForce(pp, delta, sd, vn);  // Eq. 29, normal
+          fc = fn * nrm + TangentialSpringForce(pp, k_spring, fn, sd, nrm, vr - vn * nrm,
+                                                opt_.dt_s, &xi_state[k]);
+        } else {
+          fc = ContactForce(pp, nrm, rs - r, v[i] - v[j], &fn);  // Eq. 29
+        }
         pf[k] = fc;
         fi += fc;
         max_ov = std::max(max_ov, (rs - r) * std::max(inv_diam[sp[i]], inv_diam[sp[j]]));
@@ -512,6 +581,7 @@ std::size_t Simulation::MemoryBytes() const {
   return (p_.x.capacity() + p_.v.capacity() + p_.f.capacity()) * sizeof(Vec3) +
          p_.id.capacity() * 4 + p_.species.capacity() +
          p_.flags.capacity() + inv_mass_.capacity() * 8 + pair_force_.capacity() * sizeof(Vec3) +
+         spring_.capacity() * sizeof(Vec3) + reorder_.capacity() * 4 +
          nl_.MemoryBytes();
 }
 

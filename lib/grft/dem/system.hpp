@@ -101,6 +101,11 @@ struct Scene {
   double background_damping_per_s = 0.0;
   /// Friction μ_pp override used during settling (negative: the medium's).
   double mu_pp_override = -1.0;
+  /// Bed preparation only: stiffness k_t of a tangential spring (static
+  /// friction, contact.hpp TangentialSpringForce) between particles, in the
+  /// units of k; 0 (runs, and every saved state): Eq. 29 as in the thesis.
+  /// Not saved in states (io.hpp): a restored simulation has none.
+  double prep_tangential_spring_k = 0.0;
 
   bool IsValid(std::string* error) const;
   ContactParams ParticleParticle() const;
@@ -178,6 +183,12 @@ class Simulation {
 
  private:
   void Rebuild(bool allow_reorder);
+  /// Maps the spring state ξ of the old lists onto the new ones (by pair;
+  /// old_of_new: the re-sort permutation, empty if none).
+  void CarrySpringState(const std::vector<std::uint32_t>& old_off,
+                        const std::vector<std::uint32_t>& old_idx,
+                        const std::vector<Vec3>& old_spring,
+                        const std::vector<std::uint32_t>& old_of_new);
   /// Forces at the current x, v; with kick, also the closing half kick of
   /// velocity Verlet (fused to save a pass over the arrays).
   void ComputeForces(bool kick = false);
@@ -189,6 +200,10 @@ class Simulation {
   NeighborList nl_;
   std::vector<double> inv_mass_;   // per particle (0 for fixed)
   std::vector<Vec3> pair_force_;   // force on i of half-list entry k (i < j)
+  // Preparation only: tangential-spring state ξ per half-list entry (empty
+  // when Scene::prep_tangential_spring_k == 0), carried over list rebuilds.
+  std::vector<Vec3> spring_;
+  std::vector<std::uint32_t> reorder_;  // last re-sort, for CarrySpringState
   std::vector<std::shared_ptr<Intruder>> intruders_;
   long step_ = 0;
   long builds_ = 0;
