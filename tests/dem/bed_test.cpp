@@ -25,9 +25,15 @@ BedOptions SmallBed(Packing packing, int threads) {
   return o;
 }
 
+// Relaxed in the medium's own law (Eq. 29, no spring): static in the law the
+// pressure test evaluates.
 const Simulation& LooseBed() {
   static BedResult result;
-  static Simulation sim = PrepareBed(SmallBed(Packing::LOOSE, 1), &result);
+  static Simulation sim = [] {
+    BedOptions o = SmallBed(Packing::LOOSE, 1);
+    o.relax_with_medium_law = true;
+    return PrepareBed(o, &result);
+  }();
   static bool printed = [] {
     std::printf("small loose bed: %s, relax iterations %ld\n", result.BriefReport().c_str(),
                 result.relax_iterations);
@@ -60,13 +66,38 @@ TEST(DemBed, SettledBedTransmitsItsWeightAndPressureGrowsWithDepth) {
 
 TEST(DemBed, LoosePackingVolumeFraction) {
   const BedInfo info = MeasureBed(LooseBed());
-  std::printf("loose: phi = %.4f (window %ld particles), height %.4f m\n", info.volume_fraction,
-              info.window_particles, info.height_m);
-  // A bed only ~5 d deep has few interior grains; the full-size check is in
-  // docs/validation.md (section 7). Here: a dense random packing, not a lattice.
+  std::printf("loose, relaxed in Eq. 29: phi = %.4f (window %ld particles), height %.4f m\n",
+              info.volume_fraction, info.window_particles, info.height_m);
+  // A bed only ~5 d deep has few interior grains: a dense random packing,
+  // not a lattice; the packing targets are checked on larger beds below.
   EXPECT_GT(info.volume_fraction, 0.54);
-  EXPECT_LT(info.volume_fraction, 0.64);
+  EXPECT_LT(info.volume_fraction, 0.66);
   EXPECT_LT(info.max_overlap_fraction, 0.01);
+}
+
+// The thesis's packings (Sec. 2.2, Table 1: loose 0.58-0.60, close 0.62-0.63)
+// on ~1800-grain beds (13.5 x 13.5 x 8.5 d, ~450-500 grains in the window;
+// seed-to-seed spread about ±0.006): loose settles with static friction
+// μ = 0.2, close with static friction at the medium's own μ_pp (bed.hpp).
+TEST(DemBed, LooseAndClosePackingsReachTheThesisVolumeFractions) {
+  for (Packing packing : {Packing::LOOSE, Packing::CLOSE}) {
+    BedOptions o = SmallBed(packing, 1);
+    o.lx_m = o.ly_m = 0.08;
+    o.height_m = 0.05;
+    BedResult r;
+    const Simulation s = PrepareBed(o, &r);
+    std::printf("%s: %s, window %ld grains\n", PackingToString(packing).c_str(),
+                r.BriefReport().c_str(), r.info.window_particles);
+    EXPECT_EQ(r.status, BedStatus::SETTLED) << r.BriefReport();
+    EXPECT_GT(r.info.window_particles, 400);
+    if (packing == Packing::LOOSE) {
+      EXPECT_GT(r.info.volume_fraction, 0.575);
+      EXPECT_LT(r.info.volume_fraction, 0.605);
+    } else {
+      EXPECT_GT(r.info.volume_fraction, 0.615);
+      EXPECT_LT(r.info.volume_fraction, 0.635);
+    }
+  }
 }
 
 TEST(DemBed, SameSeedSameBedForOneAndTwoThreadsAndSaveLoadRoundTrip) {

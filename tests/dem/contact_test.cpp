@@ -194,5 +194,73 @@ TEST(DemContact, FrictionIsCoulombWhileSlidingAndViscousNearZero) {
   EXPECT_NEAR(TangentialForce(p, fn, sd, {v_star * (1 - 1e-9), 0, 0}).x, -0.1 * fn, 1e-10);
 }
 
+// Preparation-only static friction (contact.hpp, TangentialSpringForce):
+// at a constant tangential velocity the force is the spring k_t δ^{1/2} ξ
+// with ξ = v_t t plus the damper γ_t v_t, until it reaches the Coulomb limit
+// μ F_n, where it stays (the spring is reset to match).
+TEST(DemContact, TangentialSpringGrowsLinearlyThenSlidesAtCoulomb) {
+  const Medium m = LoadMedium(MediumPath("plastic-6mm"));
+  const ContactParams p = m.ParticleParticle();
+  const double delta = 2e-5, sd = std::sqrt(delta), fn = m.hardness_k * delta * sd;
+  const double kt = m.hardness_k, dt = 1e-5, vt = 1e-3;
+  const Vec3 n{0, 0, 1}, v{vt, 0, 0};
+  const double gamma_t = p.x_t * p.gn * sd;
+  Vec3 xi{};
+  bool slid = false;
+  for (int step = 1; step <= 20000; ++step) {
+    const Vec3 f = TangentialSpringForce(p, kt, fn, sd, n, v, dt, &xi);
+    const double elastic = kt * sd * vt * dt * step + gamma_t * vt;
+    if (elastic <= p.mu * fn) {
+      ASSERT_NEAR(-f.x, elastic, 1e-9 * elastic) << "step " << step;
+    } else {
+      ASSERT_NEAR(-f.x, p.mu * fn, 1e-12 * fn) << "step " << step;
+      slid = true;
+    }
+    ASSERT_EQ(f.y, 0.0);
+    ASSERT_EQ(f.z, 0.0);
+  }
+  EXPECT_TRUE(slid);
+  // A spring stretched out of the tangent plane is projected back into it.
+  Vec3 tilted{1e-6, 0, 1e-6};
+  TangentialSpringForce(p, kt, fn, sd, n, Vec3{}, dt, &tilted);
+  EXPECT_EQ(tilted.z, 0.0);
+}
+
+// A grain resting on a glued grain under gravity tilted by θ with
+// tan θ = μ/2: Eq. 29's friction (viscous below v*) lets it creep at
+// v = m g sin θ / γ_t, the preparation spring holds it at the elastic
+// displacement ξ = m g sin θ / (k_t δ^{1/2}).
+TEST(DemContact, SpringHoldsAGrainThatEq29LetsCreep) {
+  const Medium m = LoadMedium(MediumPath("plastic-6mm"));
+  double xi_elastic = 0;
+  auto drift = [&](bool spring, double* v_creep) {
+    Scene sc = OneSpeciesScene(m);
+    const double r = sc.species[0].radius_m, mass = sc.species[0].mass_kg;
+    const double th = std::atan(0.5 * m.mu_pp);
+    sc.gravity = {9.81 * std::sin(th), 0, -9.81 * std::cos(th)};
+    if (spring) sc.prep_tangential_spring_k = m.hardness_k;
+    const double delta = std::pow(mass * 9.81 * std::cos(th) / m.hardness_k, 2.0 / 3.0);
+    EngineOptions eo;
+    eo.dt_s = ChooseTimeStep(sc, 1.0, 40);
+    Particles p;
+    p.Add({0, 0, 0}, {}, 0, kFixed);
+    p.Add({0, 0, 2 * r - delta}, {}, 0);
+    Simulation s(sc, p, eo);
+    s.RecomputeForces();
+    s.Advance(static_cast<long>(0.05 / eo.dt_s));
+    *v_creep = mass * 9.81 * std::sin(th) / (m.tangential_damping_ratio * m.damping_gn * std::sqrt(delta));
+    xi_elastic = mass * 9.81 * std::sin(th) / (m.hardness_k * std::sqrt(delta));
+    return s.particles().x[1].x;  // lateral displacement after 0.05 s
+  };
+  double v_creep = 0;
+  const double creep = drift(false, &v_creep);
+  const double held = drift(true, &v_creep);
+  std::printf("lateral drift in 0.05 s: Eq. 29 %.3g m (creep prediction %.3g m), spring %.3g m "
+              "(elastic %.3g m)\n", creep, v_creep * 0.05, held, xi_elastic);
+  EXPECT_NEAR(creep / (v_creep * 0.05), 1.0, 0.2);
+  EXPECT_NEAR(held / xi_elastic, 1.0, 0.1);
+  EXPECT_LT(std::fabs(held), 0.02 * creep);
+}
+
 }  // namespace
 }  // namespace grft::dem

@@ -4,12 +4,21 @@
 // 20° ± 2° in experiment). A tool-size experiment, not a test:
 //
 //   bench_dem_repose [--medium data/media/glass-3mm.toml] [--box 0.05x0.02x0.025]
-//                    [--tilt-deg 30] [--rate-deg-s 20] [--hold-s 1.0] [--seed 3]
+//                    [--tilt-deg 30] [--rate-deg-s 20] [--hold-s 2.0] [--seed 3]
+//                    [--ke-stop 1e-4] [--threads 1]
 //
 // A loose bed is prepared, gravity is rotated in the x-z plane (the container
 // tilts) at the given rate up to the tilt, held, and the surface angle to the
 // (lab) horizontal is fitted from the column tops over the middle 80 % of the
 // container length.
+//
+// Stopping rule ("post avalanche"): the avalanche is over at the first time
+// t_stop after the tilt is reached at which the kinetic energy per particle
+// has fallen below ke_stop · m g d (m, d of the small grain; the same
+// criterion as a settled bed, bed.hpp) and the surface angle has changed by
+// less than 0.5° over the last 0.1 s. The angle at t_stop is the result; the
+// run continues to --hold-s and prints the angle every 0.1 s so that the
+// slow creep afterwards (Eq. 29 has no static friction) is on record too.
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -50,7 +59,8 @@ double SurfaceAngleDeg(const Simulation& s, double tilt_rad) {
 int main(int argc, char** argv) {
   std::string medium = std::string(GRFT_SOURCE_DIR) + "/data/media/glass-3mm.toml";
   std::string box = "0.05x0.02x0.025";
-  double tilt_deg = 30, rate = 20, hold = 1.0;
+  double tilt_deg = 30, rate = 20, hold = 2.0, ke_stop = 1e-4;
+  int threads = 1;
   unsigned long seed = 3;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i], v = argv[i + 1];
@@ -60,13 +70,15 @@ int main(int argc, char** argv) {
     else if (a == "--rate-deg-s") rate = std::stod(v);
     else if (a == "--hold-s") hold = std::stod(v);
     else if (a == "--seed") seed = std::stoul(v);
+    else if (a == "--ke-stop") ke_stop = std::stod(v);
+    else if (a == "--threads") threads = std::stoi(v);
   }
   try {
     BedOptions o;
     o.medium = LoadMedium(medium);
     std::sscanf(box.c_str(), "%lfx%lfx%lf", &o.lx_m, &o.ly_m, &o.height_m);
     o.seed = seed;
-    o.threads = 1;
+    o.threads = threads;
     BedResult r;
     Simulation s = PrepareBed(o, &r);
     std::printf("bed: %s\n", r.BriefReport().c_str());
@@ -79,11 +91,32 @@ int main(int argc, char** argv) {
       s.mutable_scene().gravity = {-g * std::sin(th), 0, -g * std::cos(th)};
       s.Advance(100);
     }
-    for (int k = 1; k <= 4; ++k) {
-      s.Advance(static_cast<long>(0.25 * hold / dt));
-      std::printf("tilt %.1f deg, hold %.2f s: surface angle to the horizontal %.2f deg, KE %.3g J\n",
-                  tilt_deg, 0.25 * k * hold, SurfaceAngleDeg(s, tilt), s.KineticEnergy());
+    const Species& s0 = s.scene().species[0];
+    const double ke_thr = ke_stop * s0.mass_kg * g * 2.0 * s0.radius_m;
+    const long chunk = static_cast<long>(0.1 / dt);
+    double prev_angle = SurfaceAngleDeg(s, tilt), t_stop = -1, angle_stop = NAN;
+    std::printf("reached the tilt of %.1f deg at t = %.3f s; surface angle %.2f deg\n", tilt_deg,
+                s.time(), prev_angle);
+    std::printf("hold[s]  angle[deg]  KE/particle[m g d]\n");
+    const int n_chunks = static_cast<int>(std::lround(hold / 0.1));
+    for (int k = 1; k <= n_chunks; ++k) {
+      s.Advance(chunk);
+      const double angle = SurfaceAngleDeg(s, tilt);
+      const double ke = s.KineticEnergy() / static_cast<double>(s.particles().size());
+      std::printf("%7.2f  %10.2f  %18.3g\n", 0.1 * k, angle, ke / (ke_thr / ke_stop));
+      if (t_stop < 0 && ke < ke_thr && std::fabs(angle - prev_angle) < 0.5) {
+        t_stop = 0.1 * k;
+        angle_stop = angle;
+      }
+      prev_angle = angle;
+      std::fflush(stdout);
     }
+    if (t_stop > 0)
+      std::printf("post-avalanche angle of repose: %.2f deg at %.2f s after reaching the tilt "
+                  "(KE/particle < %.3g m g d and |d angle| < 0.5 deg per 0.1 s)\n",
+                  angle_stop, t_stop, ke_stop);
+    else
+      std::printf("the stopping rule was not met within %.2f s of hold\n", hold);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_dem_repose: %s\n", e.what());
     return 1;

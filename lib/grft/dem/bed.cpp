@@ -190,18 +190,19 @@ Simulation PrepareBed(const BedOptions& o, BedResult* result) {
   const double ke = o.ke_threshold * s0.mass_kg * g * 2.0 * s0.radius_m;
   const double t_fall = std::sqrt(2.0 * h_place / g);
   RunResult r1 = Settle(sim, 1.5 * t_fall, o.max_settle_time_s, ke, o.progress, "dem bed: settle");
-  // 4. the medium's own friction, no drag
+  // 4. hand-off to the medium's own law (Eq. 29 with μ_pp, no spring, no
+  // drag); optionally relax in it until the kinetic energy is low again.
   sim.mutable_scene().mu_pp_override = -1.0;
   sim.mutable_scene().background_damping_per_s = 0.0;
   sim.mutable_scene().prep_tangential_spring_k = 0.0;
-  const BedInfo settled = MeasureBed(sim);
+  res.settled_volume_fraction = MeasureBed(sim).volume_fraction;
   sim.RecomputeForces();
   RunResult r2;
-  if (r1.status != RunStatus::INTERRUPTED)
+  r2.status = RunStatus::KINETIC_ENERGY_REACHED;
+  if (o.relax_with_medium_law && r1.status != RunStatus::INTERRUPTED)
     r2 = Settle(sim, 0.02, o.max_settle_time_s, ke, o.progress, "dem bed: relax");
   res.settle_time_s = sim.time();
   res.info = MeasureBed(sim);
-  res.settled_volume_fraction = settled.volume_fraction;
   if (r1.status == RunStatus::INTERRUPTED || r2.status == RunStatus::INTERRUPTED) {
     res.status = BedStatus::NOT_SETTLED;
     res.message = "interrupted";

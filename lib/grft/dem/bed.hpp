@@ -52,12 +52,20 @@ struct BedOptions {
   Packing packing = Packing::LOOSE;
   std::uint64_t seed = 1;
   double place_fraction = 0.35;    ///< φ during random placement
-  double mu_settle_loose = 0.5;
-  double mu_settle_close = -1.0;   ///< negative: the medium's μ_pp
+  /// Friction during settling (with the tangential spring, i.e. static
+  /// friction); chosen so that the settled beds reach the thesis's φ
+  /// (docs/dem.md, Beds). Negative: the medium's μ_pp.
+  double mu_settle_loose = 0.2;
+  double mu_settle_close = -1.0;
   double background_damping_per_s = 10.0;
   /// Tangential-spring stiffness during settling (stage 3) as a fraction of
   /// the medium's k (static friction, contact.hpp); 0: Eq. 29's friction only.
   double settle_spring_ratio = 1.0;
+  /// After settling, continue in the medium's own law (Eq. 29 with μ_pp, no
+  /// static friction) until the kinetic energy is below the threshold again.
+  /// Off by default: the bed is handed off at the settled φ. On, it
+  /// compacts to φ ≈ 0.63-0.64 whatever the packing (docs/dem.md, Beds).
+  bool relax_with_medium_law = false;
   double ke_threshold = 1e-4;      ///< in units of m g d per particle
   double max_settle_time_s = 2.0;  ///< simulated time limit per settling stage
   double steps_per_contact = 40.0;
