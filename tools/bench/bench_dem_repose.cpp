@@ -4,7 +4,7 @@
 // 20° ± 2° in experiment). A tool-size experiment, not a test:
 //
 //   bench_dem_repose [--medium data/media/glass-3mm.toml] [--box 0.05x0.02x0.025]
-//                    [--tilt-deg 30] [--rate-deg-s 20] [--hold-s 2.0] [--seed 3]
+//                    [--tilt-deg 30] [--rate-deg-s 20] [--hold-s 3.0] [--seed 3]
 //                    [--ke-stop 1e-4] [--threads 1]
 //
 // A loose bed is prepared, gravity is rotated in the x-z plane (the container
@@ -12,11 +12,13 @@
 // (lab) horizontal is fitted from the column tops over the middle 80 % of the
 // container length.
 //
-// Stopping rule ("post avalanche"): the avalanche is over at the first time
-// t_stop after the tilt is reached at which the kinetic energy per particle
-// has fallen below ke_stop · m g d (m, d of the small grain; the same
-// criterion as a settled bed, bed.hpp) and the surface angle has changed by
-// less than 0.5° over the last 0.1 s. The angle at t_stop is the result; the
+// Stopping rule ("post avalanche"): an avalanche is under way once the
+// kinetic energy per particle exceeds 10 ke_stop · m g d (m, d of the small
+// grain); it is over at the first later time t_stop at which the kinetic
+// energy per particle has fallen below ke_stop · m g d (the criterion of a
+// settled bed, bed.hpp) and the surface angle has changed by less than 0.5°
+// over the last 0.5 s (i.e. it moves slower than 1°/s: Eq. 29 has no static
+// friction, so the slope never stops creeping entirely). The angle at t_stop is the result; the
 // run continues to --hold-s and prints the angle every 0.1 s so that the
 // slow creep afterwards (Eq. 29 has no static friction) is on record too.
 #include <cmath>
@@ -59,7 +61,7 @@ double SurfaceAngleDeg(const Simulation& s, double tilt_rad) {
 int main(int argc, char** argv) {
   std::string medium = std::string(GRFT_SOURCE_DIR) + "/data/media/glass-3mm.toml";
   std::string box = "0.05x0.02x0.025";
-  double tilt_deg = 30, rate = 20, hold = 2.0, ke_stop = 1e-4;
+  double tilt_deg = 30, rate = 20, hold = 3.0, ke_stop = 1e-4;
   int threads = 1;
   unsigned long seed = 3;
   for (int i = 1; i + 1 < argc; i += 2) {
@@ -86,17 +88,23 @@ int main(int argc, char** argv) {
     const double tilt = tilt_deg * M_PI / 180, w = rate * M_PI / 180;
     double th = 0;
     std::printf("surface angle before tilting: %.2f deg\n", SurfaceAngleDeg(s, 0));
+    double ke_tilt_max = 0;
     while (th < tilt) {
       th = std::min(tilt, th + w * 100 * dt);
       s.mutable_scene().gravity = {-g * std::sin(th), 0, -g * std::cos(th)};
       s.Advance(100);
+      ke_tilt_max = std::max(ke_tilt_max, s.KineticEnergy() / static_cast<double>(s.particles().size()));
     }
     const Species& s0 = s.scene().species[0];
     const double ke_thr = ke_stop * s0.mass_kg * g * 2.0 * s0.radius_m;
     const long chunk = static_cast<long>(0.1 / dt);
     double prev_angle = SurfaceAngleDeg(s, tilt), t_stop = -1, angle_stop = NAN;
+    bool avalanche = false;
+    std::vector<double> angles{prev_angle};
     std::printf("reached the tilt of %.1f deg at t = %.3f s; surface angle %.2f deg\n", tilt_deg,
                 s.time(), prev_angle);
+    std::printf("largest KE/particle while tilting: %.3g m g d\n", ke_tilt_max / (ke_thr / ke_stop));
+    if (ke_tilt_max > 10.0 * ke_thr) avalanche = true;
     std::printf("hold[s]  angle[deg]  KE/particle[m g d]\n");
     const int n_chunks = static_cast<int>(std::lround(hold / 0.1));
     for (int k = 1; k <= n_chunks; ++k) {
@@ -104,7 +112,11 @@ int main(int argc, char** argv) {
       const double angle = SurfaceAngleDeg(s, tilt);
       const double ke = s.KineticEnergy() / static_cast<double>(s.particles().size());
       std::printf("%7.2f  %10.2f  %18.3g\n", 0.1 * k, angle, ke / (ke_thr / ke_stop));
-      if (t_stop < 0 && ke < ke_thr && std::fabs(angle - prev_angle) < 0.5) {
+      if (ke > 10.0 * ke_thr) avalanche = true;
+      angles.push_back(angle);
+      const std::size_t na = angles.size();
+      if (avalanche && t_stop < 0 && ke < ke_thr && na > 5 &&
+          std::fabs(angle - angles[na - 6]) < 0.5) {
         t_stop = 0.1 * k;
         angle_stop = angle;
       }
@@ -113,10 +125,11 @@ int main(int argc, char** argv) {
     }
     if (t_stop > 0)
       std::printf("post-avalanche angle of repose: %.2f deg at %.2f s after reaching the tilt "
-                  "(KE/particle < %.3g m g d and |d angle| < 0.5 deg per 0.1 s)\n",
+                  "(KE/particle < %.3g m g d and |d angle| < 0.5 deg over 0.5 s)\n",
                   angle_stop, t_stop, ke_stop);
     else
-      std::printf("the stopping rule was not met within %.2f s of hold\n", hold);
+      std::printf("the stopping rule was not met within %.2f s of hold (avalanche %s)\n", hold,
+                  avalanche ? "seen" : "not seen");
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_dem_repose: %s\n", e.what());
     return 1;
