@@ -306,6 +306,8 @@ void Simulation::ComputeForces(bool kick) {
     wn[w] = scene_.walls[w].normal;
     woff[w] = scene_.walls[w].offset_m;
   }
+  UpdateWallReach();
+  const std::uint16_t* reach = wall_reach_.data();
   const Vec3* x = p_.x.data();
   const Vec3* v = p_.v.data();
   Vec3* f = p_.f.data();
@@ -339,7 +341,10 @@ void Simulation::ComputeForces(bool kick) {
     if (batch)
       for (int c = c0; c < c1; ++c) fi += Vec3{batch->ox[c], batch->oy[c], batch->oz[c]};
     double fn;
-    for (std::size_t w = 0; w < nw; ++w) {
+    // Only the walls that particle i can reach before the next list build
+    // (wall_reach_); the others contribute exactly nothing.
+    for (std::uint32_t bits = reach[i]; bits != 0; bits &= bits - 1) {
+      const int w = __builtin_ctz(bits);
       const double s = Dot(wn[w], xi) - woff[w];
       if (s >= ri) continue;
       const double delta = ri - s;
@@ -511,6 +516,35 @@ void Simulation::ComputeForces(bool kick) {
   non_finite_ = bad != 0;
 }
 
+void Simulation::UpdateWallReach() {
+  // Between list builds every particle stays within skin/2 of its position
+  // at the build, so a wall farther than r + skin/2 from that position
+  // cannot touch it (the margin is a full skin). Recomputed after every
+  // build and whenever the walls change (mutable_scene()).
+  const std::size_t n = p_.size();
+  const auto& walls = scene_.walls;
+  bool same = wall_reach_.size() == n && reach_builds_ == builds_ &&
+              reach_walls_.size() == walls.size();
+  for (std::size_t w = 0; same && w < walls.size(); ++w)
+    same = walls[w].normal.x == reach_walls_[w].normal.x &&
+           walls[w].normal.y == reach_walls_[w].normal.y &&
+           walls[w].normal.z == reach_walls_[w].normal.z &&
+           walls[w].offset_m == reach_walls_[w].offset_m;
+  if (same) return;
+  ResizeExact(wall_reach_, n);
+  const std::vector<Vec3>& xb = nl_.build_positions();
+  for (std::size_t i = 0; i < n; ++i) {
+    const double reach = scene_.species[p_.species[i]].radius_m + skin_m_;
+    std::uint16_t bits = 0;
+    for (std::size_t w = 0; w < walls.size(); ++w)
+      if (!(Dot(walls[w].normal, xb[i]) - walls[w].offset_m >= reach))  // NaN: keep
+        bits = static_cast<std::uint16_t>(bits | (1u << w));
+    wall_reach_[i] = bits;
+  }
+  reach_walls_ = walls;
+  reach_builds_ = builds_;
+}
+
 void Simulation::RecomputeForces() {
   Rebuild(false);
   ComputeForces();
@@ -581,7 +615,7 @@ std::size_t Simulation::MemoryBytes() const {
   return (p_.x.capacity() + p_.v.capacity() + p_.f.capacity()) * sizeof(Vec3) +
          p_.id.capacity() * 4 + p_.species.capacity() +
          p_.flags.capacity() + inv_mass_.capacity() * 8 + pair_force_.capacity() * sizeof(Vec3) +
-         spring_.capacity() * sizeof(Vec3) + reorder_.capacity() * 4 +
+         spring_.capacity() * sizeof(Vec3) + reorder_.capacity() * 4 + wall_reach_.capacity() * 2 +
          nl_.MemoryBytes();
 }
 
@@ -604,6 +638,7 @@ void Simulation::Restore(Particles p, long step, long builds, const std::vector<
   nl_.Build(x_build, p_.species, radius_of, skin_m_, opt_.threads, /*full=*/false);
   ResizeExact(pair_force_, nl_.indices().size());
   builds_ = builds;
+  reach_builds_ = -1;  // wall_reach_ is recomputed from the restored list
 }
 
 }  // namespace grft::dem

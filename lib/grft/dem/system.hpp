@@ -193,6 +193,8 @@ class Simulation {
   /// velocity Verlet (fused to save a pass over the arrays).
   void ComputeForces(bool kick = false);
   void CheckGuard();
+  /// Recomputes wall_reach_ after a list build or a change of the walls.
+  void UpdateWallReach();
 
   Scene scene_;
   Particles p_;
@@ -204,6 +206,10 @@ class Simulation {
   // when Scene::prep_tangential_spring_k == 0), carried over list rebuilds.
   std::vector<Vec3> spring_;
   std::vector<std::uint32_t> reorder_;  // last re-sort, for CarrySpringState
+  // Per particle: bit w set when wall w may touch it before the next build.
+  std::vector<std::uint16_t> wall_reach_;
+  std::vector<PlaneWall> reach_walls_;
+  long reach_builds_ = -1;
   std::vector<std::shared_ptr<Intruder>> intruders_;
   long step_ = 0;
   long builds_ = 0;
