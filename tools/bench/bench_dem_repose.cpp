@@ -5,7 +5,10 @@
 //
 //   bench_dem_repose [--medium data/media/glass-3mm.toml] [--box 0.05x0.02x0.025]
 //                    [--tilt-deg 30] [--rate-deg-s 20] [--hold-s 3.0] [--seed 3]
-//                    [--ke-stop 1e-4] [--threads 1]
+//                    [--ke-stop 1e-4] [--threads 1] [--relax 0|1]
+//
+// --relax 1 relaxes the prepared bed in the medium's own Eq. 29 law before
+// tilting (BedOptions::relax_with_medium_law; φ ≈ 0.61 instead of 0.59).
 //
 // A loose bed is prepared, gravity is rotated in the x-z plane (the container
 // tilts) at the given rate up to the tilt, held, and the surface angle to the
@@ -63,6 +66,7 @@ int main(int argc, char** argv) {
   std::string box = "0.05x0.02x0.025";
   double tilt_deg = 30, rate = 20, hold = 3.0, ke_stop = 1e-4;
   int threads = 1;
+  bool relax = false;
   unsigned long seed = 3;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i], v = argv[i + 1];
@@ -74,6 +78,7 @@ int main(int argc, char** argv) {
     else if (a == "--seed") seed = std::stoul(v);
     else if (a == "--ke-stop") ke_stop = std::stod(v);
     else if (a == "--threads") threads = std::stoi(v);
+    else if (a == "--relax") relax = std::stoi(v) != 0;
   }
   try {
     BedOptions o;
@@ -81,6 +86,7 @@ int main(int argc, char** argv) {
     std::sscanf(box.c_str(), "%lfx%lfx%lf", &o.lx_m, &o.ly_m, &o.height_m);
     o.seed = seed;
     o.threads = threads;
+    o.relax_with_medium_law = relax;
     BedResult r;
     Simulation s = PrepareBed(o, &r);
     std::printf("bed: %s\n", r.BriefReport().c_str());
