@@ -12,7 +12,12 @@
 // grft with 1 thread, grft with 2 threads and LAMMPS once, in an order that
 // rotates from round to round, so that all three see the same machine load;
 // the ratios are formed within each round and their medians reported (the
-// machine is shared and noisy: a single run is not a measurement).
+// machine is shared and noisy: a single run is not a measurement). On a
+// machine shared with other busy processes run it with
+// OMP_WAIT_POLICY=passive: libgomp's default spin-waiting at the barriers
+// (three per step) collapses when a spinning thread is descheduled (2
+// threads then ran 8x slower than 1 at load 9); passive waiting costs ~1 %
+// on an idle machine at this size (a few µs per barrier, ~1 ms per step).
 //
 // The bed is prepared once (grft dem bed --box 0.30x0.15x0.12 --packing loose
 // --seed 7) and cached in FILE (default: bench_dem_bed.grftbed in the
@@ -264,6 +269,8 @@ double Median(std::vector<double> v) {
 // Interleaved rounds (see the header); prints every round and the medians.
 void Rounds(int rounds) {
   std::vector<double> r1w, r1c, r21;
+  const char* policy = std::getenv("OMP_WAIT_POLICY");
+  std::printf("OMP_WAIT_POLICY=%s\n", policy ? policy : "(unset: libgomp default)");
   std::printf("round  load  grft1[Mps/s]  grft2[Mps/s]  lammps[Mps/s]  grft1/lmp(wall)  grft1/lmp(cpu)  2thr/1thr\n");
   for (int r = 0; r < rounds; ++r) {
     double w1 = 0, c1 = 0, w2 = 0, c2 = 0, wl = 0, cl = 0;

@@ -4,7 +4,7 @@
 // 20° ± 2° in experiment). A tool-size experiment, not a test:
 //
 //   bench_dem_repose [--medium data/media/glass-3mm.toml] [--box 0.05x0.02x0.025]
-//                    [--tilt-deg 30] [--rate-deg-s 20] [--hold-s 3.0] [--seed 3]
+//                    [--tilt-deg 30] [--rate-deg-s 20] [--hold-s 5.0] [--seed 3]
 //                    [--ke-stop 1e-4] [--threads 1] [--relax 0|1]
 //
 // --relax 1 relaxes the prepared bed in the medium's own Eq. 29 law before
@@ -20,8 +20,9 @@
 // grain); it is over at the first later time t_stop at which the kinetic
 // energy per particle has fallen below ke_stop · m g d (the criterion of a
 // settled bed, bed.hpp) and the surface angle has changed by less than 0.5°
-// over the last 0.5 s (i.e. it moves slower than 1°/s: Eq. 29 has no static
-// friction, so the slope never stops creeping entirely). The angle at t_stop is the result; the
+// over the last 1 s (i.e. it moves slower than 0.5°/s: Eq. 29 has no static
+// friction, so the slope never stops creeping entirely; a shorter window is
+// fooled by the intermittent holds between avalanches in this small box). The angle at t_stop is the result; the
 // run continues to --hold-s and prints the angle every 0.1 s so that the
 // slow creep afterwards (Eq. 29 has no static friction) is on record too.
 #include <cmath>
@@ -64,7 +65,7 @@ double SurfaceAngleDeg(const Simulation& s, double tilt_rad) {
 int main(int argc, char** argv) {
   std::string medium = std::string(GRFT_SOURCE_DIR) + "/data/media/glass-3mm.toml";
   std::string box = "0.05x0.02x0.025";
-  double tilt_deg = 30, rate = 20, hold = 3.0, ke_stop = 1e-4;
+  double tilt_deg = 30, rate = 20, hold = 5.0, ke_stop = 1e-4;
   int threads = 1;
   bool relax = false;
   unsigned long seed = 3;
@@ -121,8 +122,8 @@ int main(int argc, char** argv) {
       if (ke > 10.0 * ke_thr) avalanche = true;
       angles.push_back(angle);
       const std::size_t na = angles.size();
-      if (avalanche && t_stop < 0 && ke < ke_thr && na > 5 &&
-          std::fabs(angle - angles[na - 6]) < 0.5) {
+      if (avalanche && t_stop < 0 && ke < ke_thr && na > 10 &&
+          std::fabs(angle - angles[na - 11]) < 0.5) {
         t_stop = 0.1 * k;
         angle_stop = angle;
       }
@@ -131,7 +132,7 @@ int main(int argc, char** argv) {
     }
     if (t_stop > 0)
       std::printf("post-avalanche angle of repose: %.2f deg at %.2f s after reaching the tilt "
-                  "(KE/particle < %.3g m g d and |d angle| < 0.5 deg over 0.5 s)\n",
+                  "(KE/particle < %.3g m g d and |d angle| < 0.5 deg over 1 s)\n",
                   angle_stop, t_stop, ke_stop);
     else
       std::printf("the stopping rule was not met within %.2f s of hold (avalanche %s)\n", hold,
