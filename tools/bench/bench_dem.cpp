@@ -268,10 +268,14 @@ double Median(std::vector<double> v) {
 
 // Interleaved rounds (see the header); prints every round and the medians.
 void Rounds(int rounds) {
-  std::vector<double> r1w, r1c, r21;
+  std::vector<double> r1w, r1c, r21, rcpu;
   const char* policy = std::getenv("OMP_WAIT_POLICY");
   std::printf("OMP_WAIT_POLICY=%s\n", policy ? policy : "(unset: libgomp default)");
-  std::printf("round  load  grft1[Mps/s]  grft2[Mps/s]  lammps[Mps/s]  grft1/lmp(wall)  grft1/lmp(cpu)  2thr/1thr\n");
+  // cpu2/cpu1: process CPU time of the 2-thread run over the 1-thread run, the
+  // work the second thread adds (spinning included under the default policy);
+  // with passive waiting, 2 / (cpu2/cpu1) bounds the speed-up an idle 2-core
+  // machine could show (it cannot see load imbalance, which only idles).
+  std::printf("round  load  grft1[Mps/s]  grft2[Mps/s]  lammps[Mps/s]  grft1/lmp(wall)  grft1/lmp(cpu)  2thr/1thr  cpu2/cpu1\n");
   for (int r = 0; r < rounds; ++r) {
     double w1 = 0, c1 = 0, w2 = 0, c2 = 0, wl = 0, cl = 0;
     const double load = LoadAverage();
@@ -285,13 +289,15 @@ void Rounds(int rounds) {
     r1w.push_back(wl / w1);
     r1c.push_back(cl / c1);
     r21.push_back(w1 / w2);
-    std::printf("%5d  %4.1f  %12.3f  %12.3f  %13.3f  %15.2f  %14.2f  %9.2f\n", r, load,
-                1e-6 * ps / w1, 1e-6 * ps / w2, 1e-6 * ps / wl, r1w.back(), r1c.back(), r21.back());
+    rcpu.push_back(c2 / c1);
+    std::printf("%5d  %4.1f  %12.3f  %12.3f  %13.3f  %15.2f  %14.2f  %9.2f  %9.2f\n", r, load,
+                1e-6 * ps / w1, 1e-6 * ps / w2, 1e-6 * ps / wl, r1w.back(), r1c.back(), r21.back(),
+                rcpu.back());
     std::fflush(stdout);
   }
   std::printf("medians over %d rounds: grft(1 thread)/LAMMPS(1 proc) %.2f (wall), %.2f (per CPU s); "
-              "speed-up 1 -> 2 threads %.2f (wall)\n",
-              rounds, Median(r1w), Median(r1c), Median(r21));
+              "speed-up 1 -> 2 threads %.2f (wall); cpu2/cpu1 %.3f\n",
+              rounds, Median(r1w), Median(r1c), Median(r21), Median(rcpu));
 }
 
 // Two-sphere check: relative velocity after a head-on (e) and an oblique
