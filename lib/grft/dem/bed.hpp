@@ -11,26 +11,25 @@
 //     the relaxation method the thesis cites [95]) until the largest overlap
 //     is below 0.1 % of a diameter.
 //  3. The particles settle under gravity in the frictionless box with the
-//     Eq. 29 law. The packing is set by the friction used while settling:
-//     `loose` settles with μ_settle = 0.5 (friction arrests the grains
-//     early), `close` with the medium's own μ_pp (0.08 for 6 mm: grains
-//     slide into a denser packing). Measured for the 6 mm medium
-//     (docs/validation.md (section 7)): loose φ ≈ 0.62, close φ ≈ 0.65 — denser
-//     than the thesis's 0.58-0.60 / 0.62-0.63, because Eq. 29's friction has
-//     no static (spring) part and packings creep. Frictionless settling
-//     (μ = 0) crystallises these nearly monodisperse spheres (φ ≈ 0.69). A background drag −c m v
-//     (c = 10 /s by default) removes the energy faster; it acts only in
-//     preparation.
-//  4. The medium's own μ_pp is restored, the drag switched off, and the bed
-//     relaxes again; settling ends when the kinetic energy per particle is
-//     below ke_threshold × m g d (m, d of the small species; default 1e-4,
-//     i.e. rms speeds of about 0.014 √(g d), 3 mm/s for the 6 mm medium).
-//     A lower threshold is not useful with this friction law: Eq. 29 has no
-//     tangential spring, so below the regularisation speed friction is a
-//     viscous drag and a loaded packing creeps (docs/dem.md, "Creep").
+//     Eq. 29 normal force and STATIC friction between grains: the
+//     preparation-only tangential spring (contact.hpp, k_t = k), with the
+//     packing's settling friction: `loose` μ_settle = 0.2, `close` the
+//     medium's own μ_pp (0.08 for 6 mm). A background drag −c m v (c = 10/s)
+//     removes the energy faster. Stage 3 ends once t ≥ 1.5 × the free-fall
+//     time and the kinetic energy per particle is below ke_threshold × m g d
+//     (m, d of the small species; default 1e-4, rms speeds of about
+//     0.014 √(g d), 3 mm/s for the 6 mm medium). Measured for the 6 mm
+//     medium (docs/dem.md, Beds): loose φ = 0.587-0.599, close 0.624-0.628,
+//     the thesis's 0.58-0.60 and 0.62-0.63.
+//  4. Hand-off: spring and drag are switched off and the forces recomputed
+//     with the medium's own law. With relax_with_medium_law the bed then
+//     relaxes in it (at least 0.02 s, until the kinetic energy is below the
+//     threshold again): the close bed does not change, the loose bed (held
+//     by more friction than the medium has) compacts to φ ≈ 0.61.
 //  5. φ is measured in an interior window 2 d from the side walls and the
-//     floor and 3 d below the surface (particle volumes counted by centre;
-//     margins shrink to a quarter of the extent for small beds).
+//     floor and 3 d below the surface, as the exact particle volume inside
+//     the window (SphereVolumeInBox) over the window volume (margins shrink
+//     to a quarter of the extent for small beds).
 #pragma once
 
 #include <cstdint>
