@@ -233,24 +233,47 @@ TEST(DemContact, TangentialSpringGrowsLinearlyThenSlidesAtCoulomb) {
 TEST(DemContact, SpringHoldsAGrainThatEq29LetsCreep) {
   const Medium m = LoadMedium(MediumPath("plastic-6mm"));
   double xi_elastic = 0;
-  auto drift = [&](bool spring, double* v_creep) {
+  long builds = 0;
+  // rebuild_often: a skin of 1e-5 d and a re-sort at every list build, so
+  // the spring state must survive many rebuilds and index permutations.
+  auto drift = [&](bool spring, double* v_creep, bool rebuild_often = false) {
     Scene sc = OneSpeciesScene(m);
     const double r = sc.species[0].radius_m, mass = sc.species[0].mass_kg;
     const double th = std::atan(0.5 * m.mu_pp);
-    sc.gravity = {9.81 * std::sin(th), 0, -9.81 * std::cos(th)};
+    // rebuild_often also turns the pair upside down (the free grain below the
+    // glued one, gravity up), so the first re-sort swaps their indices and
+    // the carried spring state must change sign with the pair's order.
+    const double up = rebuild_often ? -1.0 : 1.0;
+    sc.gravity = {9.81 * std::sin(th), 0, -up * 9.81 * std::cos(th)};
     if (spring) sc.prep_tangential_spring_k = m.hardness_k;
     const double delta = std::pow(mass * 9.81 * std::cos(th) / m.hardness_k, 2.0 / 3.0);
     EngineOptions eo;
     eo.dt_s = ChooseTimeStep(sc, 1.0, 40);
+    if (rebuild_often) {
+      eo.skin_fraction = 1e-5;
+      eo.reorder_every_builds = 1;
+    }
     Particles p;
     p.Add({0, 0, 0}, {}, 0, kFixed);
-    p.Add({0, 0, 2 * r - delta}, {}, 0);
+    p.Add({0, 0, up * (2 * r - delta)}, {}, 0);
+    // A far, glued grain moves the cell grid's origin so that the pair falls
+    // into two cells and the re-sort can reorder it.
+    if (rebuild_often) p.Add({0, 0, -20.5 * r}, {}, 0, kFixed);
     Simulation s(sc, p, eo);
     s.RecomputeForces();
     s.Advance(static_cast<long>(0.05 / eo.dt_s));
+    builds = s.neighbor_builds();
+    if (rebuild_often) {
+      // The re-sort put the free grain (id 1) before the glued one (id 0).
+      EXPECT_EQ(s.particles().id[1], 1u);
+      EXPECT_EQ(s.particles().id[2], 0u);
+    }
     *v_creep = mass * 9.81 * std::sin(th) / (m.tangential_damping_ratio * m.damping_gn * std::sqrt(delta));
     xi_elastic = mass * 9.81 * std::sin(th) / (m.hardness_k * std::sqrt(delta));
-    return s.particles().x[1].x;  // lateral displacement after 0.05 s
+    // Lateral displacement of the free grain (id 1; re-sorts permute arrays).
+    for (std::size_t i = 0; i < s.particles().size(); ++i)
+      if (s.particles().id[i] == 1) return s.particles().x[i].x;
+    return std::nan("");
   };
   double v_creep = 0;
   const double creep = drift(false, &v_creep);
@@ -260,6 +283,11 @@ TEST(DemContact, SpringHoldsAGrainThatEq29LetsCreep) {
   EXPECT_NEAR(creep / (v_creep * 0.05), 1.0, 0.2);
   EXPECT_NEAR(held / xi_elastic, 1.0, 0.1);
   EXPECT_LT(std::fabs(held), 0.02 * creep);
+  // The same with the state carried over many list rebuilds and re-sorts.
+  const double held_rebuilt = drift(true, &v_creep, true);
+  std::printf("with %ld list builds: spring %.3g m\n", builds, held_rebuilt);
+  EXPECT_GT(builds, 3);
+  EXPECT_NEAR(held_rebuilt / xi_elastic, 1.0, 0.1);
 }
 
 }  // namespace
