@@ -8,6 +8,9 @@
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 jobs=$(nproc 2>/dev/null || echo 2)
+# The DEM tests run 2 OpenMP threads; libgomp's default spin-waiting collapses
+# when a runner is shared (a descheduled spinning thread stalls every barrier).
+export OMP_WAIT_POLICY="${OMP_WAIT_POLICY:-passive}"
 
 echo "== release build and tests"
 cmake --preset release >/dev/null
