@@ -1,5 +1,5 @@
 // Two further validations of the thesis's DEM, run in grft and in LAMMPS
-// (issue 9; docs/validation-dem-lammps.md):
+// (issue 9; docs/validation.md, section 9):
 //
 //  * Oscillating rod (Sec. 3.5.2, Fig. 39): a 10 cm long, 1.6 cm square rod
 //    in the 6 mm medium, its axis along lab y, displaced along lab x as
