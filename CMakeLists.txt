@@ -49,6 +49,13 @@ endif()
 # about grft's code, so they must not fail a -Werror build.
 target_compile_options(grft_warnings INTERFACE
   $<$<AND:$<CXX_COMPILER_ID:GNU>,$<VERSION_LESS:$<CXX_COMPILER_VERSION>,13>>:-Wno-restrict>)
+# GCC 12 with the sanitizers at -O2 reports a false -Wmaybe-uninitialized
+# inside libstdc++'s <regex> (std::function moved in _NFA::_M_insert_subexpr_*,
+# GCC bug 105562); only the ASan build needs the exemption.
+if(GRFT_SANITIZE)
+  target_compile_options(grft_warnings INTERFACE
+    $<$<AND:$<CXX_COMPILER_ID:GNU>,$<VERSION_LESS:$<CXX_COMPILER_VERSION>,13>>:-Wno-maybe-uninitialized>)
+endif()
 if(GRFT_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
                       -fno-sanitize-recover=undefined)
