@@ -59,11 +59,14 @@
 //    body x axis n = (sin ψ, −cos ψ, 0) is the in-plane normal with n·x ≥ 0.
 //    With F the force of the grains on the rod, F∥ = −F·t and F⊥ = −F·n
 //    (both > 0 when they resist the motion, as in Eq. 11-13 and Fig. 12-13).
-//    "side" = the four sidewalls, "cap" = both end caps (Table 2's "length"
-//    and "end cap").
+//    "side" = the four sidewalls (Table 2's "length"), "cap" = the leading
+//    end cap (face "cap+", at +L along t; Table 2's "end cap"), reported in
+//    the rod frame as grft fit --part endcap reads it.
 //  * plate_drag: the plate's tangent t = (cos α, 0, sin α) is the body z
 //    axis, its leading normal n = (sin α, 0, −cos α) the body x axis (face
-//    "front"); σ = −F_front·n / A, τ = F_front·t / A, μ_peff = τ/σ, and the
+//    group "front"; only contacts whose normal is n count on it, edge
+//    contacts go to the edges: docs/dem-experiments.md, "Plate faces");
+//    σ = −F_front·n / A, τ = F_front·t / A, μ_peff = τ/σ, and the
 //    traction of the leading face f = F_front / A, so f_x = −σ sin α + τ cos α,
 //    f_z = σ cos α + τ sin α, exactly the convention of docs/lift.md.
 //  * broadside: the body axis along lab y (ψ = 90°); F_x, F_z of the total
