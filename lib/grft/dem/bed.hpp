@@ -39,6 +39,13 @@
 
 namespace grft::dem {
 
+/// Version of the preparation procedure below. Bump it whenever a change
+/// alters the beds PrepareBed makes from the same options, so that caches
+/// keyed on the options (experiment.cpp's bed cache) are not reused.
+/// 1: settling with Eq. 29 friction only; 2: settling with a tangential
+/// spring (static friction), exact-volume φ.
+inline constexpr int kBedPreparationVersion = 2;
+
 enum class Packing { LOOSE, CLOSE };
 std::string PackingToString(Packing p);
 /// "loose" or "close"; throws grft::Error naming the flag otherwise.

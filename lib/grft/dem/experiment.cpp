@@ -194,6 +194,11 @@ BedOptions BedSpec::ToBedOptions(int threads, bool progress) const {
   o.ke_threshold = ke_threshold;
   o.max_settle_time_s = max_settle_time_s;
   o.steps_per_contact = steps_per_contact;
+  // A drag experiment needs a bed at rest in the law it runs with: after the
+  // static-friction settling the bed relaxes in Eq. 29 itself (bed.hpp, stage
+  // 4), otherwise a loose bed compacts while the intruder moves and the
+  // forces drift with time (docs/dem-experiments.md, "Beds").
+  o.relax_with_medium_law = true;
   o.threads = threads;
   o.progress = progress;
   return o;
@@ -201,17 +206,17 @@ BedOptions BedSpec::ToBedOptions(int threads, bool progress) const {
 
 std::string BedSpec::CacheKey() const {
   // Everything that determines the bed: the medium's values (not its file
-  // name), the box, packing, seed and settling options, and the state
-  // format version.
+  // name), the box, packing, seed and settling options, the state format
+  // version and the version of the preparation procedure.
   std::ostringstream os;
   os.precision(17);
   const Medium& m = medium;
-  os << "v" << kStateFormatVersion << ";" << m.name << ";" << m.hardness_k << ";" << m.damping_gn
+  os << "v" << kStateFormatVersion << ";p" << kBedPreparationVersion << ";" << m.name << ";" << m.hardness_k << ";" << m.damping_gn
      << ";" << m.mu_pp << ";" << m.mu_body << ";" << m.mu_wall << ";" << m.tangential_damping_ratio
      << ";" << m.density_kg_m3 << ";" << m.diameter_small_m << ";" << m.diameter_large_m << ";"
      << m.fraction_large << ";" << lx_m << ";" << ly_m << ";" << height_m << ";"
      << PackingToString(packing) << ";" << seed << ";" << ke_threshold << ";" << max_settle_time_s
-     << ";" << steps_per_contact;
+     << ";" << steps_per_contact << ";relax1";
   return m.name + "-" + PackingToString(packing) + "-" + Fnv1a64Hex(os.str());
 }
 
