@@ -49,6 +49,27 @@ TEST(DemCli, BedThenInfoJson) {
   std::filesystem::remove(bed);
 }
 
+// --relax adds the relaxation in the medium's own Eq. 29 law after the
+// static-friction settling (bed.hpp, stage 4): at least 0.02 s more
+// simulated time, and the loose bed does not get looser.
+TEST(DemCli, RelaxFlagRelaxesInTheMediumLaw) {
+  const auto dir = std::filesystem::temp_directory_path();
+  const auto plain = dir / "grft_dem_cli_plain.grftbed", relaxed = dir / "grft_dem_cli_relaxed.grftbed";
+  const std::string common = "dem bed --medium " + Medium() +
+                             " --box 0.05x0.05x0.03 --packing loose --seed 5 --quiet --json --out ";
+  const Out a = Sh(common + plain.string());
+  ASSERT_EQ(a.rc, 0) << a.text;
+  const Out b = Sh(common + relaxed.string() + " --relax");
+  ASSERT_EQ(b.rc, 0) << b.text;
+  const auto ia = nlohmann::json::parse(Sh("dem info " + plain.string() + " --json").text);
+  const auto ib = nlohmann::json::parse(Sh("dem info " + relaxed.string() + " --json").text);
+  EXPECT_GT(ib["time_s"].get<double>(), ia["time_s"].get<double>() + 0.0199);
+  EXPECT_GT(ib["volume_fraction"].get<double>(), ia["volume_fraction"].get<double>() - 0.005);
+  EXPECT_EQ(ia["n"].get<long>(), ib["n"].get<long>());
+  std::filesystem::remove(plain);
+  std::filesystem::remove(relaxed);
+}
+
 TEST(DemCli, BadInputGivesClearErrors) {
   Out o = Sh("dem bed --medium " + Medium() + " --box 0.3x0.15 --out /tmp/x.grftbed");
   EXPECT_EQ(o.rc, 2);

@@ -36,6 +36,7 @@ struct BedFlags {
   int threads = 1;
   double ke_threshold = 1e-4;
   double max_settle_time_s = 2.0;
+  bool relax = false;
   bool json = false, quiet = false;
 };
 
@@ -119,6 +120,7 @@ void RunBed(const BedFlags& f) {
   o.threads = f.threads;
   o.ke_threshold = f.ke_threshold;
   o.max_settle_time_s = f.max_settle_time_s;
+  o.relax_with_medium_law = f.relax;
   o.progress = !f.quiet;
   std::string err;
   if (!o.IsValid(&err)) throw Error(err);
@@ -214,7 +216,7 @@ void RunRun(const RunFlags& f) {
 // ---------------------------------------------------------------------------
 // Experiments (issue 8): grft dem run SCENE.toml, grft dem table.
 
-constexpr const char* kGrftVersion = "grft 0.1.0";
+constexpr const char* kGrftVersion = "grft " GRFT_VERSION;
 
 // "NAME=VALUE" → (name, value).
 std::pair<std::string, double> ParseSet(const std::string& s, const std::string& flag) {
@@ -695,6 +697,9 @@ void AddDemCommand(CLI::App& app) {
   bed->add_option("--ke-threshold", b->ke_threshold,
                   "settled when kinetic energy per particle < this x m g d (default 1e-4)");
   bed->add_option("--max-settle-time", b->max_settle_time_s, "simulated seconds per stage (default 2)");
+  bed->add_flag("--relax", b->relax,
+                "after settling with static friction, relax in the medium's own Eq. 29 law "
+                "(a bed at rest for runs; a loose bed compacts to phi ~ 0.61, docs/dem.md)");
   bed->add_option("--out", b->out, "bed file to write (.grftbed)")->required();
   bed->add_option("--vtk", b->vtk, "also write a VTK snapshot of the bed");
   bed->add_flag("--json", b->json, "print the result as JSON");

@@ -27,7 +27,7 @@ void RunSweep(const SweepFlags& f) {
 
   Table t({"amplitude_ratio", "wave_efficiency", "speed_per_cycle", "wavelength_over_length",
            "thrust_N", "body_drag_N", "head_force_N", "converged"});
-  t.SetMeta("generator", "grft sweep 0.1.0");
+  t.SetMeta("generator", "grft sweep " GRFT_VERSION);
   t.SetMeta("law", f.rft.law);
   t.SetMeta("model", forcelaw::ModelToString(s.set.law.model()));
   t.SetMeta("head", f.rft.head + " (scale " + FormatNumber(s.options.head_scale) + ")");

@@ -12,7 +12,7 @@
 int main(int argc, char** argv) {
   CLI::App app{"grft: resistive forces and sand-swimming in dry granular media"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "grft 0.1.0");
+  app.set_version_flag("--version", "grft " GRFT_VERSION);
   auto registry = grft::cli::CommandRegistry();
   std::stable_sort(registry.begin(), registry.end(),
                    [](const auto& a, const auto& b) { return a.first < b.first; });
