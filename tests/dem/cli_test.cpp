@@ -7,25 +7,14 @@
 #include <string>
 
 #include <gtest/gtest.h>
+
+#include "dem_test_util.hpp"
 #include <nlohmann/json.hpp>
 
 namespace {
 
-struct Out {
-  int rc;
-  std::string text;
-};
-
-Out Sh(const std::string& args) {
-  const std::string cmd = std::string(GRFT_EXE) + " " + args + " 2>&1";
-  Out o{0, ""};
-  FILE* f = popen(cmd.c_str(), "r");
-  char buf[4096];
-  while (std::fgets(buf, sizeof buf, f)) o.text += buf;
-  const int st = pclose(f);
-  o.rc = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return o;
-}
+using Out = grft::dem::testing::CommandOutput;
+Out Sh(const std::string& args) { return grft::dem::testing::RunGrft(args); }
 
 std::string Medium() { return std::string(GRFT_SOURCE_DIR) + "/data/media/plastic-6mm.toml"; }
 

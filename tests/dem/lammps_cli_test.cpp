@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include "dem_test_util.hpp"
+
 #include "grft/core/files.hpp"
 #include "grft/core/table.hpp"
 #include "grft/dem/lammps.hpp"
@@ -14,21 +16,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Out {
-  int rc;
-  std::string text;
-};
-
-Out Sh(const std::string& args) {
-  const std::string cmd = std::string(GRFT_EXE) + " " + args + " 2>&1";
-  Out o{0, ""};
-  FILE* f = popen(cmd.c_str(), "r");
-  char buf[4096];
-  while (std::fgets(buf, sizeof buf, f)) o.text += buf;
-  const int st = pclose(f);
-  o.rc = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return o;
-}
+using Out = grft::dem::testing::CommandOutput;
+Out Sh(const std::string& args) { return grft::dem::testing::RunGrft(args); }
 
 std::string Scene() { return std::string(GRFT_SOURCE_DIR) + "/data/scenes/rod-drag-6mm-ci.toml"; }
 

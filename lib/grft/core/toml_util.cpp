@@ -65,4 +65,17 @@ std::string TomlDoc::StringOr(std::string_view key, const std::string& fallback)
   return String(key);
 }
 
+std::string TomlQuote(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    if (c == '\n') {
+      out += "\\n";
+      continue;
+    }
+    out += c;
+  }
+  return out + "\"";
+}
+
 }  // namespace grft

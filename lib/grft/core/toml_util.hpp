@@ -41,4 +41,8 @@ class TomlDoc {
   toml::table root_;
 };
 
+/// A TOML basic string literal for s: quotes, with `"` and `\` escaped and
+/// newlines written as \n (for writing parameter sets and metadata files).
+std::string TomlQuote(const std::string& s);
+
 }  // namespace grft

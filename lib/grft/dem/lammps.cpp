@@ -43,19 +43,6 @@ Vec3 Normalized(Vec3 a) {
   return n > 0 ? (1.0 / n) * a : Vec3{};
 }
 
-std::string TomlString(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    if (c == '\n') {
-      out += "\\n";
-      continue;
-    }
-    out += c;
-  }
-  return out + "\"";
-}
-
 std::string TomlVec(Vec3 v) { return "[" + Num(v.x) + ", " + Num(v.y) + ", " + Num(v.z) + "]"; }
 
 // Displacement of a PRESCRIBED motion at time t (intruder.hpp: x(t) = x0 +
@@ -665,7 +652,7 @@ LammpsExportInfo ExportLammps(const Simulation& sim, const RigidIntruder* body,
     std::ostringstream m;
     m.precision(17);
     m << "# written by grft dem export-lammps; read by grft dem import-lammps\n"
-      << "name = " << TomlString(spec.name) << "\n"
+      << "name = " << TomlQuote(spec.name) << "\n"
       << "dt_s = " << dt << "\nfirst_step = " << first << "\nlast_step = " << last
       << "\nsample_every = " << spec.sample_every << "\nwindow_start_s = " << spec.window_start_s
       << "\nwindow_end_s = " << spec.window_end_s << "\nblocks = " << spec.blocks
@@ -684,7 +671,7 @@ LammpsExportInfo ExportLammps(const Simulation& sim, const RigidIntruder* body,
       << "\ndrag_direction = " << TomlVec(drag_dir) << "\nbody_axis = " << TomlVec(axis)
       << "\nbody_mass_kg = " << (free_sphere ? body->motion().mass_kg : 0.0) << "\nmetadata = [\n";
     for (const auto& kv : spec.metadata)
-      m << "  [" << TomlString(kv.first) << ", " << TomlString(kv.second) << "],\n";
+      m << "  [" << TomlQuote(kv.first) << ", " << TomlQuote(kv.second) << "],\n";
     m << "]\n";
     if (!spec.extra_toml.empty()) m << spec.extra_toml << "\n";
     WriteFileAtomic(dir / kLammpsMetaFile, m.str());

@@ -24,15 +24,6 @@ std::string Num(double v) {
   return os.str();
 }
 
-std::string Quote(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    out += c == '\n' ? ' ' : c;
-  }
-  return out + "\"";
-}
-
 // (column, quantity, is_std) of a table row per kind: the layout of `grft dem
 // table` (tools/grft/cmd_dem.cpp), so that `grft fit` reads both alike.
 struct Col {
@@ -122,8 +113,8 @@ LammpsRunSpec ExperimentLammpsSpec(const PreparedExperiment& prep) {
   meta("dt_s", FormatNumber(prep.sim.dt()));
   std::ostringstream x;
   x << "[experiment]\n"
-    << "kind = " << Quote(ExperimentKindToString(sc.kind)) << "\nname = " << Quote(sc.name)
-    << "\nshape = " << Quote(in.shape) << "\nwidth_m = " << Num(in.width_m)
+    << "kind = " << TomlQuote(ExperimentKindToString(sc.kind)) << "\nname = " << TomlQuote(sc.name)
+    << "\nshape = " << TomlQuote(in.shape) << "\nwidth_m = " << Num(in.width_m)
     << "\nheight_m = " << Num(in.height_m) << "\nlength_m = " << Num(in.length_m)
     << "\nradius_m = " << Num(in.radius_m) << "\nthickness_m = " << Num(in.thickness_m)
     << "\nsegments = " << in.segments << "\npsi_deg = " << Num(in.psi_deg)

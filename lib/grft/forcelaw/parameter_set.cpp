@@ -23,19 +23,6 @@ RodParams<double> ReadRod(const TomlDoc& d, const std::string& sec) {
           d.Number(sec + ".C_L_N", -kMaxForceN, kMaxForceN), d.Number(sec + ".gamma", 0.0, 1e4)};
 }
 
-std::string Quote(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    if (c == '\n') {
-      out += "\\n";
-      continue;
-    }
-    out += c;
-  }
-  return out + "\"";
-}
-
 std::string Num(double v) {
   std::ostringstream os;
   os << std::setprecision(17) << v;
@@ -146,9 +133,9 @@ ParameterSet LoadParameterSet(const std::filesystem::path& path) {
 
 std::string ToToml(const ParameterSet& p) {
   std::ostringstream os;
-  if (!p.name.empty()) os << "name = " << Quote(p.name) << "\n";
-  if (!p.description.empty()) os << "description = " << Quote(p.description) << "\n";
-  os << "model = " << Quote(ModelToString(p.law.model())) << "\n\n";
+  if (!p.name.empty()) os << "name = " << TomlQuote(p.name) << "\n";
+  if (!p.description.empty()) os << "description = " << TomlQuote(p.description) << "\n";
+  os << "model = " << TomlQuote(ModelToString(p.law.model())) << "\n\n";
   const auto& g = p.law.geometry();
   switch (p.law.model()) {
     case Model::ROD_EQ13: {
@@ -181,12 +168,12 @@ std::string ToToml(const ParameterSet& p) {
      << "\n";
   if (!p.provenance.empty()) {
     os << "\n[provenance]\n";
-    for (const auto& [k, v] : p.provenance) os << k << " = " << Quote(v) << "\n";
+    for (const auto& [k, v] : p.provenance) os << k << " = " << TomlQuote(v) << "\n";
   }
   if (!p.covariance_parameters.empty()) {
     os << "\n[covariance]\nparameters = [";
     for (std::size_t i = 0; i < p.covariance_parameters.size(); ++i)
-      os << (i ? ", " : "") << Quote(p.covariance_parameters[i]);
+      os << (i ? ", " : "") << TomlQuote(p.covariance_parameters[i]);
     os << "]\nmatrix = [\n";
     for (Eigen::Index i = 0; i < p.covariance.rows(); ++i) {
       os << "  [";
