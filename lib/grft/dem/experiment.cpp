@@ -207,7 +207,8 @@ BedOptions BedSpec::ToBedOptions(int threads, bool progress) const {
 std::string BedSpec::CacheKey() const {
   // Everything that determines the bed: the medium's values (not its file
   // name), the box, packing, seed and settling options, the state format
-  // version and the version of the preparation procedure.
+  // version, the version of the preparation procedure, and the options
+  // ToBedOptions fixes for every experiment bed (taken from it, not repeated).
   std::ostringstream os;
   os.precision(17);
   const Medium& m = medium;
@@ -216,7 +217,8 @@ std::string BedSpec::CacheKey() const {
      << ";" << m.density_kg_m3 << ";" << m.diameter_small_m << ";" << m.diameter_large_m << ";"
      << m.fraction_large << ";" << lx_m << ";" << ly_m << ";" << height_m << ";"
      << PackingToString(packing) << ";" << seed << ";" << ke_threshold << ";" << max_settle_time_s
-     << ";" << steps_per_contact << ";relax1";
+     << ";" << steps_per_contact << ";relax"
+     << (ToBedOptions(1, false).relax_with_medium_law ? 1 : 0);
   return m.name + "-" + PackingToString(packing) + "-" + Fnv1a64Hex(os.str());
 }
 
