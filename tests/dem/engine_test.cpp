@@ -151,6 +151,24 @@ TEST(DemEngine, OneAndTwoThreadsAreBitwiseIdentical) {
   EXPECT_EQ(pa.id, pb.id);
 }
 
+// Advance(n) fuses each step's opening half kick and drift into the
+// previous step's force pass, and the threads' row ranges move with the
+// measured pass times; single steps do neither. The results must not differ
+// by a bit.
+TEST(DemEngine, FusedStepsAndBalancedThreadsEqualSingleStepsBitwise) {
+  Simulation a = Gas(2), b = Gas(1);
+  a.Advance(1500);
+  for (int k = 0; k < 1500; ++k) b.Advance(1);
+  EXPECT_GT(a.neighbor_builds(), 3);
+  EXPECT_EQ(a.neighbor_builds(), b.neighbor_builds());
+  const auto& pa = a.particles();
+  const auto& pb = b.particles();
+  ASSERT_EQ(pa.size(), pb.size());
+  EXPECT_EQ(0, std::memcmp(pa.x.data(), pb.x.data(), pa.size() * sizeof(Vec3)));
+  EXPECT_EQ(0, std::memcmp(pa.v.data(), pb.v.data(), pa.size() * sizeof(Vec3)));
+  EXPECT_EQ(0, std::memcmp(pa.f.data(), pb.f.data(), pa.size() * sizeof(Vec3)));
+}
+
 TEST(DemEngine, CheckpointRestartContinuesBitwise) {
   Simulation a = Gas(1);
   a.Advance(700);
@@ -309,6 +327,14 @@ TEST(DemEngine, GuardStopsRunAndKeepsLastCheckpoint) {
   EXPECT_GT(st.step, 0);
   EXPECT_LT(st.step, s.step());
   std::filesystem::remove(path);
+  // The stopped run is left at the step the guard stopped on (the fused
+  // drift of the next step is not done): the same as single steps.
+  Simulation one(sc, p, eo);
+  EXPECT_THROW(
+      for (;;) one.Advance(1), Error);
+  EXPECT_EQ(one.step(), s.step());
+  EXPECT_EQ(0, std::memcmp(one.particles().x.data(), s.particles().x.data(), 2 * sizeof(Vec3)));
+  EXPECT_EQ(0, std::memcmp(one.particles().v.data(), s.particles().v.data(), 2 * sizeof(Vec3)));
 }
 
 TEST(DemEngine, InterruptWritesCheckpointAndReturns) {

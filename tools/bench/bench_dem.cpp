@@ -12,7 +12,8 @@
 // grft with 1 thread, grft with 2 threads and LAMMPS once, in an order that
 // rotates from round to round, so that all three see the same machine load;
 // the ratios are formed within each round and their medians reported (the
-// machine is shared and noisy: a single run is not a measurement). On a
+// machine is shared and noisy: a single run is not a measurement). Each
+// grft run is a fresh process of this program, as each LAMMPS run is. On a
 // machine shared with other busy processes run it with
 // OMP_WAIT_POLICY=passive: libgomp's default spin-waiting at the barriers
 // (three per step) collapses when a spinning thread is descheduled (2
@@ -54,6 +55,7 @@ std::string g_box = "0.30x0.15x0.12";
 std::string g_lmp;  // --lmp, else $GRFT_LMP, else lmp on PATH (FindLmp)
 long g_steps = 2000;
 int g_rounds = 0;
+int g_one_run = 0;  // internal: time one run with this many threads, print it, exit
 double g_rate[3] = {0, 0, 0};      // wall clock: grft 1 thread, grft 2 threads, LAMMPS
 double g_rate_cpu[3] = {0, 0, 0};  // per CPU second (robust on a loaded machine)
 
@@ -158,8 +160,8 @@ void BM_Lammps(benchmark::State& state) {
   state.counters["particle_steps_per_s"] = rate;
 }
 
-// One timed grft run: wall seconds, CPU seconds (process).
-void TimeGrft(int threads, double* wall, double* cpu) {
+// One timed grft run in this process: wall seconds, CPU seconds (process).
+void TimeGrftHere(int threads, double* wall, double* cpu) {
   const LoadedState& st = Bed();
   Simulation s = RestoreSimulation(st, threads);
   const auto t0 = std::chrono::steady_clock::now();
@@ -169,6 +171,33 @@ void TimeGrft(int threads, double* wall, double* cpu) {
   *wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   g_bytes = s.MemoryBytes();
   g_n = st.particles.size();
+}
+
+// One timed grft run in a fresh process of this program (--one-run), as
+// LAMMPS runs in its own: no OpenMP thread of an earlier run is left
+// spinning on the other core (with OMP_WAIT_POLICY=active an idle pool
+// thread of the 2-thread run spins through the next runs, which showed as
+// a 1-thread run using 1.6-1.8 CPU seconds per second).
+void TimeGrft(int threads, double* wall, double* cpu) {
+  auto quote = [](const std::string& s) {
+    std::string q = "'";
+    for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return q + "'";
+  };
+  const std::string self = fs::read_symlink("/proc/self/exe").string();
+  const std::string cmd = quote(self) + " --bed " + quote(g_bed) + " --steps " +
+                          std::to_string(g_steps) + " --one-run " + std::to_string(threads);
+  FILE* pipe = popen(cmd.c_str(), "r");
+  if (!pipe) throw grft::Error("bench_dem: cannot start " + cmd);
+  char line[512] = {0};
+  std::string out;
+  while (std::fgets(line, sizeof line, pipe)) out += line;
+  const int rc = pclose(pipe);
+  std::size_t bytes = 0, n = 0;
+  if (rc != 0 || std::sscanf(out.c_str(), "one-run %lf %lf %zu %zu", wall, cpu, &bytes, &n) != 4)
+    throw grft::Error("bench_dem: the timed run failed (" + cmd + "): " + out);
+  g_bytes = bytes;
+  g_n = n;
 }
 
 double LoadAverage() {
@@ -257,11 +286,18 @@ int main(int argc, char** argv) {
     else if (a == "--lmp") val(&g_lmp);
     else if (a == "--steps") { val(&tmp); g_steps = std::stol(tmp); }
     else if (a == "--rounds") { val(&tmp); g_rounds = std::stoi(tmp); }
+    else if (a == "--one-run") { val(&tmp); g_one_run = std::stoi(tmp); }
     else rest.push_back(argv[i]);
   }
   int n = static_cast<int>(rest.size());
   benchmark::Initialize(&n, rest.data());
   try {
+    if (g_one_run > 0) {  // the child of TimeGrft()
+      double wall = 0, cpu = 0;
+      TimeGrftHere(g_one_run, &wall, &cpu);
+      std::printf("one-run %.9g %.9g %zu %zu\n", wall, cpu, g_bytes, g_n);
+      return 0;
+    }
     MappingCheck();
     if (g_rounds > 0) {
       Rounds(g_rounds);

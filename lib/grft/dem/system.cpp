@@ -282,7 +282,7 @@ struct PairBatch {
 
 }  // namespace
 
-void Simulation::ComputeForces(bool kick) {
+void Simulation::ComputeForces(bool kick, bool drift_next) {
   const double h = 0.5 * opt_.dt_s;
   const double* im = inv_mass_.data();
   Vec3* vk = p_.v.data();
@@ -297,6 +297,16 @@ void Simulation::ComputeForces(bool kick) {
   const Vec3 g = scene_.gravity;
   const double c_bg = scene_.background_damping_per_s;
   const std::size_t nw = scene_.walls.size();
+  std::size_t threads_used = 1;
+  const std::size_t max_threads = static_cast<std::size_t>(std::max(1, opt_.threads));
+  split_pairs_.time.resize(max_threads);
+  split_reduce_.time.resize(max_threads);
+  std::vector<double> ov_of_thread(max_threads, 0.0);
+  int need_any = 0, drift_done = 0;
+  Vec3* xw = p_.x.data();
+  const Vec3* xb = nl_.build_positions().data();
+  const double dt = opt_.dt_s;
+  const double lim2 = 0.25 * skin_m_ * skin_m_;
   ContactParams pw[16];
   Vec3 wn[16];
   double woff[16];
@@ -370,15 +380,21 @@ void Simulation::ComputeForces(bool kick) {
   // the pair forces and sum them per particle in list order (C). Batch
   // boundaries change no sum, so the result does not depend on the thread
   // count.
-  std::size_t i_begin = 0, i_end = n;
+  //
+  // The ranges are contiguous (each thread keeps its particles in its own
+  // cache from step to step) but not equal: BalanceRows() moves the
+  // boundaries after every pass toward equal pass times, because the rows
+  // do not cost the same (a bed is denser at the bottom, and particles are
+  // sorted by height) and the vCPUs of a shared machine do not run at the
+  // same speed. Which thread takes a row changes no sum.
+  std::size_t nt = 1, t = 0;
 #ifdef GRFT_HAVE_OPENMP
-  {
-    const std::size_t nt = static_cast<std::size_t>(omp_get_num_threads());
-    const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
-    i_begin = n * t / nt;
-    i_end = n * (t + 1) / nt;
-  }
+  nt = static_cast<std::size_t>(omp_get_num_threads());
+  t = static_cast<std::size_t>(omp_get_thread_num());
+  const double t_start = omp_get_wtime();
 #endif
+  std::size_t i_begin = 0, i_end = n;
+  split_pairs_.Range(n, t, nt, &i_begin, &i_end);
   PairBatch batch;
   std::size_t i = i_begin;
   while (i < i_end) {
@@ -470,19 +486,59 @@ void Simulation::ComputeForces(bool kick) {
       finish_row(iq, &batch, batch.first[q], batch.first[q + 1], body_force(iq), &max_ov);
     }
   }
+  ov_of_thread[t] = max_ov;
+#ifdef GRFT_HAVE_OPENMP
+  split_pairs_.time[t] = omp_get_wtime() - t_start;
+#pragma omp single nowait
+  threads_used = nt;
+#endif
 #pragma omp barrier
   // Pass 2 (after the barrier): each j subtracts the forces of the
   // pairs that name it, in increasing i. Both passes are per particle with a
   // fixed order, so the sums do not depend on the thread count.
-#pragma omp for schedule(static)
-  for (std::size_t j = 0; j < n; ++j) {
+#ifdef GRFT_HAVE_OPENMP
+  const double t_start2 = omp_get_wtime();
+#endif
+  // The next step's opening half kick and drift, fused into this pass,
+  // only when the guard will pass on the overlaps (so that a run the guard
+  // stops is left at the step it stopped on); a particle with a non-finite
+  // force is not drifted either.
+  double ov_all = 0.0;
+  for (std::size_t q = 0; q < nt; ++q) ov_all = std::max(ov_all, ov_of_thread[q]);
+  const bool drift = fuse_kick && drift_next && ov_all <= opt_.max_overlap_fraction;
+  int need_local = 0;
+  std::size_t j_begin = 0, j_end = n;
+  split_reduce_.Range(n, t, nt, &j_begin, &j_end);
+  for (std::size_t j = j_begin; j < j_end; ++j) {
     Vec3 fj = f[j];
     for (std::uint32_t q = roff[j]; q < roff[j + 1]; ++q) fj -= pf[rpairs[q]];
-    if (!IsFinite(fj)) bad = 1;
+    const bool finite = IsFinite(fj);
+    if (!finite) bad = 1;
     f[j] = fj;
     if (fuse_kick) vk[j] += (h * im[j]) * fj;
+    if (drift && finite && im[j] != 0.0) {
+      // Velocity Verlet, next step: v(t + dt/2) and x(t + dt), as Advance().
+      vk[j] += (h * im[j]) * fj;
+      xw[j] += dt * vk[j];
+      const Vec3 d = xw[j] - xb[j];
+      if (Dot(d, d) > lim2) need_local = 1;
+    }
   }
+#ifdef GRFT_HAVE_OPENMP
+  split_reduce_.time[t] = omp_get_wtime() - t_start2;
+#endif
+  if (need_local) {
+#pragma omp atomic write
+    need_any = 1;
   }
+#pragma omp single nowait
+  drift_done = drift ? 1 : 0;
+  }
+
+  split_pairs_.Balance(n, threads_used);
+  split_reduce_.Balance(n, threads_used);
+  drifted_ = drift_done != 0;
+  need_build_ = need_any != 0;
 
   // Intruders (issue 8 hook): serial, in particle order, so per-face sums
   // are deterministic.
@@ -514,6 +570,52 @@ void Simulation::ComputeForces(bool kick) {
   }
   max_overlap_ = max_ov;
   non_finite_ = bad != 0;
+}
+
+void Simulation::RowSplit::Range(std::size_t n, std::size_t t, std::size_t nt, std::size_t* b,
+                                 std::size_t* e) const {
+  if (at.size() == nt + 1 && at.back() == n) {
+    *b = at[t];
+    *e = at[t + 1];
+  } else {
+    *b = n * t / nt;
+    *e = n * (t + 1) / nt;
+  }
+}
+
+void Simulation::RowSplit::Balance(std::size_t n, std::size_t threads) {
+  if (threads < 2 || threads > time.size()) {
+    at.clear();
+    return;
+  }
+  if (at.size() != threads + 1 || at.back() != n) {
+    at.resize(threads + 1);
+    for (std::size_t t = 0; t <= threads; ++t) at[t] = n * t / threads;
+    return;  // the times were measured on another split
+  }
+  double t_min = time[0], t_max = time[0];
+  for (std::size_t t = 1; t < threads; ++t) {
+    t_min = std::min(t_min, time[t]);
+    t_max = std::max(t_max, time[t]);
+  }
+  if (!(t_min > 0.0) || t_max < 1.02 * t_min) return;  // within 2 %: leave it
+  // Rows per second of each thread in the last pass; give each thread the
+  // share of the rows it would finish in the same time, moving half-way
+  // there (damped: one slow step must not swing the split).
+  std::vector<double> share(threads);
+  double total = 0.0;
+  for (std::size_t t = 0; t < threads; ++t) {
+    const double rows = static_cast<double>(at[t + 1] - at[t]);
+    share[t] = std::max(rows, 1.0) / time[t];
+    total += share[t];
+  }
+  double acc = 0.0;
+  for (std::size_t t = 1; t < threads; ++t) {
+    acc += share[t - 1] / total;
+    const double target = acc * static_cast<double>(n);
+    const double moved = 0.5 * (static_cast<double>(at[t]) + target);
+    at[t] = std::clamp(static_cast<std::size_t>(std::llround(moved)), at[t - 1], n);
+  }
 }
 
 void Simulation::UpdateWallReach() {
@@ -578,30 +680,38 @@ void Simulation::Advance(long nsteps) {
   const double dt = opt_.dt_s;
   const double h = 0.5 * dt;
   const std::size_t n = p_.size();
+  drifted_ = false;
   for (long s = 0; s < nsteps; ++s) {
-    Vec3* x = p_.x.data();
-    Vec3* v = p_.v.data();
-    const Vec3* f = p_.f.data();
-    const double* im = inv_mass_.data();
-    // Velocity Verlet: half kick with F(t), drift with v(t + dt/2); the
-    // largest displacement since the list build is tracked in the same pass.
-    const Vec3* xb = nl_.build_positions().data();
-    const double lim2 = 0.25 * skin_m_ * skin_m_;
     int need = 0;
+    if (drifted_) {
+      need = need_build_ ? 1 : 0;  // the previous force pass did this step's drift
+    } else {
+      Vec3* x = p_.x.data();
+      Vec3* v = p_.v.data();
+      const Vec3* f = p_.f.data();
+      const double* im = inv_mass_.data();
+      // Velocity Verlet: half kick with F(t), drift with v(t + dt/2); the
+      // largest displacement since the list build is tracked in the same pass.
+      const Vec3* xb = nl_.build_positions().data();
+      const double lim2 = 0.25 * skin_m_ * skin_m_;
 #pragma omp parallel for schedule(static) num_threads(opt_.threads) reduction(max : need)
-    for (std::size_t i = 0; i < n; ++i) {
-      if (im[i] == 0.0) continue;
-      v[i] += (h * im[i]) * f[i];
-      x[i] += dt * v[i];
-      const Vec3 d = x[i] - xb[i];
-      if (Dot(d, d) > lim2) need = 1;
+      for (std::size_t i = 0; i < n; ++i) {
+        if (im[i] == 0.0) continue;
+        v[i] += (h * im[i]) * f[i];
+        x[i] += dt * v[i];
+        const Vec3 d = x[i] - xb[i];
+        if (Dot(d, d) > lim2) need = 1;
+      }
     }
     ++step_;
     for (const auto& body : intruders_) body->AdvanceTo(time());
     if (need) Rebuild(true);
-    ComputeForces(/*final_half_kick=*/true);  // F(x(t + dt), v(t + dt/2)), then v(t + dt)
+    // F(x(t + dt), v(t + dt/2)), then v(t + dt); within a call, also the
+    // next step's half kick and drift (the same operations, one pass fewer).
+    ComputeForces(/*final_half_kick=*/true, /*drift_next=*/s + 1 < nsteps);
     CheckGuard();
   }
+  drifted_ = false;
 }
 
 double Simulation::KineticEnergy() const {

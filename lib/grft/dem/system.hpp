@@ -190,11 +190,25 @@ class Simulation {
                         const std::vector<Vec3>& old_spring,
                         const std::vector<std::uint32_t>& old_of_new);
   /// Forces at the current x, v; with kick, also the closing half kick of
-  /// velocity Verlet (fused to save a pass over the arrays).
-  void ComputeForces(bool kick = false);
+  /// velocity Verlet (fused to save a pass over the arrays). With
+  /// drift_next (kick, no intruders), also the opening half kick and the
+  /// drift of the next step (drifted_ tells whether it was done, need_build_
+  /// whether a particle then moved more than skin/2).
+  void ComputeForces(bool kick = false, bool drift_next = false);
   void CheckGuard();
   /// Recomputes wall_reach_ after a list build or a change of the walls.
   void UpdateWallReach();
+
+  /// Contiguous row ranges of the threads in a pass over the particles:
+  /// thread t takes rows [at[t], at[t + 1]) and took time[t] last time.
+  /// Balance() moves the boundaries toward equal times. Only the speed
+  /// depends on them: every row's sums have a fixed order.
+  struct RowSplit {
+    std::vector<std::size_t> at;
+    std::vector<double> time;
+    void Range(std::size_t n, std::size_t t, std::size_t nt, std::size_t* b, std::size_t* e) const;
+    void Balance(std::size_t n, std::size_t threads);
+  };
 
   Scene scene_;
   Particles p_;
@@ -210,6 +224,10 @@ class Simulation {
   std::vector<std::uint16_t> wall_reach_;
   std::vector<PlaneWall> reach_walls_;
   long reach_builds_ = -1;
+  RowSplit split_pairs_;    // pass 1 (pair forces)
+  RowSplit split_reduce_;   // pass 2 (reverse sums, kick, fused drift)
+  bool drifted_ = false;
+  bool need_build_ = false;
   std::vector<std::shared_ptr<Intruder>> intruders_;
   long step_ = 0;
   long builds_ = 0;
