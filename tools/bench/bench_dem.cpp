@@ -16,7 +16,7 @@
 // grft run is a fresh process of this program, as each LAMMPS run is. On a
 // machine shared with other busy processes run it with
 // OMP_WAIT_POLICY=passive: libgomp's default spin-waiting at the barriers
-// (three per step) collapses when a spinning thread is descheduled (2
+// (two per step) collapses when a spinning thread is descheduled (2
 // threads then ran 8x slower than 1 at load 9); passive waiting costs ~1 %
 // on an idle machine at this size (a few µs per barrier, ~1 ms per step).
 //
