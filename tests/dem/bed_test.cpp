@@ -107,6 +107,7 @@ TEST(DemBed, SameSeedSameBedForOneAndTwoThreadsAndSaveLoadRoundTrip) {
   BedResult r1, r2;
   Simulation a = PrepareBed(o, &r1);
   o.threads = 2;
+  o.min_rows_per_thread = 0;  // a small bed: use both threads anyway
   Simulation b = PrepareBed(o, &r2);
   ASSERT_EQ(a.particles().size(), b.particles().size());
   EXPECT_EQ(0, std::memcmp(a.particles().x.data(), b.particles().x.data(),

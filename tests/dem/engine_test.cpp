@@ -40,6 +40,7 @@ Simulation Gas(int threads, std::uint64_t seed = 5) {
   eo.max_impact_speed_m_s = 2.0;
   eo.dt_s = ChooseTimeStep(sc, 2.0, 40);
   eo.threads = threads;
+  eo.min_rows_per_thread = 0;   // 216 grains: use the threads anyway
   eo.reorder_every_builds = 3;  // exercise the spatial re-sort
   return Simulation(sc, p, eo);
 }
@@ -167,6 +168,28 @@ TEST(DemEngine, FusedStepsAndBalancedThreadsEqualSingleStepsBitwise) {
   EXPECT_EQ(0, std::memcmp(pa.x.data(), pb.x.data(), pa.size() * sizeof(Vec3)));
   EXPECT_EQ(0, std::memcmp(pa.v.data(), pb.v.data(), pa.size() * sizeof(Vec3)));
   EXPECT_EQ(0, std::memcmp(pa.f.data(), pb.f.data(), pa.size() * sizeof(Vec3)));
+}
+
+// A small system runs on fewer threads than asked (one per
+// min_rows_per_thread particles), with the same results.
+TEST(DemEngine, SmallSystemsUseFewerThreadsWithTheSameResults) {
+  Simulation all = Gas(2);  // min_rows_per_thread = 0: both threads
+  EXPECT_EQ(all.threads_in_use(), 2);
+  const Simulation base = Gas(2);
+  const LoadedState st = ParseState(SerializeState(base, StateKind::CHECKPOINT), "mem");
+  Simulation capped = RestoreSimulation(st, 2);  // the default cap, 1000 rows per thread
+  EXPECT_EQ(capped.particles().size(), 216u);
+  EXPECT_EQ(capped.threads_in_use(), 1);
+  EngineOptions eo = capped.options();
+  eo.min_rows_per_thread = 100;
+  EXPECT_EQ(Simulation(capped.scene(), capped.particles(), eo).threads_in_use(), 2);
+  eo.min_rows_per_thread = 20;
+  eo.threads = 4;
+  EXPECT_EQ(Simulation(capped.scene(), capped.particles(), eo).threads_in_use(), 4);
+  all.Advance(500);
+  capped.Advance(500);
+  EXPECT_EQ(0, std::memcmp(all.particles().x.data(), capped.particles().x.data(),
+                           all.particles().size() * sizeof(Vec3)));
 }
 
 TEST(DemEngine, CheckpointRestartContinuesBitwise) {

@@ -173,7 +173,13 @@ Simulation PrepareBed(const BedOptions& o, BedResult* result) {
   Scene lid = sc;
   lid.walls.push_back({{0, 0, -1}, -h_place, 0.0, "lid"});
   BedResult res;
-  res.relax_iterations = RemoveOverlaps(p, lid, o.threads);
+  const int threads =
+      o.min_rows_per_thread == 0
+          ? o.threads
+          : static_cast<int>(std::min<std::size_t>(
+                static_cast<std::size_t>(o.threads),
+                std::max<std::size_t>(1, p.size() / o.min_rows_per_thread)));
+  res.relax_iterations = RemoveOverlaps(p, lid, threads);
   // 3. settle with the packing's friction and background drag
   const double g = 9.81;
   const double v_max = std::sqrt(2.0 * g * h_place) + 0.1;
@@ -181,6 +187,7 @@ Simulation PrepareBed(const BedOptions& o, BedResult* result) {
   eo.max_impact_speed_m_s = v_max;
   eo.dt_s = ChooseTimeStep(sc, v_max, o.steps_per_contact);
   eo.threads = o.threads;
+  eo.min_rows_per_thread = o.min_rows_per_thread;
   sc.mu_pp_override = o.packing == Packing::LOOSE ? o.mu_settle_loose : o.mu_settle_close;
   if (sc.mu_pp_override < 0) sc.mu_pp_override = o.medium.mu_pp;
   sc.background_damping_per_s = o.background_damping_per_s;

@@ -76,6 +76,7 @@ struct BedOptions {
   double max_settle_time_s = 2.0;  ///< simulated time limit per settling stage
   double steps_per_contact = 40.0;
   int threads = 1;
+  std::size_t min_rows_per_thread = 1000;  ///< EngineOptions::min_rows_per_thread
   bool progress = false;
   bool IsValid(std::string* error) const;
   /// Number of particles that fills lx × ly × height at the nominal φ of

@@ -187,7 +187,7 @@ void Simulation::Rebuild(bool allow_reorder) {
     old_idx = nl_.indices();
     old_spring.swap(spring_);
   }
-  nl_.Build(p_.x, p_.species, radius_of, skin_m_, opt_.threads, /*full=*/false);
+  nl_.Build(p_.x, p_.species, radius_of, skin_m_, threads_in_use(), /*full=*/false);
   ResizeExact(pair_force_, nl_.indices().size());
   if (carry) CarrySpringState(old_off, old_idx, old_spring, reorder_);
   reorder_.clear();
@@ -370,7 +370,8 @@ void Simulation::ComputeForces(bool kick, bool drift_next) {
     if (c_bg > 0.0) fi -= (c_bg * mi) * v[i];
     return fi;
   };
-#pragma omp parallel num_threads(opt_.threads) reduction(max : max_ov) reduction(max : bad)
+  const int run_threads = threads_in_use();
+#pragma omp parallel num_threads(run_threads) reduction(max : max_ov) reduction(max : bad)
   {
   // Pass 1: each pair (i < j) once, from i's half list; its force on i is
   // stored per list entry and summed into f_i in list order. Each thread
@@ -694,7 +695,7 @@ void Simulation::Advance(long nsteps) {
       // largest displacement since the list build is tracked in the same pass.
       const Vec3* xb = nl_.build_positions().data();
       const double lim2 = 0.25 * skin_m_ * skin_m_;
-#pragma omp parallel for schedule(static) num_threads(opt_.threads) reduction(max : need)
+#pragma omp parallel for schedule(static) num_threads(threads_in_use()) reduction(max : need)
       for (std::size_t i = 0; i < n; ++i) {
         if (im[i] == 0.0) continue;
         v[i] += (h * im[i]) * f[i];
@@ -712,6 +713,13 @@ void Simulation::Advance(long nsteps) {
     CheckGuard();
   }
   drifted_ = false;
+}
+
+int Simulation::threads_in_use() const {
+  const int t = std::max(1, opt_.threads);
+  if (opt_.min_rows_per_thread == 0) return t;
+  const std::size_t cap = std::max<std::size_t>(1, p_.size() / opt_.min_rows_per_thread);
+  return static_cast<int>(std::min(static_cast<std::size_t>(t), cap));
 }
 
 double Simulation::KineticEnergy() const {
@@ -745,7 +753,7 @@ void Simulation::Restore(Particles p, long step, long builds, const std::vector<
     inv_mass_[i] = (p_.flags[i] & kFixed) ? 0.0 : 1.0 / scene_.species[p_.species[i]].mass_kg;
   std::vector<double> radius_of;
   for (const Species& s : scene_.species) radius_of.push_back(s.radius_m);
-  nl_.Build(x_build, p_.species, radius_of, skin_m_, opt_.threads, /*full=*/false);
+  nl_.Build(x_build, p_.species, radius_of, skin_m_, threads_in_use(), /*full=*/false);
   ResizeExact(pair_force_, nl_.indices().size());
   builds_ = builds;
   reach_builds_ = -1;  // wall_reach_ is recomputed from the restored list

@@ -132,6 +132,11 @@ struct EngineOptions {
   double max_impact_speed_m_s = 1.0;
   double min_steps_per_contact = 10.0;
   int threads = 1;                    ///< OpenMP threads (results are identical for any value)
+  /// At most one thread per this many particles (at least one thread): a
+  /// step has two barriers of tens of µs under passive waiting, so a small
+  /// system runs slower on more threads (571 grains: 134 s on 2 threads,
+  /// 69 s on 1). 0: always `threads`. Results do not depend on it.
+  std::size_t min_rows_per_thread = 1000;
   int reorder_every_builds = 20;      ///< spatial re-sort of the arrays (0: never)
   bool IsValid(const Scene& scene, std::string* error) const;
 };
@@ -166,6 +171,9 @@ class Simulation {
   /// smaller diameter of the pair (or of the diameter, for walls).
   double max_overlap_fraction() const { return max_overlap_; }
   long neighbor_builds() const { return builds_; }
+  /// Threads the passes use: EngineOptions::threads, capped at one per
+  /// min_rows_per_thread particles.
+  int threads_in_use() const;
   const NeighborList& neighbors() const { return nl_; }
   /// Bytes held by the particle arrays and the neighbor search.
   std::size_t MemoryBytes() const;
