@@ -383,7 +383,7 @@ void Simulation::ComputeForces(bool kick, bool drift_next) {
   // count.
   //
   // The ranges are contiguous (each thread keeps its particles in its own
-  // cache from step to step) but not equal: BalanceRows() moves the
+  // cache from step to step) but not equal: RowSplit::Balance() moves the
   // boundaries after every pass toward equal pass times, because the rows
   // do not cost the same (a bed is denser at the bottom, and particles are
   // sorted by height) and the vCPUs of a shared machine do not run at the
@@ -594,12 +594,13 @@ void Simulation::RowSplit::Balance(std::size_t n, std::size_t threads) {
     for (std::size_t t = 0; t <= threads; ++t) at[t] = n * t / threads;
     return;  // the times were measured on another split
   }
-  double t_min = time[0], t_max = time[0];
-  for (std::size_t t = 1; t < threads; ++t) {
-    t_min = std::min(t_min, time[t]);
-    t_max = std::max(t_max, time[t]);
-  }
-  if (!(t_min > 0.0) || t_max < 1.02 * t_min) return;  // within 2 %: leave it
+  // A thread's time is floored at 1 ns (an empty range or a coarse clock
+  // must not freeze the split).
+  std::vector<double> tt(threads);
+  for (std::size_t t = 0; t < threads; ++t) tt[t] = std::max(time[t], 1e-9);
+  const double t_min = *std::min_element(tt.begin(), tt.end());
+  const double t_max = *std::max_element(tt.begin(), tt.end());
+  if (t_max < 1.02 * t_min) return;  // within 2 %: leave it
   // Rows per second of each thread in the last pass; give each thread the
   // share of the rows it would finish in the same time, moving half-way
   // there (damped: one slow step must not swing the split).
@@ -607,7 +608,7 @@ void Simulation::RowSplit::Balance(std::size_t n, std::size_t threads) {
   double total = 0.0;
   for (std::size_t t = 0; t < threads; ++t) {
     const double rows = static_cast<double>(at[t + 1] - at[t]);
-    share[t] = std::max(rows, 1.0) / time[t];
+    share[t] = std::max(rows, 1.0) / tt[t];
     total += share[t];
   }
   double acc = 0.0;
