@@ -5,6 +5,7 @@
 //                   [--plot P.png] [--json] [--quiet]
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <limits>
@@ -145,7 +146,10 @@ void RunRepose(const ReposeFlags& f) {
   for (std::uint64_t seed : seeds) {
     o.bed.seed = seed;
     auto progress = [&](const dem::ReposeSample& q) {
-      if (dem::InterruptRequested()) throw Error("interrupted; nothing was written");
+      if (dem::InterruptRequested()) {  // nothing to keep: no file is written before the end
+        std::fprintf(stderr, "\ngrft: interrupted; nothing was written\n");
+        std::exit(130);
+      }
       if (f.quiet) return;
       std::fprintf(stderr, "\rseed %llu: t = %5.2f / %.2f s, tilt %5.2f deg, surface %6.2f deg, KE %.2e m g d   ",
                    static_cast<unsigned long long>(seed), q.t_s, o.tilt_deg / o.rate_deg_s + o.hold_s,
