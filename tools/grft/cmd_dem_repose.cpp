@@ -91,15 +91,17 @@ Summary Summarize(const std::vector<dem::ReposeResult>& rs) {
 }
 
 void Plot(const std::string& path, const std::vector<std::uint64_t>& seeds,
-          const std::vector<dem::ReposeResult>& rs, const std::string& medium) {
+          const std::vector<dem::ReposeResult>& rs, const std::string& medium, double x_t) {
   std::vector<std::string> blocks;
   std::ostringstream gp;
-  gp << "set title 'Angle of repose by tilting (" << medium
-     << "): surface angle to the horizontal'\n"
+  gp << "set title 'Angle of repose by tilting (" << medium << ", friction x_t = "
+     << FormatNumber(x_t) << " during the tilt): surface angle to the horizontal'\n"
      << "set xlabel 'time since the tilt started (s)'\nset ylabel 'angle (deg)'\n"
-     << "set key outside right\nset grid\n"
+     << "set yrange [0:32]\nset key outside right\nset grid\n"
      << "set object 1 rect from graph 0, first 12 to graph 1, first 14 fc rgb '#ffe0b0' fs solid 0.5 noborder behind\n"
-     << "set label 1 'thesis (simulated 3 mm glass): 13 +- 1 deg' at graph 0.02, first 14.4\n";
+     << "set object 2 rect from graph 0, first 18 to graph 1, first 22 fc rgb '#d0e4ff' fs solid 0.5 noborder behind\n"
+     << "set label 1 'thesis, simulated: 13 +- 1 deg' at graph 0.6, first 12.5\n"
+     << "set label 2 'thesis, experiment: 20 +- 2 deg' at graph 0.6, first 18.5\n";
   std::ostringstream stops;
   for (std::size_t k = 0; k < rs.size(); ++k) {
     std::ostringstream d;
@@ -174,7 +176,9 @@ void RunRepose(const ReposeFlags& f) {
             << FormatNumber(q.angle_deg) << "," << FormatNumber(q.ke_mgd) << "\n";
     WriteFileAtomic(f.series, csv.str());
   }
-  if (!f.plot.empty()) Plot(f.plot, seeds, rs, o.bed.medium.name);
+  if (!f.plot.empty())
+    Plot(f.plot, seeds, rs, o.bed.medium.name,
+         f.x_t_set ? f.x_t : o.bed.medium.tangential_damping_ratio);
 
   if (f.json) {
     nlohmann::json j;
