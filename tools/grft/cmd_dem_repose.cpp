@@ -100,8 +100,7 @@ void Plot(const std::string& path, const std::vector<std::uint64_t>& seeds,
      << "set yrange [0:32]\nset key outside right\nset grid\n"
      << "set object 1 rect from graph 0, first 12 to graph 1, first 14 fc rgb '#ffe0b0' fs solid 0.5 noborder behind\n"
      << "set object 2 rect from graph 0, first 18 to graph 1, first 22 fc rgb '#d0e4ff' fs solid 0.5 noborder behind\n"
-     << "set label 1 'thesis, simulated: 13 +- 1 deg' at graph 0.6, first 12.5\n"
-     << "set label 2 'thesis, experiment: 20 +- 2 deg' at graph 0.6, first 18.5\n";
+     ;
   std::ostringstream stops;
   for (std::size_t k = 0; k < rs.size(); ++k) {
     std::ostringstream d;
@@ -115,7 +114,9 @@ void Plot(const std::string& path, const std::vector<std::uint64_t>& seeds,
     gp << "$d" << k << " using 1:2 with lines lw 1.5 title 'seed " << seeds[k] << "', ";
   gp << "$d0 using 1:3 with lines dt 2 lc rgb 'gray' title 'container tilt', "
      << "$d" << rs.size() << " using 1:2 with points pt 7 ps 1.5 lc rgb 'black' "
-     << "title 'post-avalanche reading'\n";
+     << "title 'post-avalanche reading', "
+     << "NaN with boxes fs solid 0.5 noborder fc rgb '#d0e4ff' title 'thesis, experiment: 20 +- 2 deg', "
+     << "NaN with boxes fs solid 0.5 noborder fc rgb '#ffe0b0' title 'thesis, simulated: 13 +- 1 deg'\n";
   RunGnuplot(path, gp.str(), blocks, 1100, 600);
 }
 
