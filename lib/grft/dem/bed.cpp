@@ -173,13 +173,8 @@ Simulation PrepareBed(const BedOptions& o, BedResult* result) {
   Scene lid = sc;
   lid.walls.push_back({{0, 0, -1}, -h_place, 0.0, "lid"});
   BedResult res;
-  const int threads =
-      o.min_rows_per_thread == 0
-          ? o.threads
-          : static_cast<int>(std::min<std::size_t>(
-                static_cast<std::size_t>(o.threads),
-                std::max<std::size_t>(1, p.size() / o.min_rows_per_thread)));
-  res.relax_iterations = RemoveOverlaps(p, lid, threads);
+  res.relax_iterations =
+      RemoveOverlaps(p, lid, ThreadsForRows(p.size(), o.threads, o.min_rows_per_thread));
   // 3. settle with the packing's friction and background drag
   const double g = 9.81;
   const double v_max = std::sqrt(2.0 * g * h_place) + 0.1;

@@ -226,6 +226,19 @@ void Simulation::CarrySpringState(const std::vector<std::uint32_t>& old_off,
 
 namespace {
 
+// Velocity Verlet's opening half kick, v(t + dt/2) = v(t) + (dt/2) F(t)/m,
+// and drift, x(t + dt) = x(t) + dt v(t + dt/2), of one particle; true when
+// it is now more than skin/2 (lim2 = (skin/2)²) from its position at the
+// list build. Advance() and the fused pass of ComputeForces() both call it,
+// so the two give the same bits.
+inline bool KickDrift(Vec3& x, Vec3& v, Vec3 f, double h_im, double dt, Vec3 x_build,
+                      double lim2) {
+  v += h_im * f;
+  x += dt * v;
+  const Vec3 d = x - x_build;
+  return Dot(d, d) > lim2;
+}
+
 // The contacts of a batch of consecutive particles, gathered so that Eq. 29
 // can be evaluated for all of them in one branch-free loop that the compiler
 // vectorises (SSE2 on any x86-64: two contacts per sqrt/div instruction).
@@ -519,10 +532,7 @@ void Simulation::ComputeForces(bool kick, bool drift_next) {
     if (fuse_kick) vk[j] += (h * im[j]) * fj;
     if (drift && finite && im[j] != 0.0) {
       // Velocity Verlet, next step: v(t + dt/2) and x(t + dt), as Advance().
-      vk[j] += (h * im[j]) * fj;
-      xw[j] += dt * vk[j];
-      const Vec3 d = xw[j] - xb[j];
-      if (Dot(d, d) > lim2) need_local = 1;
+      if (KickDrift(xw[j], vk[j], fj, h * im[j], dt, xb[j], lim2)) need_local = 1;
     }
   }
 #ifdef GRFT_HAVE_OPENMP
@@ -699,10 +709,7 @@ void Simulation::Advance(long nsteps) {
 #pragma omp parallel for schedule(static) num_threads(threads_in_use()) reduction(max : need)
       for (std::size_t i = 0; i < n; ++i) {
         if (im[i] == 0.0) continue;
-        v[i] += (h * im[i]) * f[i];
-        x[i] += dt * v[i];
-        const Vec3 d = x[i] - xb[i];
-        if (Dot(d, d) > lim2) need = 1;
+        if (KickDrift(x[i], v[i], f[i], h * im[i], dt, xb[i], lim2)) need = 1;
       }
     }
     ++step_;
@@ -716,11 +723,15 @@ void Simulation::Advance(long nsteps) {
   drifted_ = false;
 }
 
-int Simulation::threads_in_use() const {
-  const int t = std::max(1, opt_.threads);
-  if (opt_.min_rows_per_thread == 0) return t;
-  const std::size_t cap = std::max<std::size_t>(1, p_.size() / opt_.min_rows_per_thread);
+int ThreadsForRows(std::size_t n, int threads, std::size_t min_rows_per_thread) {
+  const int t = std::max(1, threads);
+  if (min_rows_per_thread == 0) return t;
+  const std::size_t cap = std::max<std::size_t>(1, n / min_rows_per_thread);
   return static_cast<int>(std::min(static_cast<std::size_t>(t), cap));
+}
+
+int Simulation::threads_in_use() const {
+  return ThreadsForRows(p_.size(), opt_.threads, opt_.min_rows_per_thread);
 }
 
 double Simulation::KineticEnergy() const {

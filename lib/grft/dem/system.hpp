@@ -123,6 +123,10 @@ void AddBoxWalls(Scene* scene, double lx_m, double ly_m, double mu_floor, double
 /// dt = t_c(v_max) / steps_per_contact.
 double ChooseTimeStep(const Scene& scene, double max_impact_speed_m_s, double steps_per_contact);
 
+/// Threads a pass over n particles uses: `threads`, capped at one per
+/// min_rows_per_thread particles (0: no cap), at least one.
+int ThreadsForRows(std::size_t n, int threads, std::size_t min_rows_per_thread);
+
 struct EngineOptions {
   double dt_s = -1.0;                 ///< time step [s]; required
   double skin_fraction = 0.1;         ///< Verlet skin as a fraction of the largest diameter
