@@ -6,9 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <filesystem>
 #include <iostream>
-#include <limits>
 #include <memory>
 #include <numeric>
 #include <sstream>
