@@ -1,7 +1,8 @@
 # One library per module; dependencies point one way:
-#   core <- kinematics <- forcelaw <- rft/lift <- fit/optimize;  dem uses core.
+#   core <- kinematics <- forcelaw <- rft/lift <- fit/optimize;  dem uses core;
+#   rft3d uses core and lift.
 # A module is a folder with a CMakeLists.txt calling grft_module().
-set(GRFT_MODULES core kinematics forcelaw rft lift fit optimize dem)
+set(GRFT_MODULES core kinematics forcelaw rft lift rft3d fit optimize dem)
 set(GRFT_PRESENT_MODULES "")
 foreach(m IN LISTS GRFT_MODULES)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${m}/CMakeLists.txt)

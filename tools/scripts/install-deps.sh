@@ -10,5 +10,5 @@ $SUDO apt-get install -y -qq --no-install-recommends \
   build-essential cmake ninja-build pkg-config git \
   libeigen3-dev libceres-dev libnlopt-dev libnlopt-cxx-dev libgsl-dev \
   libboost-dev libgtest-dev libgmock-dev googletest libbenchmark-dev \
-  libcli11-dev libtomlplusplus-dev nlohmann-json3-dev gnuplot-nox \
+  libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libassimp-dev gnuplot-nox \
   libomp-dev lammps >/dev/null
