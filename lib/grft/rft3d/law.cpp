@@ -1,0 +1,316 @@
+#include "grft/rft3d/law.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <iomanip>
+#include <sstream>
+
+#include "grft/core/error.hpp"
+#include "grft/core/files.hpp"
+#include "grft/core/toml_util.hpp"
+
+namespace grft::rft3d {
+
+namespace {
+
+constexpr int kMaxOrder = 4;  // |m|, n <= 4: 2 × 41 basis functions at most
+
+// Whether the mirror symmetry (β, γ) → (−β, π − γ) allows a term: under it
+// cos(2mβ + nγ) → (−1)^n cos(2mβ + nγ) and sin → −(−1)^n sin, and α_z must
+// be even, α_x odd (docs/rft3d.md).
+bool Allowed(char letter, int m, int n) {
+  if (n < 0 || std::abs(m) > kMaxOrder || n > kMaxOrder) return false;
+  if (n == 0 && m < 0) return false;                       // repeats m > 0
+  const bool even_n = n % 2 == 0;
+  switch (letter) {
+    case 'A': return even_n;                               // cos, α_z
+    case 'B': return !even_n;                              // sin, α_z
+    case 'C': return !even_n;                              // cos, α_x
+    case 'D': return even_n && !(m == 0 && n == 0);        // sin, α_x (sin 0 = 0)
+    default: return false;
+  }
+}
+
+std::string Num(double v) {
+  std::ostringstream os;
+  os << std::setprecision(17) << v;
+  std::string s = os.str();
+  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
+  return s;
+}
+
+}  // namespace
+
+std::string FourierTerm::Name() const {
+  std::string s(1, letter);
+  s += m < 0 ? "m" + std::to_string(-m) : std::to_string(m);
+  s += std::to_string(n);
+  return s;
+}
+
+FourierTerm ParseTermName(const std::string& name, const std::string& where) {
+  auto bad = [&](const std::string& why) {
+    return Error(where + ": coefficient '" + name + "': " + why +
+                 " (names are A|B|C|D, then m (negative as m1), then n, e.g. A10, Bm11)");
+  };
+  if (name.size() < 3 || std::string("ABCD").find(name[0]) == std::string::npos)
+    throw bad("not a coefficient name");
+  FourierTerm t;
+  t.letter = name[0];
+  std::size_t i = 1;
+  int sign = 1;
+  if (name[i] == 'm') {
+    sign = -1;
+    ++i;
+  }
+  if (name.size() != i + 2 || !std::isdigit(static_cast<unsigned char>(name[i])) ||
+      !std::isdigit(static_cast<unsigned char>(name[i + 1])))
+    throw bad("not a coefficient name");
+  t.m = sign * (name[i] - '0');
+  t.n = name[i + 1] - '0';
+  if (t.m == 0 && sign < 0) throw bad("write m = 0 as 0");
+  if (!Allowed(t.letter, t.m, t.n))
+    throw bad("not a term of the series (orders up to " + std::to_string(kMaxOrder) +
+              "; A: cos, n even; B: sin, n odd; C: cos, n odd; D: sin, n even; n = 0 needs m >= 0)");
+  return t;
+}
+
+std::vector<FourierTerm> SeriesBasis(int order_beta, int order_gamma) {
+  if (order_beta < 0 || order_beta > kMaxOrder || order_gamma < 0 || order_gamma > kMaxOrder)
+    throw Error("series order (" + std::to_string(order_beta) + ", " + std::to_string(order_gamma) +
+                ") is outside [0, " + std::to_string(kMaxOrder) + "] in each of beta and gamma");
+  std::vector<FourierTerm> out;
+  for (char letter : {'A', 'B', 'C', 'D'})
+    for (int n = 0; n <= order_gamma; ++n)
+      for (int m = -order_beta; m <= order_beta; ++m)
+        if (Allowed(letter, m, n)) out.push_back({letter, m, n, 0.0});
+  // Li's order within each letter: m descending (A10 before A00 is not
+  // Li's, but the names carry the meaning; keep m = 1, 0, −1 as in Li).
+  std::stable_sort(out.begin(), out.end(), [](const FourierTerm& a, const FourierTerm& b) {
+    if (a.letter != b.letter) return a.letter < b.letter;
+    if (a.n != b.n) return a.n < b.n;
+    return a.m > b.m;
+  });
+  return out;
+}
+
+LiSeries LiSeries::Generic(double zeta_N_m3) {
+  const lift::Li2013Coefficients k = lift::Li2013Coefficients::Generic();
+  LiSeries s;
+  s.zeta_N_m3 = zeta_N_m3;
+  s.terms = {{'A', 0, 0, k.A00}, {'A', 1, 0, k.A10}, {'B', 1, 1, k.B11},
+             {'B', 0, 1, k.B01}, {'B', -1, 1, k.Bm11}, {'C', 1, 1, k.C11},
+             {'C', 0, 1, k.C01}, {'C', -1, 1, k.Cm11}, {'D', 1, 0, k.D10}};
+  return s;
+}
+
+Alpha LiSeries::Evaluate(double cb, double sb, double cg, double sg) const {
+  // e^{i(2mβ + nγ)} = w^m u^n with w = e^{2iβ}, u = e^{iγ}.
+  using C = std::complex<double>;
+  const C w(cb * cb - sb * sb, 2.0 * sb * cb), u(cg, sg);
+  C wp[2 * kMaxOrder + 1], up[kMaxOrder + 1];
+  const int mb = order_beta(), ng = order_gamma();
+  wp[kMaxOrder] = 1.0;
+  for (int m = 1; m <= mb; ++m) {
+    wp[kMaxOrder + m] = wp[kMaxOrder + m - 1] * w;
+    wp[kMaxOrder - m] = std::conj(wp[kMaxOrder + m]);  // |w| = 1
+  }
+  up[0] = 1.0;
+  for (int n = 1; n <= ng; ++n) up[n] = up[n - 1] * u;
+  double ax = 0.0, az = 0.0;
+  for (const FourierTerm& t : terms) {
+    const C e = wp[kMaxOrder + t.m] * up[t.n];
+    const double f = t.is_cos() ? e.real() : e.imag();
+    (t.for_z() ? az : ax) += t.value * f;
+  }
+  return {zeta_N_m3 * ax, zeta_N_m3 * az};
+}
+
+Alpha LiSeries::EvaluateAngles(double beta, double gamma) const {
+  return Evaluate(std::cos(beta), std::sin(beta), std::cos(gamma), std::sin(gamma));
+}
+
+int LiSeries::order_beta() const {
+  int o = 0;
+  for (const auto& t : terms) o = std::max(o, std::abs(t.m));
+  return o;
+}
+
+int LiSeries::order_gamma() const {
+  int o = 0;
+  for (const auto& t : terms) o = std::max(o, t.n);
+  return o;
+}
+
+bool LiSeries::IsValid(std::string* error) const {
+  if (!(zeta_N_m3 > 0) || !std::isfinite(zeta_N_m3))
+    return ValidationFail(error, OutsideRange("zeta_N_m3", zeta_N_m3, "(0, inf)"));
+  if (terms.empty()) return ValidationFail(error, "the series has no terms");
+  for (std::size_t i = 0; i < terms.size(); ++i) {
+    const auto& t = terms[i];
+    if (!Allowed(t.letter, t.m, t.n))
+      return ValidationFail(error, "term " + t.Name() + " is not a term of the series");
+    if (!std::isfinite(t.value))
+      return ValidationFail(error, "coefficient " + t.Name() + " is not finite");
+    for (std::size_t j = 0; j < i; ++j)
+      if (terms[j].letter == t.letter && terms[j].m == t.m && terms[j].n == t.n)
+        return ValidationFail(error, "coefficient " + t.Name() + " is given twice");
+  }
+  return true;
+}
+
+// ---- parameter sets -------------------------------------------------------
+
+Rft3dSet ParseRft3dSet(const std::string& text, const std::string& source) {
+  const TomlDoc d = TomlDoc::FromString(text, source);
+  for (const auto& [k, v] : d.root()) {
+    const std::string key(k.str());
+    static const char* kKeys[] = {"name", "description", "model", "zeta_N_m3", "coefficients",
+                                  "provenance", "covariance"};
+    if (std::find(std::begin(kKeys), std::end(kKeys), key) == std::end(kKeys))
+      throw Error(d.Where(key) +
+                  ": unknown key (allowed: name, description, model, zeta_N_m3, [coefficients], "
+                  "[provenance], [covariance])");
+  }
+  Rft3dSet s;
+  s.source_file = source;
+  s.name = d.StringOr("name", "");
+  s.description = d.StringOr("description", "");
+  const std::string model = d.String("model");
+  if (model != "li2013")
+    throw Error(d.Where("model") + ": '" + model + "' is not a 3D RFT model (allowed: li2013)");
+  s.law.zeta_N_m3 = d.Number("zeta_N_m3", 1e-300, 1e15);
+  if (auto coeffs = d.root()["coefficients"].as_table()) {
+    for (const auto& [k, v] : *coeffs) {
+      const std::string key(k.str());
+      FourierTerm t = ParseTermName(key, d.Where("coefficients." + key));
+      t.value = d.Number("coefficients." + key, -1e6, 1e6);
+      s.law.terms.push_back(t);
+    }
+    if (s.law.terms.empty()) throw Error(d.Where("coefficients") + ": no coefficients");
+  } else if (d.Has("coefficients")) {
+    throw Error(d.Where("coefficients") + ": must be a table of numbers");
+  } else {
+    s.law.terms = LiSeries::Generic(s.law.zeta_N_m3).terms;
+  }
+  std::string err;
+  if (!s.law.IsValid(&err)) throw Error(Located(source, 0, err));
+  if (auto prov = d.root()["provenance"].as_table()) {
+    for (const auto& [k, v] : *prov) {
+      const std::string key(k.str());
+      auto str = v.value<std::string>();
+      if (!str) throw Error(d.Where("provenance." + key) + ": provenance values must be strings");
+      s.provenance.emplace_back(key, *str);
+    }
+  }
+  if (d.Has("covariance")) {
+    const auto* names = d.root().at_path("covariance.parameters").as_array();
+    const auto* rows = d.root().at_path("covariance.matrix").as_array();
+    if (!names || !rows)
+      throw Error(d.Where("covariance") + ": needs 'parameters' (names) and 'matrix' (rows)");
+    for (const auto& nv : *names) {
+      auto str = nv.value<std::string>();
+      if (!str) throw Error(d.Where("covariance.parameters") + ": names must be strings");
+      bool known = false;
+      for (const auto& t : s.law.terms) known = known || t.Name() == *str;
+      if (!known)
+        throw Error(d.Where("covariance.parameters") + ": '" + *str +
+                    "' is not one of the set's coefficients");
+      s.covariance_parameters.push_back(*str);
+    }
+    const auto n = static_cast<Eigen::Index>(s.covariance_parameters.size());
+    if (static_cast<Eigen::Index>(rows->size()) != n)
+      throw Error(d.Where("covariance.matrix") + ": expected " + std::to_string(n) + " rows");
+    s.covariance.resize(n, n);
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const auto* row = (*rows)[static_cast<std::size_t>(i)].as_array();
+      if (!row || static_cast<Eigen::Index>(row->size()) != n)
+        throw Error(d.Where("covariance.matrix") + ": row " + std::to_string(i + 1) + " must have " +
+                    std::to_string(n) + " numbers");
+      for (Eigen::Index j = 0; j < n; ++j) {
+        auto v = (*row)[static_cast<std::size_t>(j)].value<double>();
+        if (!v || !std::isfinite(*v))
+          throw Error(d.Where("covariance.matrix") + ": entry (" + std::to_string(i + 1) + ", " +
+                      std::to_string(j + 1) + ") is not a finite number");
+        s.covariance(i, j) = *v;
+      }
+    }
+    if (!s.covariance.isApprox(s.covariance.transpose(), 1e-9))
+      throw Error(d.Where("covariance.matrix") + ": matrix is not symmetric");
+  }
+  return s;
+}
+
+Rft3dSet LoadRft3dSet(const std::filesystem::path& path) {
+  return ParseRft3dSet(ReadFile(path), path.string());
+}
+
+std::string ToToml(const Rft3dSet& s) {
+  std::ostringstream os;
+  if (!s.name.empty()) os << "name = " << TomlQuote(s.name) << "\n";
+  if (!s.description.empty()) os << "description = " << TomlQuote(s.description) << "\n";
+  os << "model = \"li2013\"\n";
+  os << "# alpha = zeta * (dimensionless series); zeta = alpha_z(beta = 0, gamma = 90 deg)\n";
+  os << "zeta_N_m3 = " << Num(s.law.zeta_N_m3) << "\n\n[coefficients]\n";
+  for (const auto& t : s.law.terms) os << t.Name() << " = " << Num(t.value) << "\n";
+  if (!s.provenance.empty()) {
+    os << "\n[provenance]\n";
+    for (const auto& [k, v] : s.provenance) os << k << " = " << TomlQuote(v) << "\n";
+  }
+  if (!s.covariance_parameters.empty()) {
+    os << "\n# covariance of the dimensional coefficients zeta * c [(N/m^3)^2]\n[covariance]\n"
+       << "parameters = [";
+    for (std::size_t i = 0; i < s.covariance_parameters.size(); ++i)
+      os << (i ? ", " : "") << TomlQuote(s.covariance_parameters[i]);
+    os << "]\nmatrix = [\n";
+    for (Eigen::Index i = 0; i < s.covariance.rows(); ++i) {
+      os << "  [";
+      for (Eigen::Index j = 0; j < s.covariance.cols(); ++j)
+        os << (j ? ", " : "") << Num(s.covariance(i, j));
+      os << "],\n";
+    }
+    os << "]\n";
+  }
+  return os.str();
+}
+
+// ---- element laws -----------------------------------------------------------
+
+LiElementLaw::LiElementLaw(LiSeries series) : series_(std::move(series)) {
+  std::string err;
+  if (!series_.IsValid(&err)) throw Error("Li 2013 law: " + err);
+}
+
+PlaneStress LiElementLaw::Stress(double cb, double sb, double cg, double sg, double depth) const {
+  const Alpha a = series_.Evaluate(cb, sb, cg, sg);
+  return {-a.x_N_m3 * depth, a.z_N_m3 * depth};
+}
+
+std::string LiElementLaw::Describe() const {
+  std::ostringstream os;
+  os << "Li 2013 RFT, zeta = " << FormatNumber(series_.zeta_N_m3) << " N/m^3, " << series_.terms.size()
+     << " Fourier terms (order " << series_.order_beta() << ", " << series_.order_gamma() << ")";
+  return os.str();
+}
+
+PlateElementLaw::PlateElementLaw(std::shared_ptr<const lift::PlateLaw> law) : law_(std::move(law)) {
+  if (!law_) throw Error("plate element law: no plate law given");
+}
+
+PlaneStress PlateElementLaw::Stress(double cb, double sb, double cg, double sg, double depth) const {
+  if (std::fabs(sg) > 1e-9 || cg <= 0)
+    throw Error("the thesis's plate stresses (Chapter IV) apply to horizontal motion only; an element "
+                "moves at gamma = " +
+                FormatNumber(std::atan2(sg, cg) * 180.0 / M_PI) +
+                " deg (use the Li 2013 law for this motion)");
+  const double beta = std::atan2(sb, cb);
+  const double alpha = beta > 0 ? beta : beta + M_PI;  // leading face tangent angle (lift/plate_law.hpp)
+  const lift::PlateTraction t = law_->Evaluate(alpha, depth);
+  if (!t.ok) throw Error("plate law " + law_->Describe() + ": " + t.message);
+  return {t.f.fx_Pa, t.f.fz_Pa};
+}
+
+std::string PlateElementLaw::Describe() const { return "thesis plate stresses: " + law_->Describe(); }
+
+}  // namespace grft::rft3d
