@@ -1,0 +1,868 @@
+// grft rft3d: the 3D granular RFT of Li, Zhang & Goldman (2013) for any
+// rigid body and motion (docs/rft3d.md).
+//
+//   grft rft3d force   BODY MEDIUM --position-m X,Y,Z --velocity-m-s VX,VY,VZ [...] [--vtk F.vtk]
+//   grft rft3d wheel   BODY MEDIUM --slip S (--sinkage-m D | --load-N W) [--csv F] [--plot F]
+//   grft rft3d leg     BODY MEDIUM --hip-m X,Y,Z --angular-speed-rad-s W --sweep-deg A [...]
+//   grft rft3d intrude BODY MEDIUM --start-m X,Y,Z --gamma-deg G --distance-m D [...]
+//   grft rft3d sink    BODY MEDIUM --load-N W           (a foot sinking until it carries W)
+//   grft rft3d fit     --table MAP.csv --out SET.toml   (Li's Fourier form fitted with Ceres)
+//   grft rft3d alpha   [--medium SET.toml] [--compare SET2.toml] --plot maps.png
+//
+// BODY: --body plate|box|cylinder|sphere|c-leg|wheel with sizes, or --mesh
+// FILE.stl|obj [--mesh-scale]; --element-size-m h refines. MEDIUM: --medium
+// SET.toml (a 3D RFT set), --zeta-N-m3 Z (Li's generic shape scaled) or
+// --plate-stress TABLE.csv (the thesis's plate stresses; horizontal motion
+// only). Every result file is written whole after the computation, or not
+// at all.
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "cli_common.hpp"
+#include "commands.hpp"
+#include "grft/core/error.hpp"
+#include "grft/core/files.hpp"
+#include "grft/core/table.hpp"
+#include "grft/lift/plate_law.hpp"
+#include "grft/rft3d/alpha_fit.hpp"
+#include "grft/rft3d/body.hpp"
+#include "grft/rft3d/law.hpp"
+#include "grft/rft3d/mesh_io.hpp"
+#include "grft/rft3d/motion.hpp"
+#include "grft/rft3d/rft3d.hpp"
+#include "plot.hpp"
+
+namespace grft::cli {
+namespace {
+
+using rft3d::Vec3;
+constexpr double kDeg = M_PI / 180.0;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// ---- shared flags -------------------------------------------------------
+
+struct BodyFlags {
+  std::string kind;
+  std::string mesh;
+  double mesh_scale = 1.0;
+  double length_m = kNaN, width_m = kNaN, height_m = kNaN, thickness_m = kNaN, radius_m = kNaN;
+  double arc_deg = 180.0;
+  int grousers = 0;
+  double grouser_height_m = 0.0, grouser_thickness_m = 0.0;
+  double element_size_m = kNaN;
+};
+
+struct MediumFlags {
+  std::string medium;
+  double zeta_N_m3 = kNaN;
+  std::string plate_stress;
+  double table_depth_m = kNaN;
+  double surface_z_m = 0.0;
+  std::string out_of_plane = "scale";
+};
+
+struct OutputFlags {
+  bool json = false;
+  std::string csv, plot, vtk;
+};
+
+struct Rft3dFlags {
+  BodyFlags body;
+  MediumFlags medium;
+  OutputFlags out;
+  std::string command;  // which subcommand
+  std::string command_line;
+  // force / intrude / sink
+  std::string position = "0,0,-0.05", orientation = "0,0,0", velocity, angular_velocity = "0,0,0";
+  // wheel
+  double slip = 0.0, angular_speed = 1.0, sinkage_m = kNaN, load_N = kNaN, duration_s = kNaN;
+  int steps = 0, phases = 16;
+  // leg
+  std::string hip = "0,0,0", hip_velocity = "0,0,0";
+  double start_deg = 0.0, sweep_deg = 180.0;
+  // intrude
+  std::string start = "0,0,0", direction;
+  double gamma_deg = kNaN, speed_m_s = 0.01, distance_m = kNaN;
+};
+
+Vec3 ParseVec3(const std::string& spec, const std::string& flag) {
+  Vec3 v;
+  std::stringstream ss(spec);
+  std::string part;
+  int i = 0;
+  while (std::getline(ss, part, ',')) {
+    if (i >= 3) break;
+    std::size_t pos = 0;
+    double x = kNaN;
+    try {
+      x = std::stod(part, &pos);
+    } catch (const std::exception&) {
+      pos = 0;
+    }
+    while (pos < part.size() && part[pos] == ' ') ++pos;
+    if (part.empty() || pos != part.size() || !std::isfinite(x))
+      throw Error(flag + " '" + spec.substr(0, 80) + "': '" + part.substr(0, 40) +
+                  "' is not a finite number (expected X,Y,Z)");
+    v[i++] = x;
+  }
+  if (i != 3 || std::getline(ss, part, ','))
+    throw Error(flag + " '" + spec.substr(0, 80) + "': expected three numbers X,Y,Z");
+  return v;
+}
+
+void CheckOutPath(const std::string& path, const std::string& flag) {
+  if (path.empty()) return;
+  const std::filesystem::path p(path);
+  const auto dir = p.has_parent_path() ? p.parent_path() : std::filesystem::path(".");
+  if (!std::filesystem::is_directory(dir))
+    throw Error(flag + " " + path + ": the folder " + dir.string() + " does not exist");
+  if (std::filesystem::is_directory(p)) throw Error(flag + " " + path + ": is a folder");
+}
+
+void AddBodyFlags(CLI::App* c, BodyFlags& b) {
+  c->add_option("--body", b.kind, "primitive: plate | box | cylinder | sphere | c-leg | wheel");
+  c->add_option("--mesh", b.mesh, "closed triangle mesh (.stl or .obj) instead of --body");
+  c->add_option("--mesh-scale", b.mesh_scale, "factor from the mesh's unit to m (1e-3 for mm)")
+      ->capture_default_str();
+  c->add_option("--length-m", b.length_m, "plate/box: extent along x; cylinder/c-leg/wheel: width along y");
+  c->add_option("--width-m", b.width_m, "plate/box: extent along y; c-leg, wheel: width along y");
+  c->add_option("--height-m", b.height_m, "box: extent along z");
+  c->add_option("--thickness-m", b.thickness_m, "plate: thickness along z; c-leg: radial thickness");
+  c->add_option("--radius-m", b.radius_m, "cylinder, sphere, wheel rim, c-leg centreline radius");
+  c->add_option("--arc-deg", b.arc_deg, "c-leg: arc spanned")->capture_default_str();
+  c->add_option("--grousers", b.grousers, "wheel: number of radial blades")->capture_default_str();
+  c->add_option("--grouser-height-m", b.grouser_height_m, "wheel: blade height above the rim");
+  c->add_option("--grouser-thickness-m", b.grouser_thickness_m, "wheel: blade thickness");
+  c->add_option("--element-size-m", b.element_size_m,
+                "largest element edge h (default: 1/20 of the body's largest size)");
+}
+
+void AddMediumFlags(CLI::App* c, MediumFlags& m) {
+  c->add_option("--medium", m.medium, "3D RFT parameter set (TOML, model li2013), e.g. from grft rft3d fit");
+  c->add_option("--zeta-N-m3", m.zeta_N_m3,
+                "Li's generic shape scaled by zeta [N/m^3] (default 1e6 when no medium is given)");
+  c->add_option("--plate-stress", m.plate_stress,
+                "the thesis's plate stresses (table of grft lift/dem; horizontal motion only)");
+  c->add_option("--table-depth-m", m.table_depth_m, "depth at which --plate-stress was measured");
+  c->add_option("--surface-z-m", m.surface_z_m, "height of the flat free surface")->capture_default_str();
+  c->add_option("--out-of-plane", m.out_of_plane,
+                "velocity across an element's characteristic plane: scale (default) | ignore");
+}
+
+void AddOutputFlags(CLI::App* c, OutputFlags& o, bool trajectory) {
+  c->add_flag("--json", o.json, "print JSON instead of a table");
+  c->add_option("--vtk", o.vtk, trajectory ? "per-element stresses at the last step (legacy VTK, ParaView)"
+                                           : "per-element stresses (legacy VTK, for ParaView)");
+  if (trajectory) {
+    c->add_option("--csv", o.csv, "the trajectory's forces and torques, one row per step");
+    c->add_option("--plot", o.plot, "forces over the trajectory (FILE.png or FILE.svg)");
+  }
+}
+
+// ---- body and medium ------------------------------------------------------
+
+rft3d::Body MakeBodyFromFlags(const BodyFlags& b, nlohmann::json* info) {
+  const bool mesh = !b.mesh.empty();
+  if (mesh == !b.kind.empty()) throw Error("give exactly one body: --body KIND or --mesh FILE");
+  auto need = [](double v, const char* flag, const std::string& what) {
+    if (std::isnan(v)) throw Error(std::string(flag) + " is required for " + what);
+    RequireInRange(v, 1e-6, 100.0, flag);
+    return v;
+  };
+  auto unused = [&](double v, const char* flag) {
+    if (!std::isnan(v))
+      throw Error(std::string(flag) + " does not apply to " + (mesh ? "--mesh" : "--body " + b.kind));
+  };
+  auto h_for = [&](double size) {
+    if (std::isnan(b.element_size_m)) return size / 20.0;
+    RequireInRange(b.element_size_m, 1e-6, 100.0, "--element-size-m");
+    return b.element_size_m;
+  };
+  rft3d::Body body;
+  if (mesh) {
+    for (auto [v, f] : {std::pair{b.length_m, "--length-m"}, {b.width_m, "--width-m"},
+                        {b.height_m, "--height-m"}, {b.thickness_m, "--thickness-m"},
+                        {b.radius_m, "--radius-m"}})
+      unused(v, f);
+    RequireInRange(b.mesh_scale, 1e-12, 1e12, "--mesh-scale");
+    rft3d::MeshReadOptions o;
+    o.scale_to_m = b.mesh_scale;
+    if (!std::isnan(b.element_size_m)) {
+      RequireInRange(b.element_size_m, 1e-6, 100.0, "--element-size-m");
+      o.max_edge_m = b.element_size_m;
+    }
+    body = rft3d::ReadMeshBody(b.mesh, o);
+    *info = {{"kind", "mesh"}, {"file", b.mesh}, {"scale_to_m", b.mesh_scale}};
+  } else if (b.kind == "plate") {
+    unused(b.height_m, "--height-m");
+    unused(b.radius_m, "--radius-m");
+    const double lx = need(b.length_m, "--length-m", "a plate"), wy = need(b.width_m, "--width-m", "a plate"),
+                 tz = need(b.thickness_m, "--thickness-m", "a plate");
+    body = rft3d::MakePlate(lx, wy, tz, h_for(std::max(lx, wy)));
+    *info = {{"kind", "plate"}, {"length_m", lx}, {"width_m", wy}, {"thickness_m", tz}};
+  } else if (b.kind == "box") {
+    unused(b.thickness_m, "--thickness-m");
+    unused(b.radius_m, "--radius-m");
+    const double lx = need(b.length_m, "--length-m", "a box"), wy = need(b.width_m, "--width-m", "a box"),
+                 lz = need(b.height_m, "--height-m", "a box");
+    body = rft3d::MakeBox(lx, wy, lz, h_for(std::max({lx, wy, lz})));
+    *info = {{"kind", "box"}, {"length_m", lx}, {"width_m", wy}, {"height_m", lz}};
+  } else if (b.kind == "cylinder") {
+    unused(b.width_m, "--width-m");
+    unused(b.height_m, "--height-m");
+    unused(b.thickness_m, "--thickness-m");
+    const double r = need(b.radius_m, "--radius-m", "a cylinder"),
+                 ly = need(b.length_m, "--length-m", "a cylinder (its length along y)");
+    body = rft3d::MakeCylinder(r, ly, h_for(std::max(2 * r, ly)));
+    *info = {{"kind", "cylinder"}, {"radius_m", r}, {"length_m", ly}};
+  } else if (b.kind == "sphere") {
+    for (auto [v, f] : {std::pair{b.length_m, "--length-m"}, {b.width_m, "--width-m"},
+                        {b.height_m, "--height-m"}, {b.thickness_m, "--thickness-m"}})
+      unused(v, f);
+    const double r = need(b.radius_m, "--radius-m", "a sphere");
+    body = rft3d::MakeSphere(r, h_for(2 * r));
+    *info = {{"kind", "sphere"}, {"radius_m", r}};
+  } else if (b.kind == "c-leg") {
+    unused(b.length_m, "--length-m");
+    unused(b.height_m, "--height-m");
+    const double r = need(b.radius_m, "--radius-m", "a c-leg"), t = need(b.thickness_m, "--thickness-m", "a c-leg"),
+                 wy = need(b.width_m, "--width-m", "a c-leg");
+    if (!(b.arc_deg > 0 && b.arc_deg < 360)) throw Error("--arc-deg " + FormatNumber(b.arc_deg) + " is outside (0, 360)");
+    body = rft3d::MakeCLeg(r, t, wy, b.arc_deg, h_for(2 * r));
+    *info = {{"kind", "c-leg"}, {"radius_m", r}, {"thickness_m", t}, {"width_m", wy}, {"arc_deg", b.arc_deg}};
+  } else if (b.kind == "wheel") {
+    unused(b.length_m, "--length-m");
+    unused(b.height_m, "--height-m");
+    unused(b.thickness_m, "--thickness-m");
+    const double r = need(b.radius_m, "--radius-m", "a wheel"), wy = need(b.width_m, "--width-m", "a wheel");
+    if (b.grousers < 0 || b.grousers > 1000)
+      throw Error("--grousers " + std::to_string(b.grousers) + " is outside [0, 1000]");
+    if (b.grousers > 0) {
+      RequireInRange(b.grouser_height_m, 1e-6, 100.0, "--grouser-height-m");
+      RequireInRange(b.grouser_thickness_m, 1e-6, 100.0, "--grouser-thickness-m");
+    }
+    body = rft3d::MakeWheel(r, wy, b.grousers, b.grouser_height_m, b.grouser_thickness_m,
+                            h_for(2 * r));
+    *info = {{"kind", "wheel"}, {"radius_m", r}, {"width_m", wy}, {"grousers", b.grousers},
+             {"grouser_height_m", b.grouser_height_m}, {"grouser_thickness_m", b.grouser_thickness_m}};
+  } else {
+    throw Error("--body " + b.kind + ": unknown body (allowed: plate | box | cylinder | sphere | c-leg | wheel)");
+  }
+  (*info)["name"] = body.name;
+  (*info)["elements"] = body.elements.size();
+  (*info)["area_m2"] = body.TotalArea();
+  return body;
+}
+
+struct MediumSetup {
+  std::unique_ptr<rft3d::ElementLaw> law;
+  rft3d::EvaluateOptions options;
+  nlohmann::json info;
+};
+
+MediumSetup MakeMedium(const MediumFlags& m) {
+  MediumSetup s;
+  const int given = (!m.medium.empty()) + (!std::isnan(m.zeta_N_m3)) + (!m.plate_stress.empty());
+  if (given > 1) throw Error("give at most one medium: --medium SET.toml, --zeta-N-m3 Z or --plate-stress TABLE.csv");
+  RequireFinite(m.surface_z_m, "--surface-z-m");
+  s.options.surface_z_m = m.surface_z_m;
+  s.options.out_of_plane = rft3d::StringToOutOfPlane(m.out_of_plane, "--out-of-plane");
+  if (!std::isnan(m.table_depth_m) && m.plate_stress.empty())
+    throw Error("--table-depth-m applies to --plate-stress only");
+  if (!m.medium.empty()) {
+    const rft3d::Rft3dSet set = rft3d::LoadRft3dSet(m.medium);
+    s.law = std::make_unique<rft3d::LiElementLaw>(set.law);
+    s.info = {{"kind", "li2013"}, {"file", m.medium}, {"name", set.name}, {"zeta_N_m3", set.law.zeta_N_m3},
+              {"terms", set.law.terms.size()}};
+  } else if (!m.plate_stress.empty()) {
+    const lift::PlateTable t = lift::ReadPlateTable(m.plate_stress);
+    double d = t.depth_m;
+    if (!std::isnan(m.table_depth_m)) {
+      RequireInRange(m.table_depth_m, 1e-9, 1000, "--table-depth-m");
+      d = m.table_depth_m;
+    }
+    if (!(d > 0))
+      throw Error("--plate-stress " + m.plate_stress +
+                  ": the table has no '# depth_m:' metadata; give --table-depth-m");
+    s.law = std::make_unique<rft3d::PlateElementLaw>(
+        std::make_shared<lift::TablePlateLaw>(t.alpha_rad, t.sigma_Pa, t.tau_Pa, d, m.plate_stress));
+    s.info = {{"kind", "plate-stress"}, {"file", m.plate_stress}, {"reference_depth_m", d}};
+  } else {
+    const double z = std::isnan(m.zeta_N_m3) ? 1e6 : m.zeta_N_m3;
+    RequireInRange(z, 1e-9, 1e15, "--zeta-N-m3");
+    s.law = std::make_unique<rft3d::LiElementLaw>(rft3d::LiSeries::Generic(z));
+    s.info = {{"kind", "li2013-generic"}, {"zeta_N_m3", z},
+              {"zeta_source", std::isnan(m.zeta_N_m3) ? "default (1 N/cm^3)" : "--zeta-N-m3"}};
+  }
+  s.info["law"] = s.law->Describe();
+  s.info["surface_z_m"] = m.surface_z_m;
+  s.info["out_of_plane"] = m.out_of_plane;
+  return s;
+}
+
+nlohmann::json Vec(const Vec3& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); }
+
+nlohmann::json ForcesJson(const rft3d::ForceResult& r) {
+  return {{"force_N", Vec(r.force_N)},
+          {"torque_N_m", Vec(r.torque_N_m)},
+          {"active_elements", r.active_elements},
+          {"active_area_m2", r.active_area_m2},
+          {"submerged_area_m2", r.submerged_area_m2}};
+}
+
+void PrintForces(const std::string& label, const rft3d::ForceResult& r) {
+  std::printf("%s\n  force   F = (%.6g, %.6g, %.6g) N\n  torque  T = (%.6g, %.6g, %.6g) N m\n"
+              "  %d leading elements, %.6g m^2 leading of %.6g m^2 submerged\n",
+              label.c_str(), r.force_N.x(), r.force_N.y(), r.force_N.z(), r.torque_N_m.x(),
+              r.torque_N_m.y(), r.torque_N_m.z(), r.active_elements, r.active_area_m2,
+              r.submerged_area_m2);
+}
+
+Eigen::Matrix3d OrientationFrom(const std::string& spec) {
+  const Vec3 rpy = ParseVec3(spec, "--orientation-deg") * kDeg;
+  return rft3d::Pose::FromRollPitchYaw(rpy.x(), rpy.y(), rpy.z());
+}
+
+// ---- trajectory outputs --------------------------------------------------
+
+void WriteTrajectoryOutputs(const Rft3dFlags& f, const rft3d::Body& body, const rft3d::ElementLaw& law,
+                            const rft3d::EvaluateOptions& options, const rft3d::Trajectory& t,
+                            const nlohmann::json& info, const std::string& x_label, bool x_is_angle) {
+  bool any = false;
+  for (const auto& s : t.samples) any = any || s.forces.submerged_area_m2 > 0;
+  if (!any)
+    throw Error("the body is above the free surface (z = " + FormatNumber(options.surface_z_m) +
+                " m) at every step of the trajectory");
+  // Everything computed before anything is written.
+  std::string csv, vtk;
+  if (!f.out.csv.empty()) {
+    Table tab({"time_s", "angle_deg", "x_m", "y_m", "z_m", "F_x_N", "F_y_N", "F_z_N", "T_x_N_m",
+               "T_y_N_m", "T_z_N_m", "active_elements"});
+    tab.SetMeta("source", "grft rft3d " + f.command + " (3D granular RFT, Li, Zhang & Goldman 2013)");
+    tab.SetMeta("generator", "grft " GRFT_VERSION);
+    tab.SetMeta("body", body.name);
+    tab.SetMeta("law", law.Describe());
+    tab.SetMeta("motion", t.description);
+    tab.SetMeta("surface_z_m", FormatNumber(options.surface_z_m));
+    tab.SetMeta("torque_about", "the body's reference point (its origin), world frame");
+    tab.SetMeta("command", f.command_line);
+    for (const auto& s : t.samples) {
+      const auto& p = s.pose.position_m;
+      const auto& r = s.forces;
+      tab.AddRow({s.time_s, s.angle_rad / kDeg, p.x(), p.y(), p.z(), r.force_N.x(), r.force_N.y(),
+                  r.force_N.z(), r.torque_N_m.x(), r.torque_N_m.y(), r.torque_N_m.z(),
+                  static_cast<double>(r.active_elements)});
+    }
+    csv = tab.ToCsv();
+  }
+  if (!f.out.vtk.empty()) {
+    rft3d::EvaluateOptions o = options;
+    o.keep_elements = true;
+    const auto& last = t.samples.back();
+    const rft3d::ForceResult r = rft3d::EvaluateForces(body, law, last.pose, last.twist, o);
+    vtk = rft3d::ToVtk(body, last.pose, r, "grft rft3d " + f.command + ": " + body.name);
+  }
+  if (!f.out.plot.empty()) {
+    std::ostringstream d0;
+    d0.precision(10);
+    for (const auto& s : t.samples)
+      d0 << (x_is_angle ? s.angle_rad / kDeg : s.time_s) << " " << s.forces.force_N.x() << " "
+         << s.forces.force_N.y() << " " << s.forces.force_N.z() << " " << s.forces.torque_N_m.y() << "\n";
+    std::ostringstream gp;
+    std::string title = body.name + "; " + law.Describe();
+    if (title.size() > 110) title = title.substr(0, 107) + "...";
+    gp << "set title \"" << title << "\" noenhanced font 'Sans,9'\n"
+       << "set xlabel '" << x_label << "'\nset ylabel 'force (N)'\nset y2label 'torque T_y (N m)'\n"
+       << "set ytics nomirror\nset y2tics\nset grid\nset key below\n"
+       << "plot $d0 u 1:2 w l lw 2 lc rgb '#1f77b4' t 'F_x', $d0 u 1:3 w l lw 1 lc rgb '#2ca02c' t 'F_y', "
+       << "$d0 u 1:4 w l lw 2 lc rgb '#d62728' t 'F_z', $d0 u 1:5 axes x1y2 w l lw 1.5 dt 2 lc rgb '#444444' t 'T_y'\n";
+    RunGnuplot(f.out.plot, gp.str(), {d0.str()});
+  }
+  if (!csv.empty()) WriteFileAtomic(f.out.csv, csv);
+  if (!vtk.empty()) WriteFileAtomic(f.out.vtk, vtk);
+  const rft3d::ForceResult mean = rft3d::MeanForces(t);
+  if (f.out.json) {
+    nlohmann::json j = info;
+    j["motion"] = t.description;
+    j["steps"] = t.samples.size();
+    j["mean"] = ForcesJson(mean);
+    j["first"] = ForcesJson(t.samples.front().forces);
+    j["last"] = ForcesJson(t.samples.back().forces);
+    if (!f.out.csv.empty()) j["csv"] = f.out.csv;
+    if (!f.out.vtk.empty()) j["vtk"] = f.out.vtk;
+    if (!f.out.plot.empty()) j["plot"] = f.out.plot;
+    std::cout << j.dump(2) << "\n";
+  } else {
+    std::cout << t.description << "\n" << body.name << "; " << law.Describe() << "\n";
+    PrintForces("mean over " + std::to_string(t.samples.size()) + " steps:", mean);
+  }
+}
+
+// ---- subcommands ---------------------------------------------------------
+
+void RunForce(const Rft3dFlags& f) {
+  CheckOutPath(f.out.vtk, "--vtk");
+  if (f.velocity.empty()) throw Error("--velocity-m-s VX,VY,VZ is required");
+  rft3d::Pose pose;
+  pose.position_m = ParseVec3(f.position, "--position-m");
+  pose.rotation = OrientationFrom(f.orientation);
+  rft3d::Twist tw;
+  tw.velocity_m_s = ParseVec3(f.velocity, "--velocity-m-s");
+  tw.angular_velocity_rad_s = ParseVec3(f.angular_velocity, "--angular-velocity-rad-s");
+  nlohmann::json binfo;
+  const rft3d::Body body = MakeBodyFromFlags(f.body, &binfo);
+  MediumSetup m = MakeMedium(f.medium);
+  rft3d::EvaluateOptions o = m.options;
+  o.keep_elements = !f.out.vtk.empty();
+  const rft3d::ForceResult r = rft3d::EvaluateForces(body, *m.law, pose, tw, o);
+  if (r.submerged_area_m2 == 0)
+    throw Error("the body is entirely above the free surface (z = " + FormatNumber(o.surface_z_m) +
+                " m): lower --position-m or raise --surface-z-m");
+  if (!f.out.vtk.empty())
+    WriteFileAtomic(f.out.vtk, rft3d::ToVtk(body, pose, r, "grft rft3d force: " + body.name));
+  if (f.out.json) {
+    nlohmann::json j{{"body", binfo}, {"medium", m.info},
+                     {"pose", {{"position_m", Vec(pose.position_m)}, {"orientation_deg", f.orientation}}},
+                     {"twist", {{"velocity_m_s", Vec(tw.velocity_m_s)},
+                                {"angular_velocity_rad_s", Vec(tw.angular_velocity_rad_s)}}}};
+    j.update(ForcesJson(r));
+    if (!f.out.vtk.empty()) j["vtk"] = f.out.vtk;
+    std::cout << j.dump(2) << "\n";
+  } else {
+    std::cout << body.name << "; " << m.law->Describe() << "\n";
+    PrintForces("torque about the body's reference point:", r);
+  }
+}
+
+void CheckTrajectoryOutputs(const Rft3dFlags& f) {
+  CheckOutPath(f.out.csv, "--csv");
+  CheckOutPath(f.out.vtk, "--vtk");
+  if (!f.out.plot.empty()) CheckPlotPath(f.out.plot);
+}
+
+void RunWheel(const Rft3dFlags& f) {
+  CheckTrajectoryOutputs(f);
+  if (f.body.mesh.empty() && f.body.kind.empty()) throw Error("give the wheel: --body wheel ... or --mesh FILE");
+  if (std::isnan(f.body.radius_m)) throw Error("--radius-m is required (the rim radius R of the slip)");
+  if (std::isnan(f.sinkage_m) == std::isnan(f.load_N))
+    throw Error("give exactly one of --sinkage-m D (rim depth below the surface) or --load-N W");
+  nlohmann::json binfo;
+  const rft3d::Body body = MakeBodyFromFlags(f.body, &binfo);
+  MediumSetup m = MakeMedium(f.medium);
+  rft3d::WheelRolling w;
+  w.radius_m = f.body.radius_m;
+  w.angular_speed_rad_s = f.angular_speed;
+  w.slip = f.slip;
+  w.steps = f.steps > 0 ? f.steps : 360;
+  w.duration_s = std::isnan(f.duration_s) ? 2 * M_PI / f.angular_speed : f.duration_s;
+  std::string err;
+  w.axle_z_m = 0.0;
+  if (!w.IsValid(&err)) throw Error(err);
+  nlohmann::json info{{"body", binfo}, {"medium", m.info}};
+  if (!std::isnan(f.load_N)) {
+    const rft3d::SinkageResult s =
+        rft3d::WheelSinkage(body, *m.law, w, f.body.grousers, f.phases, f.load_N, m.options);
+    w.axle_z_m = s.reference_z_m;
+    info["load_N"] = f.load_N;
+    info["sinkage_m"] = s.sinkage_m;
+    info["sinkage_converged"] = s.converged;
+  } else {
+    RequireInRange(f.sinkage_m, -100.0, 100.0, "--sinkage-m");
+    w.axle_z_m = m.options.surface_z_m + w.radius_m - f.sinkage_m;
+    info["sinkage_m"] = f.sinkage_m;
+  }
+  info["slip"] = w.slip;
+  info["angular_speed_rad_s"] = w.angular_speed_rad_s;
+  info["forward_speed_m_s"] = (1 - w.slip) * w.angular_speed_rad_s * w.radius_m;
+  info["axle_z_m"] = w.axle_z_m;
+  const rft3d::Trajectory t = rft3d::RunTrajectory(body, *m.law, w, m.options);
+  const rft3d::ForceResult mean = rft3d::MeanForces(t);
+  info["drawbar_pull_N"] = mean.force_N.x();
+  info["driving_torque_N_m"] = -mean.torque_N_m.y();
+  WriteTrajectoryOutputs(f, body, *m.law, m.options, t, info, "wheel rotation (deg)", true);
+}
+
+void RunLeg(const Rft3dFlags& f) {
+  CheckTrajectoryOutputs(f);
+  nlohmann::json binfo;
+  const rft3d::Body body = MakeBodyFromFlags(f.body, &binfo);
+  MediumSetup m = MakeMedium(f.medium);
+  rft3d::LegRotation leg;
+  leg.hip_m = ParseVec3(f.hip, "--hip-m");
+  leg.hip_velocity_m_s = ParseVec3(f.hip_velocity, "--hip-velocity-m-s");
+  leg.angular_speed_rad_s = f.angular_speed;
+  leg.start_angle_rad = f.start_deg * kDeg;
+  leg.sweep_rad = f.sweep_deg * kDeg;
+  leg.steps = f.steps > 0 ? f.steps : 181;
+  const rft3d::Trajectory t = rft3d::RunTrajectory(body, *m.law, leg, m.options);
+  WriteTrajectoryOutputs(f, body, *m.law, m.options, t, {{"body", binfo}, {"medium", m.info}},
+                         "leg rotation (deg)", true);
+}
+
+void RunIntrude(const Rft3dFlags& f) {
+  CheckTrajectoryOutputs(f);
+  if (std::isnan(f.distance_m)) throw Error("--distance-m is required");
+  if (std::isnan(f.gamma_deg) == f.direction.empty())
+    throw Error("give exactly one of --gamma-deg G (direction (cos G, 0, -sin G)) or --direction X,Y,Z");
+  nlohmann::json binfo;
+  const rft3d::Body body = MakeBodyFromFlags(f.body, &binfo);
+  MediumSetup m = MakeMedium(f.medium);
+  rft3d::LinearIntrusion li;
+  li.start.position_m = ParseVec3(f.start, "--start-m");
+  li.start.rotation = OrientationFrom(f.orientation);
+  if (!std::isnan(f.gamma_deg)) {
+    RequireInRange(f.gamma_deg, -180.0, 180.0, "--gamma-deg");
+    li.direction = Vec3(std::cos(f.gamma_deg * kDeg), 0.0, -std::sin(f.gamma_deg * kDeg));
+  } else {
+    const Vec3 d = ParseVec3(f.direction, "--direction");
+    if (!(d.norm() > 0)) throw Error("--direction " + f.direction + ": must not be zero");
+    li.direction = d.normalized();
+  }
+  li.speed_m_s = f.speed_m_s;
+  li.distance_m = f.distance_m;
+  li.steps = f.steps > 0 ? f.steps : 101;
+  const rft3d::Trajectory t = rft3d::RunTrajectory(body, *m.law, li, m.options);
+  WriteTrajectoryOutputs(f, body, *m.law, m.options, t, {{"body", binfo}, {"medium", m.info}},
+                         "time (s)", false);
+}
+
+void RunSink(const Rft3dFlags& f) {
+  CheckOutPath(f.out.vtk, "--vtk");
+  if (std::isnan(f.load_N)) throw Error("--load-N is required");
+  nlohmann::json binfo;
+  const rft3d::Body body = MakeBodyFromFlags(f.body, &binfo);
+  MediumSetup m = MakeMedium(f.medium);
+  const Eigen::Matrix3d R = OrientationFrom(f.orientation);
+  const rft3d::SinkageResult s = rft3d::FootSinkage(body, *m.law, R, f.load_N, m.options);
+  if (!f.out.vtk.empty()) {
+    rft3d::Pose p;
+    p.rotation = R;
+    p.position_m = Vec3(0, 0, s.reference_z_m);
+    rft3d::Twist down;
+    down.velocity_m_s = -Vec3::UnitZ();
+    rft3d::EvaluateOptions o = m.options;
+    o.keep_elements = true;
+    WriteFileAtomic(f.out.vtk, rft3d::ToVtk(body, p, rft3d::EvaluateForces(body, *m.law, p, down, o),
+                                            "grft rft3d sink: " + body.name));
+  }
+  if (f.out.json) {
+    nlohmann::json j{{"body", binfo}, {"medium", m.info}, {"load_N", f.load_N},
+                     {"sinkage_m", s.sinkage_m}, {"reference_z_m", s.reference_z_m},
+                     {"converged", s.converged}, {"evaluations", s.evaluations}};
+    j.update(ForcesJson(s.forces));
+    std::cout << j.dump(2) << "\n";
+  } else {
+    std::cout << body.name << "; " << m.law->Describe() << "\n";
+    std::printf("carries %.6g N at a sinkage of %.6g m (lowest point below the surface)\n", f.load_N,
+                s.sinkage_m);
+    PrintForces("at equilibrium:", s.forces);
+  }
+}
+
+// ---- fit and maps ----------------------------------------------------------
+
+struct FitFlags {
+  std::string table, out, name, form = "series", covariance = "auto", plot, command_line;
+  int order_beta = 1, order_gamma = 1;
+  bool json = false;
+};
+
+// gnuplot: α_x and α_z against β for the fitted law (lines) and the data
+// (points), one curve per γ, beside the generic shape scaled to the fit's ζ.
+void PlotMaps(const std::string& path, const rft3d::LiSeries& law, const std::string& law_label,
+              const rft3d::LiSeries* compare, const std::string& compare_label,
+              const std::vector<rft3d::AlphaSample>* data) {
+  std::vector<double> gammas{-90, -45, 0, 45, 90};
+  if (data) {
+    gammas.clear();
+    for (const auto& s : *data) {
+      const double g = std::round(s.gamma_rad / kDeg * 1e6) / 1e6;
+      if (std::find(gammas.begin(), gammas.end(), g) == gammas.end()) gammas.push_back(g);
+    }
+    std::sort(gammas.begin(), gammas.end());
+  }
+  std::vector<std::string> blocks;
+  std::ostringstream gp;
+  const char* colors[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2",
+                          "#7f7f7f", "#bcbd22", "#17becf"};
+  const double z = law.zeta_N_m3 / 1e3;  // plot in kN/m^3
+  gp << "set multiplot layout 1,2 title \"" << law_label.substr(0, 100) << "\" noenhanced font 'Sans,10'\n";
+  for (int comp = 0; comp < 2; ++comp) {
+    gp << "set title '" << (comp == 0 ? "{/Symbol a}_x" : "{/Symbol a}_z") << "'\n"
+       << "set xlabel '{/Symbol b} (deg)'\nset ylabel 'kN/m^3'\nset xrange [-90:90]\nset xtics 30\n"
+       << "set grid\nset key below font 'Sans,8' maxrows 3\n";
+    std::ostringstream plot;
+    plot << "plot ";
+    for (std::size_t gi = 0; gi < gammas.size(); ++gi) {
+      const double g = gammas[gi] * kDeg;
+      std::ostringstream line, cmp, pts;
+      line.precision(8);
+      cmp.precision(8);
+      for (double b = -90; b <= 90.0001; b += 2) {
+        const rft3d::Alpha a = law.EvaluateAngles(b * kDeg, g);
+        line << b << " " << (comp == 0 ? a.x_N_m3 : a.z_N_m3) / 1e3 << "\n";
+        if (compare) {
+          const rft3d::Alpha c = compare->EvaluateAngles(b * kDeg, g);
+          cmp << b << " " << (comp == 0 ? c.x_N_m3 : c.z_N_m3) / 1e3 << "\n";
+        }
+      }
+      const std::string col = colors[gi % 10];
+      const std::size_t il = blocks.size();
+      blocks.push_back(line.str());
+      plot << (gi ? ", " : "") << "$d" << il << " u 1:2 w l lw 2 lc rgb '" << col << "' t '{/Symbol g} = "
+           << gammas[gi] << "'";
+      if (compare) {
+        blocks.push_back(cmp.str());
+        plot << ", $d" << blocks.size() - 1 << " u 1:2 w l lw 1 dt 2 lc rgb '" << col << "' notitle";
+      }
+      if (data) {
+        for (const auto& s : *data)
+          if (std::fabs(s.gamma_rad / kDeg - gammas[gi]) < 1e-6)
+            pts << s.beta_rad / kDeg << " " << (comp == 0 ? s.alpha_x_N_m3 : s.alpha_z_N_m3) / 1e3 << " "
+                << (comp == 0 ? s.alpha_x_std_N_m3 : s.alpha_z_std_N_m3) / 1e3 << "\n";
+        if (!pts.str().empty()) {
+          blocks.push_back(pts.str());
+          plot << ", $d" << blocks.size() - 1 << " u 1:2:3 w yerrorbars pt 7 ps 0.8 lc rgb '" << col
+               << "' notitle";
+        }
+      }
+    }
+    gp << plot.str() << "\n";
+  }
+  gp << "unset multiplot\n";
+  if (compare)
+    gp.str(gp.str().insert(gp.str().find('\n') + 1,
+                           "set label 1 \"dashed: " + compare_label.substr(0, 80) +
+                               "\" at screen 0.5, screen 0.03 center noenhanced font 'Sans,8'\n"));
+  (void)z;
+  RunGnuplot(path, gp.str(), blocks, 1200, 560);
+}
+
+void RunFit(const FitFlags& f) {
+  if (f.table.empty()) throw Error("--table MAP.csv is required (beta_deg, gamma_deg, alpha_x_N_m3, alpha_z_N_m3)");
+  CheckOutPath(f.out, "--out");
+  if (!f.plot.empty()) CheckPlotPath(f.plot);
+  rft3d::AlphaFitOptions o;
+  o.form = rft3d::StringToAlphaFitForm(f.form, "--form");
+  o.order_beta = f.order_beta;
+  o.order_gamma = f.order_gamma;
+  o.covariance = rft3d::StringToCovarianceScaling(f.covariance, "--covariance-scaling");
+  const Table t = ReadCsv(f.table);
+  const std::vector<rft3d::AlphaSample> data = rft3d::AlphaSamplesFromTable(t);
+  const rft3d::AlphaFitResult fit = rft3d::FitAlpha(data, o);
+  rft3d::AlphaFitOptions g;
+  g.form = rft3d::AlphaFitForm::GENERIC_SCALED;
+  g.covariance = o.covariance;
+  const rft3d::AlphaFitResult generic = rft3d::FitAlpha(data, g);
+  std::vector<std::pair<std::string, std::string>> prov{
+      {"source", "grft rft3d fit (Ceres) of Li 2013's Fourier form to " + f.table}};
+  for (const char* k : {"medium", "scene", "packing", "bed_seed", "command"})
+    if (t.HasMeta(k)) prov.emplace_back(std::string("table_") + k, t.Meta(k));
+  prov.emplace_back("fit_command", f.command_line);
+  prov.emplace_back("generic_scaled_zeta_N_m3", FormatNumber(generic.zeta_N_m3));
+  prov.emplace_back("generic_scaled_reduced_chi2", FormatNumber(generic.reduced_chi2));
+  const std::string name = f.name.empty() ? std::filesystem::path(f.table).stem().string() + "-rft3d" : f.name;
+  const rft3d::Rft3dSet set = rft3d::FittedSet(fit, name, prov);
+  if (!f.plot.empty()) {
+    const rft3d::LiSeries gen = rft3d::LiSeries::Generic(fit.zeta_N_m3);
+    PlotMaps(f.plot, fit.law, "Li 2013 form fitted to " + f.table + " (chi2/dof " +
+                                  FormatNumber(fit.reduced_chi2) + ")",
+             &gen, "Li's generic shape with the same zeta", &data);
+  }
+  if (!f.out.empty()) WriteFileAtomic(f.out, rft3d::ToToml(set));
+  auto fit_json = [](const rft3d::AlphaFitResult& r) {
+    nlohmann::json p = nlohmann::json::object(), e = nlohmann::json::object();
+    for (std::size_t i = 0; i < r.parameter_names.size(); ++i) {
+      p[r.parameter_names[i]] = r.parameters[static_cast<Eigen::Index>(i)];
+      e[r.parameter_names[i]] = r.standard_errors[static_cast<Eigen::Index>(i)];
+    }
+    return nlohmann::json{{"form", rft3d::AlphaFitFormToString(r.form)},
+                          {"converged", r.converged},
+                          {"zeta_N_m3", r.zeta_N_m3},
+                          {"zeta_std_N_m3", r.zeta_std_N_m3},
+                          {"parameters_N_m3", p},
+                          {"standard_errors_N_m3", e},
+                          {"chi2", r.chi2},
+                          {"dof", r.dof},
+                          {"reduced_chi2", r.reduced_chi2},
+                          {"covariance_scaling", rft3d::CovarianceScalingToString(r.covariance_scaling)},
+                          {"rms_residual_x_N_m3", r.rms_x_N_m3},
+                          {"rms_residual_z_N_m3", r.rms_z_N_m3}};
+  };
+  if (f.json) {
+    nlohmann::json j{{"table", f.table}, {"samples", data.size()}, {"fit", fit_json(fit)},
+                     {"generic_scaled", fit_json(generic)}};
+    nlohmann::json dim = nlohmann::json::object();
+    for (const auto& term : fit.law.terms) dim[term.Name()] = term.value;
+    j["dimensionless"] = dim;
+    if (!f.out.empty()) j["out"] = f.out;
+    if (!f.plot.empty()) j["plot"] = f.plot;
+    std::cout << j.dump(2) << "\n";
+  } else {
+    std::cout << fit.BriefReport() << "\n";
+    for (std::size_t i = 0; i < fit.parameter_names.size(); ++i)
+      std::printf("  %-6s = %12.6g +- %.3g N/m^3   (dimensionless %.5g)\n", fit.parameter_names[i].c_str(),
+                  fit.parameters[static_cast<Eigen::Index>(i)],
+                  fit.standard_errors[static_cast<Eigen::Index>(i)], fit.law.terms[i].value);
+    std::cout << "generic shape scaled: " << generic.BriefReport() << "\n";
+    if (!f.out.empty()) std::cout << "wrote " << f.out << "\n";
+  }
+}
+
+struct AlphaFlags {
+  std::string medium, compare, plot;
+  double zeta_N_m3 = kNaN;
+  bool json = false;
+};
+
+void RunAlpha(const AlphaFlags& f) {
+  if (f.plot.empty() && !f.json) throw Error("give --plot FILE.png|svg and/or --json");
+  if (!f.plot.empty()) CheckPlotPath(f.plot);
+  if (!f.medium.empty() && !std::isnan(f.zeta_N_m3)) throw Error("give --medium or --zeta-N-m3, not both");
+  rft3d::LiSeries law;
+  std::string label;
+  if (!f.medium.empty()) {
+    const rft3d::Rft3dSet s = rft3d::LoadRft3dSet(f.medium);
+    law = s.law;
+    label = f.medium + (s.name.empty() ? "" : " (" + s.name + ")");
+  } else {
+    const double z = std::isnan(f.zeta_N_m3) ? 1e6 : f.zeta_N_m3;
+    RequireInRange(z, 1e-9, 1e15, "--zeta-N-m3");
+    law = rft3d::LiSeries::Generic(z);
+    label = "Li 2013 generic, zeta = " + FormatNumber(z) + " N/m^3";
+  }
+  rft3d::LiSeries cmp;
+  std::string cmp_label;
+  const bool has_cmp = !f.compare.empty();
+  if (has_cmp) {
+    if (f.compare == "generic") {
+      cmp = rft3d::LiSeries::Generic(law.zeta_N_m3);
+      cmp_label = "Li's generic shape with the same zeta";
+    } else {
+      const rft3d::Rft3dSet s = rft3d::LoadRft3dSet(f.compare);
+      cmp = s.law;
+      cmp_label = f.compare;
+    }
+  }
+  if (!f.plot.empty()) PlotMaps(f.plot, law, label, has_cmp ? &cmp : nullptr, cmp_label, nullptr);
+  if (f.json) {
+    nlohmann::json rows = nlohmann::json::array();
+    for (double b = -90; b <= 90; b += 15)
+      for (double g = -90; g <= 90; g += 15) {
+        const rft3d::Alpha a = law.EvaluateAngles(b * kDeg, g * kDeg);
+        rows.push_back({{"beta_deg", b}, {"gamma_deg", g}, {"alpha_x_N_m3", a.x_N_m3}, {"alpha_z_N_m3", a.z_N_m3}});
+      }
+    std::cout << nlohmann::json{{"law", label}, {"zeta_N_m3", law.zeta_N_m3}, {"grid", rows}}.dump(2) << "\n";
+  }
+}
+
+std::string CommandLine(CLI::App* sub, const std::string& prefix) {
+  std::string s = prefix;
+  for (const CLI::Option* opt : sub->get_options()) {
+    if (opt->count() == 0 || opt->get_name() == "--help") continue;
+    s += " " + opt->get_name();
+    for (const auto& v : opt->results()) s += " " + v;
+  }
+  return s;
+}
+
+void AddRft3dCommand(CLI::App& app) {
+  auto* cmd = app.add_subcommand(
+      "rft3d", "3D granular RFT (Li, Zhang & Goldman 2013) for any rigid body and motion (docs/rft3d.md)");
+  cmd->require_subcommand(1);
+  auto f = std::make_shared<Rft3dFlags>();
+
+  auto body_sub = [&](const char* name, const char* help, bool trajectory) {
+    CLI::App* s = cmd->add_subcommand(name, help);
+    AddBodyFlags(s, f->body);
+    AddMediumFlags(s, f->medium);
+    AddOutputFlags(s, f->out, trajectory);
+    return s;
+  };
+  CLI::App* force = body_sub("force", "force and torque on a body at one pose and twist", false);
+  force->add_option("--position-m", f->position, "X,Y,Z of the body's reference point")->capture_default_str();
+  force->add_option("--orientation-deg", f->orientation, "roll,pitch,yaw about the world x, y, z")
+      ->capture_default_str();
+  force->add_option("--velocity-m-s", f->velocity, "VX,VY,VZ of the reference point")->required();
+  force->add_option("--angular-velocity-rad-s", f->angular_velocity, "WX,WY,WZ (world frame)")
+      ->capture_default_str();
+
+  CLI::App* wheel = body_sub("wheel", "a wheel rolling with slip: drawbar pull, torque, sinkage", true);
+  wheel->add_option("--slip", f->slip, "s = 1 - V/(Omega R), in [-1, 1]")->capture_default_str();
+  wheel->add_option("--angular-speed-rad-s", f->angular_speed, "Omega about +y (> 0)")->capture_default_str();
+  wheel->add_option("--sinkage-m", f->sinkage_m, "rim depth below the surface");
+  wheel->add_option("--load-N", f->load_N, "vertical load: solve the sinkage that carries it");
+  wheel->add_option("--duration-s", f->duration_s, "trajectory length (default one revolution)");
+  wheel->add_option("--steps", f->steps, "samples (default 360)");
+  wheel->add_option("--phases", f->phases, "rotation phases averaged per grouser pitch for --load-N")
+      ->capture_default_str();
+
+  CLI::App* leg = body_sub("leg", "a leg rotating about its hip (the C-leg of Li 2013)", true);
+  leg->add_option("--hip-m", f->hip, "X,Y,Z of the hip (the body's origin)")->capture_default_str();
+  leg->add_option("--hip-velocity-m-s", f->hip_velocity, "VX,VY,VZ of the hip")->capture_default_str();
+  leg->add_option("--angular-speed-rad-s", f->angular_speed, "about +y (non-zero)")->capture_default_str();
+  leg->add_option("--start-deg", f->start_deg, "body rotation about +y at the start")->capture_default_str();
+  leg->add_option("--sweep-deg", f->sweep_deg, "total rotation")->capture_default_str();
+  leg->add_option("--steps", f->steps, "samples (default 181)");
+
+  CLI::App* intrude = body_sub("intrude", "a body translating along a line (a plate intruding at angle gamma)", true);
+  intrude->add_option("--start-m", f->start, "X,Y,Z at the start")->capture_default_str();
+  intrude->add_option("--orientation-deg", f->orientation, "roll,pitch,yaw")->capture_default_str();
+  intrude->add_option("--gamma-deg", f->gamma_deg, "direction (cos g, 0, -sin g): 90 straight down");
+  intrude->add_option("--direction", f->direction, "X,Y,Z direction instead of --gamma-deg");
+  intrude->add_option("--speed-m-s", f->speed_m_s, "speed (rate-independent; sets the time axis)")
+      ->capture_default_str();
+  intrude->add_option("--distance-m", f->distance_m, "distance travelled");
+  intrude->add_option("--steps", f->steps, "samples (default 101)");
+
+  CLI::App* sink = body_sub("sink", "the depth at which a body pushed straight down carries a load", false);
+  sink->add_option("--load-N", f->load_N, "the vertical load")->required();
+  sink->add_option("--orientation-deg", f->orientation, "roll,pitch,yaw")->capture_default_str();
+
+  for (auto [sub, run] : std::initializer_list<std::pair<CLI::App*, void (*)(const Rft3dFlags&)>>{
+           {force, RunForce}, {wheel, RunWheel}, {leg, RunLeg}, {intrude, RunIntrude}, {sink, RunSink}}) {
+    sub->callback([f, sub = sub, run = run]() {
+      f->command = sub->get_name();
+      f->command_line = CommandLine(sub, "grft rft3d " + sub->get_name());
+      run(*f);
+    });
+  }
+
+  auto ff = std::make_shared<FitFlags>();
+  CLI::App* fit = cmd->add_subcommand("fit", "fit Li 2013's Fourier form to an alpha map (Ceres), write a 3D RFT set");
+  fit->add_option("--table", ff->table, "map: beta_deg, gamma_deg, alpha_x_N_m3, alpha_z_N_m3 [, *_std_N_m3]")
+      ->required();
+  fit->add_option("--out", ff->out, "parameter set to write (TOML)");
+  fit->add_option("--name", ff->name, "name of the written set");
+  fit->add_option("--form", ff->form, "series (Li's 9 terms at order 1,1) | generic-scaled (zeta only)")
+      ->capture_default_str();
+  fit->add_option("--order-beta", ff->order_beta, "series order M in 2*beta")->capture_default_str();
+  fit->add_option("--order-gamma", ff->order_gamma, "series order N in gamma")->capture_default_str();
+  fit->add_option("--covariance-scaling", ff->covariance, "auto | absolute | residual")->capture_default_str();
+  fit->add_option("--plot", ff->plot, "fitted maps over the data beside the generic shape (FILE.png|svg)");
+  fit->add_flag("--json", ff->json, "print JSON");
+  fit->callback([ff, fit]() {
+    ff->command_line = CommandLine(fit, "grft rft3d fit");
+    RunFit(*ff);
+  });
+
+  auto af = std::make_shared<AlphaFlags>();
+  CLI::App* alpha = cmd->add_subcommand("alpha", "plot or list a law's alpha_x, alpha_z against beta and gamma");
+  alpha->add_option("--medium", af->medium, "3D RFT set (default: Li's generic shape)");
+  alpha->add_option("--zeta-N-m3", af->zeta_N_m3, "zeta of the generic shape (default 1e6)");
+  alpha->add_option("--compare", af->compare, "a second set drawn dashed, or 'generic'");
+  alpha->add_option("--plot", af->plot, "FILE.png|svg");
+  alpha->add_flag("--json", af->json, "print the law on a 15-degree grid");
+  alpha->callback([af]() { RunAlpha(*af); });
+}
+
+}  // namespace
+
+GRFT_REGISTER_COMMAND(AddRft3dCommand, 75)
+
+}  // namespace grft::cli
