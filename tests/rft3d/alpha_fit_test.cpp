@@ -5,6 +5,7 @@
 #include <cmath>
 #include <random>
 
+#include <Eigen/LU>
 #include <Eigen/QR>
 #include <gtest/gtest.h>
 
@@ -109,7 +110,7 @@ TEST(AlphaFit, HigherOrderDataAreFitByTheHigherOrderSeriesAndNotByTheGenericShap
                        fg = FitAlpha(data, generic);
   EXPECT_GT(f1.reduced_chi2, 10.0);
   EXPECT_LT(f2.reduced_chi2, 2.0);
-  EXPECT_GT(fg.reduced_chi2, f1.reduced_chi2);
+  EXPECT_GE(fg.chi2, f1.chi2);  // the generic shape is a special case of the series
 }
 
 TEST(AlphaFit, TooFewAnglesOrABadTableAreRefused) {

@@ -229,9 +229,12 @@ TEST(Rft3dBody, SphereIsInscribedWithEquatorPolesAndAxisVertices) {
   const double v_sphere = 4.0 / 3 * kPi * r * r * r;
   ExpectGoodBody(b, h, b.TotalArea(), EnclosedVolume(b.mesh), 1e-12);
   EXPECT_EQ(b.mesh.triangles.size(), static_cast<std::size_t>(4 * 16 * 6 + 2 * 16));
-  int equator = 0, axis = 0;
+  int equator = 0, axis = 0, on_sphere = 0;
   for (const Vec3& p : b.mesh.vertices) {
-    EXPECT_NEAR(p.norm(), r, 1e-15);
+    // Ring vertices lie on the sphere; cell centres (the corners' mean) inside.
+    EXPECT_LE(p.norm(), r * (1 + 1e-15));
+    EXPECT_GT(p.norm(), 0.95 * r);
+    on_sphere += std::fabs(p.norm() - r) < 1e-15;
     if (p.z() == 0) ++equator;
     if ((std::fabs(p.x()) == r && p.y() == 0 && p.z() == 0) ||
         (std::fabs(p.y()) == r && p.x() == 0 && p.z() == 0) ||
@@ -240,6 +243,7 @@ TEST(Rft3dBody, SphereIsInscribedWithEquatorPolesAndAxisVertices) {
   }
   EXPECT_EQ(equator, 16);
   EXPECT_EQ(axis, 6);
+  EXPECT_EQ(on_sphere, 2 + 7 * 16);  // poles and the 7 rings
   // Inscribed: less area and volume than the sphere; convex and outward.
   EXPECT_LT(EnclosedVolume(b.mesh), v_sphere);
   EXPECT_GT(EnclosedVolume(b.mesh), 0.9 * v_sphere);

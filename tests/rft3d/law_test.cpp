@@ -3,6 +3,7 @@
 #include "grft/rft3d/law.hpp"
 
 #include <cmath>
+#include <algorithm>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -114,10 +115,12 @@ TEST(Rft3dSet, RoundTripsThroughToml) {
   Rft3dSet s;
   s.name = "test set";
   s.law = RandomSeries(7);
+  std::reverse(s.law.terms.begin(), s.law.terms.end());  // stored in canonical order
   s.provenance = {{"source", "a \"quoted\" test"}};
   s.covariance_parameters = {"A00", "B01"};
   s.covariance = Eigen::Matrix2d{{4.0, 0.5}, {0.5, 9.0}};
   const Rft3dSet r = ParseRft3dSet(ToToml(s), "mem");
+  SortTerms(&s.law.terms);
   EXPECT_EQ(r.name, s.name);
   EXPECT_EQ(r.law.zeta_N_m3, s.law.zeta_N_m3);
   ASSERT_EQ(r.law.terms.size(), s.law.terms.size());

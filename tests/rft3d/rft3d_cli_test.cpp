@@ -84,8 +84,15 @@ TEST(Rft3dCli, MeshFileGivesTheForcesOfThePrimitiveItDescribes) {
   EXPECT_EQ(m["body"]["elements"], 12);
   for (int i = 0; i < 3; ++i)
     EXPECT_NEAR(m["force_N"][i].get<double>(), p["force_N"][i].get<double>(), 1e-9) << i;
+  // The torque's integrand (position × depth) is quadratic: the centroid
+  // rule converges at O(h²); the mesh refined on reading and the primitive
+  // at the same h agree to a fraction of a per cent.
+  const auto mr = Json(RunGrft("rft3d force --mesh " + (d / "box.stl").string() +
+                                   " --mesh-scale 1e-3 --element-size-m 0.003" + motion, d));
+  const double tn = std::hypot(p["torque_N_m"][0].get<double>(), p["torque_N_m"][1].get<double>(),
+                               p["torque_N_m"][2].get<double>());
   for (int i = 0; i < 3; ++i)
-    EXPECT_NEAR(m["torque_N_m"][i].get<double>(), p["torque_N_m"][i].get<double>(), 1e-9) << i;
+    EXPECT_NEAR(mr["torque_N_m"][i].get<double>(), p["torque_N_m"][i].get<double>(), 1e-2 * tn) << i;
 }
 
 TEST(Rft3dCli, WheelCarriesItsLoadAndWritesCsvPlotAndVtk) {

@@ -199,16 +199,24 @@ TEST(Rft3d, OutOfPlaneVelocityScalesTheForceByTheInPlaneFraction) {
   // in the x-z plane, so with SCALE the force is the broadside force times
   // cos φ (a rod's normal force ∝ sin ψ, ψ = 90° − φ); with IGNORE it is
   // the broadside force for every φ < 90°.
+  // (The end caps, normals ±y, lead too once v has a y part: sum the side.)
   const Body cyl = MakeCylinder(0.01, 0.3, 0.004);
-  const ForceResult f0 = EvaluateForces(cyl, Generic(), At({0, 0, -0.05}), Moving({0.1, 0, 0}));
-  EvaluateOptions ign;
-  ign.out_of_plane = OutOfPlane::IGNORE;
+  auto side = [&](const Vec3& v, OutOfPlane o) {
+    EvaluateOptions opt;
+    opt.out_of_plane = o;
+    opt.keep_elements = true;
+    const ForceResult r = EvaluateForces(cyl, Generic(), At({0, 0, -0.05}), Moving(v), opt);
+    Vec3 f = Vec3::Zero();
+    for (const auto& e : r.elements)
+      if (std::fabs(e.normal.y()) < 0.5) f += e.force_N;
+    return f;
+  };
+  const Vec3 f0 = side({0.1, 0, 0}, OutOfPlane::SCALE);
+  ASSERT_GT(f0.norm(), 0.0);
   for (double phi : {0.3, 0.9, 1.3}) {
     const Vec3 v(0.1 * std::cos(phi), 0.1 * std::sin(phi), 0);
-    const ForceResult s = EvaluateForces(cyl, Generic(), At({0, 0, -0.05}), Moving(v));
-    const ForceResult i = EvaluateForces(cyl, Generic(), At({0, 0, -0.05}), Moving(v), ign);
-    EXPECT_LT((s.force_N - std::cos(phi) * f0.force_N).norm(), 1e-10 * f0.force_N.norm());
-    EXPECT_LT((i.force_N - f0.force_N).norm(), 1e-10 * f0.force_N.norm());
+    EXPECT_LT((side(v, OutOfPlane::SCALE) - std::cos(phi) * f0).norm(), 1e-10 * f0.norm());
+    EXPECT_LT((side(v, OutOfPlane::IGNORE) - f0).norm(), 1e-10 * f0.norm());
   }
 }
 

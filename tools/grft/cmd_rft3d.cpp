@@ -51,9 +51,9 @@ struct BodyFlags {
   std::string mesh;
   double mesh_scale = 1.0;
   double length_m = kNaN, width_m = kNaN, height_m = kNaN, thickness_m = kNaN, radius_m = kNaN;
-  double arc_deg = 180.0;
-  int grousers = 0;
-  double grouser_height_m = 0.0, grouser_thickness_m = 0.0;
+  double arc_deg = kNaN;              // c-leg only (default 180)
+  int grousers = -1;                  // wheel only (default 0)
+  double grouser_height_m = kNaN, grouser_thickness_m = kNaN;  // wheel with grousers
   double element_size_m = kNaN;
 };
 
@@ -134,8 +134,8 @@ void AddBodyFlags(CLI::App* c, BodyFlags& b) {
   c->add_option("--height-m", b.height_m, "box: extent along z");
   c->add_option("--thickness-m", b.thickness_m, "plate: thickness along z; c-leg: radial thickness");
   c->add_option("--radius-m", b.radius_m, "cylinder, sphere, wheel rim, c-leg centreline radius");
-  c->add_option("--arc-deg", b.arc_deg, "c-leg: arc spanned")->capture_default_str();
-  c->add_option("--grousers", b.grousers, "wheel: number of radial blades")->capture_default_str();
+  c->add_option("--arc-deg", b.arc_deg, "c-leg: arc spanned (default 180)");
+  c->add_option("--grousers", b.grousers, "wheel: number of radial blades (default 0)");
   c->add_option("--grouser-height-m", b.grouser_height_m, "wheel: blade height above the rim");
   c->add_option("--grouser-thickness-m", b.grouser_thickness_m, "wheel: blade thickness");
   c->add_option("--element-size-m", b.element_size_m,
@@ -183,6 +183,13 @@ rft3d::Body MakeBodyFromFlags(const BodyFlags& b, nlohmann::json* info) {
     RequireInRange(b.element_size_m, 1e-6, 100.0, "--element-size-m");
     return b.element_size_m;
   };
+  if (!std::isnan(b.arc_deg) && b.kind != "c-leg")
+    throw Error(std::string("--arc-deg applies to --body c-leg only, not ") + (mesh ? "--mesh" : "--body " + b.kind));
+  for (auto [given, flag] : {std::pair{b.grousers >= 0, "--grousers"},
+                             {!std::isnan(b.grouser_height_m), "--grouser-height-m"},
+                             {!std::isnan(b.grouser_thickness_m), "--grouser-thickness-m"}})
+    if (given && b.kind != "wheel")
+      throw Error(std::string(flag) + " applies to --body wheel only, not " + (mesh ? "--mesh" : "--body " + b.kind));
   rft3d::Body body;
   if (mesh) {
     for (auto [v, f] : {std::pair{b.length_m, "--length-m"}, {b.width_m, "--width-m"},
@@ -232,24 +239,27 @@ rft3d::Body MakeBodyFromFlags(const BodyFlags& b, nlohmann::json* info) {
     unused(b.height_m, "--height-m");
     const double r = need(b.radius_m, "--radius-m", "a c-leg"), t = need(b.thickness_m, "--thickness-m", "a c-leg"),
                  wy = need(b.width_m, "--width-m", "a c-leg");
-    if (!(b.arc_deg > 0 && b.arc_deg < 360)) throw Error("--arc-deg " + FormatNumber(b.arc_deg) + " is outside (0, 360)");
-    body = rft3d::MakeCLeg(r, t, wy, b.arc_deg, h_for(2 * r));
-    *info = {{"kind", "c-leg"}, {"radius_m", r}, {"thickness_m", t}, {"width_m", wy}, {"arc_deg", b.arc_deg}};
+    const double arc = std::isnan(b.arc_deg) ? 180.0 : b.arc_deg;
+    if (!(arc > 0 && arc < 360)) throw Error("--arc-deg " + FormatNumber(arc) + " is outside (0, 360)");
+    body = rft3d::MakeCLeg(r, t, wy, arc, h_for(2 * r));
+    *info = {{"kind", "c-leg"}, {"radius_m", r}, {"thickness_m", t}, {"width_m", wy}, {"arc_deg", arc}};
   } else if (b.kind == "wheel") {
     unused(b.length_m, "--length-m");
     unused(b.height_m, "--height-m");
     unused(b.thickness_m, "--thickness-m");
     const double r = need(b.radius_m, "--radius-m", "a wheel"), wy = need(b.width_m, "--width-m", "a wheel");
-    if (b.grousers < 0 || b.grousers > 1000)
-      throw Error("--grousers " + std::to_string(b.grousers) + " is outside [0, 1000]");
-    if (b.grousers > 0) {
-      RequireInRange(b.grouser_height_m, 1e-6, 100.0, "--grouser-height-m");
-      RequireInRange(b.grouser_thickness_m, 1e-6, 100.0, "--grouser-thickness-m");
+    const int ng = b.grousers < 0 ? 0 : b.grousers;
+    if (ng > 1000) throw Error("--grousers " + std::to_string(ng) + " is outside [0, 1000]");
+    double gh = 0.0, gt = 0.0;
+    if (ng > 0) {
+      gh = need(b.grouser_height_m, "--grouser-height-m", "a wheel with grousers");
+      gt = need(b.grouser_thickness_m, "--grouser-thickness-m", "a wheel with grousers");
+    } else if (!std::isnan(b.grouser_height_m) || !std::isnan(b.grouser_thickness_m)) {
+      throw Error("--grouser-height-m and --grouser-thickness-m need --grousers N > 0");
     }
-    body = rft3d::MakeWheel(r, wy, b.grousers, b.grouser_height_m, b.grouser_thickness_m,
-                            h_for(2 * r));
-    *info = {{"kind", "wheel"}, {"radius_m", r}, {"width_m", wy}, {"grousers", b.grousers},
-             {"grouser_height_m", b.grouser_height_m}, {"grouser_thickness_m", b.grouser_thickness_m}};
+    body = rft3d::MakeWheel(r, wy, ng, gh, gt, h_for(2 * r));
+    *info = {{"kind", "wheel"}, {"radius_m", r}, {"width_m", wy}, {"grousers", ng},
+             {"grouser_height_m", gh}, {"grouser_thickness_m", gt}};
   } else {
     throw Error("--body " + b.kind + ": unknown body (allowed: plate | box | cylinder | sphere | c-leg | wheel)");
   }
@@ -466,7 +476,7 @@ void RunWheel(const Rft3dFlags& f) {
   nlohmann::json info{{"body", binfo}, {"medium", m.info}};
   if (!std::isnan(f.load_N)) {
     const rft3d::SinkageResult s =
-        rft3d::WheelSinkage(body, *m.law, w, f.body.grousers, f.phases, f.load_N, m.options);
+        rft3d::WheelSinkage(body, *m.law, w, std::max(0, f.body.grousers), f.phases, f.load_N, m.options);
     w.axle_z_m = s.reference_z_m;
     info["load_N"] = f.load_N;
     info["sinkage_m"] = s.sinkage_m;

@@ -631,9 +631,17 @@ Body MakeSphere(double r, double h) {
   for (int j = 1; j < nlat - 1; ++j)
     for (int k = 0; k < nlon; ++k) {
       const int c = static_cast<int>(mesh.vertices.size());
-      mesh.vertices.push_back(point(2 * j + 1, 2 * k + 1));
       const std::array<int, 4> cycle{ring(j, k), ring(j + 1, k), ring(j + 1, k + 1),
                                      ring(j, k + 1)};
+      // The cell's centre is the mean of its corners (inside the sphere by
+      // O(h²)), not their projection onto the sphere: projected centres
+      // make the four triangles next to the equator exactly vertical (the
+      // chord and the centre at the same radius for square cells), so a
+      // band of facets O(h) wide would look edge-on to vertical motion and
+      // the leading surface of a sinking sphere would converge at first
+      // order only (tests/rft3d, SphereSinkingConverges...).
+      mesh.vertices.push_back(0.25 * (mesh.vertices[cycle[0]] + mesh.vertices[cycle[1]] +
+                                      mesh.vertices[cycle[2]] + mesh.vertices[cycle[3]]));
       for (int q = 0; q < 4; ++q) mesh.triangles.push_back({c, cycle[q], cycle[(q + 1) % 4]});
     }
   for (int k = 0; k < nlon; ++k)

@@ -106,8 +106,9 @@ Body MakeCylinder(double r, double ly, double h);
 /// equator z = 0 is a ring of vertices, with a vertex at each pole ±z):
 /// n = max(2, ceil(π r / (2 h))), 2n latitude bands, 4n longitudes (so ±x,
 /// ±y are vertices); each quad between two rings is split into four
-/// triangles about its centre (on the sphere). All vertices lie on the
-/// sphere.
+/// triangles about its centre, the mean of its four corners (inside the
+/// sphere by O(h²); projected centres would make the facets next to the
+/// equator exactly vertical). The ring and pole vertices lie on the sphere.
 Body MakeSphere(double r, double h);
 /// C-shaped leg (the RHex / Li 2013 leg): an arc of a circle of centreline
 /// radius r in the x-z plane, radial thickness t, width wy along y, spanning

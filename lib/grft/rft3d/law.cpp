@@ -85,14 +85,17 @@ std::vector<FourierTerm> SeriesBasis(int order_beta, int order_gamma) {
     for (int n = 0; n <= order_gamma; ++n)
       for (int m = -order_beta; m <= order_beta; ++m)
         if (Allowed(letter, m, n)) out.push_back({letter, m, n, 0.0});
-  // Li's order within each letter: m descending (A10 before A00 is not
-  // Li's, but the names carry the meaning; keep m = 1, 0, −1 as in Li).
-  std::stable_sort(out.begin(), out.end(), [](const FourierTerm& a, const FourierTerm& b) {
+  SortTerms(&out);
+  return out;
+}
+
+void SortTerms(std::vector<FourierTerm>* terms) {
+  // By letter, then n, then m descending (Li's order B11, B01, B−11).
+  std::stable_sort(terms->begin(), terms->end(), [](const FourierTerm& a, const FourierTerm& b) {
     if (a.letter != b.letter) return a.letter < b.letter;
     if (a.n != b.n) return a.n < b.n;
     return a.m > b.m;
   });
-  return out;
 }
 
 LiSeries LiSeries::Generic(double zeta_N_m3) {
@@ -189,6 +192,7 @@ Rft3dSet ParseRft3dSet(const std::string& text, const std::string& source) {
       s.law.terms.push_back(t);
     }
     if (s.law.terms.empty()) throw Error(d.Where("coefficients") + ": no coefficients");
+    SortTerms(&s.law.terms);  // TOML tables do not keep the file's order
   } else if (d.Has("coefficients")) {
     throw Error(d.Where("coefficients") + ": must be a table of numbers");
   } else {

@@ -62,6 +62,9 @@ FourierTerm ParseTermName(const std::string& name, const std::string& where);
 /// The terms of the series of order (M, N) allowed by the symmetry, all
 /// with value 0, in a fixed order (α_z terms first): the basis a fit uses.
 std::vector<FourierTerm> SeriesBasis(int order_beta, int order_gamma);
+/// The canonical order of terms (letter, then n, then m descending), in
+/// which SeriesBasis returns them and ParseRft3dSet stores them.
+void SortTerms(std::vector<FourierTerm>* terms);
 
 /// α_x, α_z in N/m³ (stress per unit depth).
 struct Alpha {

@@ -211,6 +211,7 @@ SinkageResult FootSinkage(const Body& body, const ElementLaw& law,
   }
   if (body.mesh.vertices.empty()) throw Error("foot sinkage: the body has no vertices");
   const double height = std::max(zmax - zmin, 1e-9);
+  const Vec3 extent = body.MaxCorner() - body.MinCorner();
   EvaluateOptions o = options;
   o.keep_elements = false;
   Twist down;
@@ -223,7 +224,7 @@ SinkageResult FootSinkage(const Body& body, const ElementLaw& law,
   };
   SinkageResult r = SolveSinkage(
       [&](double h) { return EvaluateForces(body, law, pose_at(h), down, o).force_N.z(); }, load_N,
-      0.05 * height, 11.0 * height, "foot sinkage");
+      0.05 * height, 20.0 * std::max(height, extent.norm()), "foot sinkage");
   const Pose p = pose_at(r.sinkage_m);
   r.reference_z_m = p.position_m.z();
   r.forces = EvaluateForces(body, law, p, down, o);

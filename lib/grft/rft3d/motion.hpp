@@ -91,7 +91,7 @@ struct SinkageResult {
 
 /// A body at orientation `orientation` pushed straight down (quasi-static,
 /// velocity −z) until F_z = load_N. Throws grft::Error when the load cannot
-/// be carried before the body is fully buried 10 body heights deep.
+/// be carried within a sinkage of 20 times the body's largest extent.
 SinkageResult FootSinkage(const Body& body, const ElementLaw& law,
                           const Eigen::Matrix3d& orientation, double load_N,
                           const EvaluateOptions& options);
