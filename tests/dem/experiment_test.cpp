@@ -308,5 +308,268 @@ TEST(ExperimentPhysics, PlateStressesAreCompressiveWithTheRightShearSign) {
               1e-9 * lo.Get("sigma_Pa").mean);
 }
 
+// ---------------------------------------------------------------------------
+// plate_intrusion (Li, Zhang & Goldman 2013): conventions and geometry
+
+constexpr double kPi = 3.14159265358979323846;
+
+Vec3 Cross(Vec3 a, Vec3 b) {
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+
+void ExpectVecNear(Vec3 a, Vec3 b, double tol, const std::string& what) {
+  EXPECT_NEAR(a.x, b.x, tol) << what;
+  EXPECT_NEAR(a.y, b.y, tol) << what;
+  EXPECT_NEAR(a.z, b.z, tol) << what;
+}
+
+ExperimentScene IntrusionScene(double beta, double gamma) {
+  ExperimentScene sc = LoadExperimentScene(ScenePath("plate-intrusion-6mm-ci"));
+  SetSweptParameter(&sc, "beta_deg", beta);
+  SetSweptParameter(&sc, "gamma_deg", gamma);
+  return sc;
+}
+
+TEST(PlateIntrusion, LoadsItsScenes) {
+  for (const char* n : {"plate-intrusion-6mm-ci", "plate-intrusion-6mm-full"}) {
+    const ExperimentScene s = LoadExperimentScene(ScenePath(n));
+    EXPECT_EQ(s.kind, ExperimentKind::PLATE_INTRUSION);
+    EXPECT_EQ(ExperimentKindToString(s.kind), "plate_intrusion");
+    EXPECT_EQ(s.intruder.shape, "plate");
+    EXPECT_EQ(s.name, n);
+    EXPECT_EQ(s.bed.medium.name, "plastic-6mm");
+  }
+  // The CI scene shares the CI plate's bed (one cache entry).
+  EXPECT_EQ(LoadExperimentScene(ScenePath("plate-intrusion-6mm-ci")).bed.CacheKey(),
+            LoadExperimentScene(ScenePath("plate-6mm-ci")).bed.CacheKey());
+  // Every (beta, gamma) of the map fits the full scene's bed.
+  ExperimentScene full = LoadExperimentScene(ScenePath("plate-intrusion-6mm-full"));
+  for (double b = -60; b <= 90; b += 30)
+    for (double g = -90; g <= 90; g += 45) {
+      SetSweptParameter(&full, "beta_deg", b);
+      SetSweptParameter(&full, "gamma_deg", g);
+      std::string err;
+      EXPECT_TRUE(full.IsValid(&err)) << b << " " << g << ": " << err;
+    }
+}
+
+TEST(PlateIntrusion, TangentVelocityAndStartFollowTheConventions) {
+  const double lx = 0.10, ly = 0.07, surface = 0.063;
+  for (double beta : {-90.0, -60.0, -30.0, 0.0, 30.0, 60.0, 90.0})
+    for (double gamma : {-90.0, -45.0, 0.0, 45.0, 90.0}) {
+      const ExperimentScene sc = IntrusionScene(beta, gamma);
+      const PlateIntrusionPath g = PlateIntrusionGeometry(sc, surface, lx, ly);
+      const std::string at = "beta " + FormatNumber(beta) + " gamma " + FormatNumber(gamma);
+      const double b = beta * kPi / 180, c = gamma * kPi / 180;
+      ExpectVecNear(g.tangent, {std::cos(b), 0, std::sin(b)}, 1e-15, at + " tangent");
+      ExpectVecNear(g.normal, {-std::sin(b), 0, std::cos(b)}, 1e-15, at + " normal");
+      ExpectVecNear(g.direction, {std::cos(c), 0, -std::sin(c)}, 1e-15, at + " direction");
+      ExpectVecNear(g.velocity_m_s, 0.10 * g.direction, 1e-15, at + " velocity");
+      // The centre passes through depth_m at the middle of the window.
+      EXPECT_DOUBLE_EQ(g.mid_window_travel_m, 0.5 * (0.008 + 0.02)) << at;
+      EXPECT_NEAR(g.DepthAt(g.mid_window_travel_m), 0.025, 1e-15) << at;
+      EXPECT_NEAR(surface - (g.start_centre_m.z + g.mid_window_travel_m * g.direction.z), 0.025,
+                  1e-15) << at;
+      // Centred in y, the horizontal path centred in x, the end after travel_m.
+      EXPECT_DOUBLE_EQ(g.start_centre_m.y, 0.5 * ly) << at;
+      EXPECT_NEAR(0.5 * (g.start_centre_m.x + g.end_centre_m.x), 0.5 * lx, 1e-15) << at;
+      ExpectVecNear(g.end_centre_m - g.start_centre_m, 0.02 * g.direction, 1e-15, at + " path");
+      // Lab extent: l along t, w along y, thickness along n.
+      EXPECT_NEAR(g.half_extent_m.x, 0.01 * std::fabs(std::cos(b)) + 0.0003 * std::fabs(std::sin(b)),
+                  1e-15) << at;
+      EXPECT_NEAR(g.half_extent_m.z, 0.01 * std::fabs(std::sin(b)) + 0.0003 * std::fabs(std::cos(b)),
+                  1e-15) << at;
+      EXPECT_NEAR(g.half_extent_m.y, 0.01, 1e-15) << at;
+    }
+  // The named cases: β > 0 lifts the +x end; γ = 90° is straight down,
+  // −90° straight up, 0 along +x.
+  const PlateIntrusionPath up = PlateIntrusionGeometry(IntrusionScene(30, -90), surface, lx, ly);
+  EXPECT_GT(up.tangent.z, 0.0);
+  ExpectVecNear(up.direction, {0, 0, 1}, 1e-15, "gamma -90");
+  EXPECT_GT(up.DepthAt(0.0), up.DepthAt(0.02));  // rises: the depth falls
+  const PlateIntrusionPath down = PlateIntrusionGeometry(IntrusionScene(30, 90), surface, lx, ly);
+  ExpectVecNear(down.direction, {0, 0, -1}, 1e-15, "gamma 90");
+  EXPECT_LT(down.DepthAt(0.0), down.DepthAt(0.02));
+  ExpectVecNear(PlateIntrusionGeometry(IntrusionScene(0, 0), surface, lx, ly).direction, {1, 0, 0},
+                1e-15, "gamma 0");
+}
+
+TEST(PlateIntrusion, MirrorImagesOfTheGeometry) {
+  const double lx = 0.10, ly = 0.07, surface = 0.063;
+  for (double beta : {15.0, 30.0, 60.0, 90.0})
+    for (double gamma : {-90.0, 90.0}) {
+      // β → −β with vertical motion: the plate's mirror image in the vertical
+      // plane x = lx/2 through its path (same centre, tangent (−t_x, t_z)
+      // up to orientation, same extent).
+      const PlateIntrusionPath a = PlateIntrusionGeometry(IntrusionScene(beta, gamma), surface, lx, ly);
+      const PlateIntrusionPath m = PlateIntrusionGeometry(IntrusionScene(-beta, gamma), surface, lx, ly);
+      ExpectVecNear(m.start_centre_m, a.start_centre_m, 1e-15, "mirror start");
+      EXPECT_NEAR(a.start_centre_m.x, 0.5 * lx, 1e-15);
+      ExpectVecNear(m.tangent, {a.tangent.x, 0, -a.tangent.z}, 1e-15, "mirror tangent");
+      ExpectVecNear(m.half_extent_m, a.half_extent_m, 1e-15, "mirror extent");
+      ExpectVecNear(m.velocity_m_s, a.velocity_m_s, 1e-15, "mirror velocity");
+    }
+  for (double gamma : {30.0, 45.0, 90.0}) {
+    // γ → −γ: the vertical velocity flips, the horizontal one stays, and the
+    // two paths cross the target depth at the same travel (mirror images in
+    // the plane z = surface − depth_m).
+    const PlateIntrusionPath a = PlateIntrusionGeometry(IntrusionScene(20, gamma), surface, lx, ly);
+    const PlateIntrusionPath m = PlateIntrusionGeometry(IntrusionScene(20, -gamma), surface, lx, ly);
+    ExpectVecNear(m.direction, {a.direction.x, 0, -a.direction.z}, 1e-15, "gamma mirror");
+    const double zt = surface - 0.025;
+    EXPECT_NEAR(m.start_centre_m.z - zt, -(a.start_centre_m.z - zt), 1e-15);
+    EXPECT_NEAR(m.end_centre_m.z - zt, -(a.end_centre_m.z - zt), 1e-15);
+    EXPECT_DOUBLE_EQ(m.start_centre_m.x, a.start_centre_m.x);
+  }
+}
+
+TEST(PlateIntrusion, SetUpPlacesThePlateAndItsVelocity) {
+  // The set-up alone (the body held during the relaxation; no motion run).
+  for (const auto& [beta, gamma] : std::vector<std::pair<double, double>>{{30, 45}, {-60, -90}}) {
+    const ExperimentScene sc = IntrusionScene(beta, gamma);
+    PreparedExperiment prep = SetUpExperiment(sc, TestSetUp());
+    const Pose& p = prep.body->pose();
+    const PlateIntrusionPath g = PlateIntrusionGeometry(sc, prep.surface_z_m, prep.sim.scene().box_m.x,
+                                                        prep.sim.scene().box_m.y);
+    ExpectVecNear(p.origin, g.start_centre_m, 1e-12, "origin");
+    ExpectVecNear(p.ex, g.normal, 1e-15, "body x = n");
+    ExpectVecNear(p.ey, g.tangent, 1e-15, "body y = t (the length l)");
+    ExpectVecNear(p.ez, {0, 1, 0}, 1e-15, "body z = lab y (the width w)");
+    ExpectVecNear(Cross(p.ex, p.ey), p.ez, 1e-15, "right-handed");
+    ExpectVecNear(prep.body->motion().velocity_m_s, g.velocity_m_s, 1e-15, "velocity");
+    EXPECT_NEAR(prep.sim.time(), prep.start_time_s, 1e-12);
+    // Once moving, the body goes along v.
+    prep.sim.Advance(50);
+    ExpectVecNear(prep.body->velocity(), g.velocity_m_s, 1e-12, "moving");
+    ExpectVecNear(prep.body->pose().origin - g.start_centre_m,
+                  (prep.sim.time() - prep.start_time_s) * g.velocity_m_s, 1e-9, "displacement");
+    // The plate is as specified: l along t, w across.
+    const Shape& shape = prep.body->shape();
+    EXPECT_DOUBLE_EQ(2 * shape.half_length_m, sc.intruder.length_m);
+    EXPECT_DOUBLE_EQ(2 * shape.hz_m, sc.intruder.width_m);
+    EXPECT_DOUBLE_EQ(2 * shape.hx_m, sc.intruder.thickness_m);
+  }
+}
+
+TEST(PlateIntrusion, BadScenesNameTheirKeys) {
+  auto err_of = [](const ExperimentScene& s) {
+    std::string e;
+    EXPECT_FALSE(s.IsValid(&e));
+    return e;
+  };
+  ExperimentScene sc = IntrusionScene(0, 90);
+  sc.motion.travel_m = 0.2;  // leaves the 10 cm bed
+  sc.motion.average_from_m = 0.05;
+  std::string e = err_of(sc);
+  EXPECT_NE(e.find("motion.travel_m"), std::string::npos) << e;
+  EXPECT_EQ(e.find('\n'), std::string::npos) << e;
+  sc = IntrusionScene(0, 0);
+  sc.motion.travel_m = 0.2;
+  sc.motion.average_from_m = 0.05;
+  e = err_of(sc);
+  EXPECT_NE(e.find("end walls"), std::string::npos) << e;
+  EXPECT_NE(e.find("motion.travel_m"), std::string::npos) << e;
+  sc = IntrusionScene(90, 90);
+  sc.intruder.depth_m = 0.008;  // a vertical plate's top would stick out
+  e = err_of(sc);
+  EXPECT_NE(e.find("above the bed surface"), std::string::npos) << e;
+  EXPECT_NE(e.find("intruder.depth_m"), std::string::npos) << e;
+  sc = IntrusionScene(90, -90);
+  sc.intruder.depth_m = 0.045;  // pulled up from near the floor
+  e = err_of(sc);
+  EXPECT_NE(e.find("floor"), std::string::npos) << e;
+  sc = IntrusionScene(0, 90);
+  sc.intruder.beta_deg = 100;
+  e = err_of(sc);
+  EXPECT_NE(e.find("intruder.beta_deg = 100 is outside [-90, 90] deg"), std::string::npos) << e;
+  // Sweeps: beta_deg, gamma_deg only for plate_intrusion, within [-90, 90].
+  ExperimentScene rod = LoadExperimentScene(ScenePath("rod-drag-6mm-ci"));
+  for (const char* k : {"beta_deg", "gamma_deg"}) {
+    try {
+      SetSweptParameter(&rod, k, 0);
+      ADD_FAILURE() << k;
+    } catch (const Error& x) {
+      EXPECT_NE(std::string(x.what()).find(std::string("only a plate_intrusion scene has ") + k),
+                std::string::npos) << x.what();
+    }
+    try {
+      SetSweptParameter(&sc, k, -91);
+      ADD_FAILURE() << k;
+    } catch (const Error& x) {
+      EXPECT_NE(std::string(x.what()).find(std::string("sweep ") + k + " = -91 is outside [-90, 90] deg"),
+                std::string::npos) << x.what();
+    }
+  }
+  EXPECT_FALSE(KindHasParameter(ExperimentKind::PLATE_INTRUSION, "alpha_deg"));
+  EXPECT_TRUE(KindHasParameter(ExperimentKind::PLATE_INTRUSION, "gamma_deg"));
+  // In a scene file: gamma_deg on a rod scene, beta_deg out of range.
+  e = ErrorOf(std::string(kGood) + "gamma_deg = 30\n");
+  EXPECT_NE(e.find("s.toml:14: key 'motion.gamma_deg': only a plate_intrusion scene has it "
+                   "(this is rod_drag)"), std::string::npos) << e;
+  const std::string plate = R"([experiment]
+kind = "plate_intrusion"
+[bed]
+file = "x.grftbed"
+[intruder]
+shape = "plate"
+width_m = 0.02
+length_m = 0.02
+thickness_m = 0.0006
+beta_deg = 95
+depth_m = 0.02
+[motion]
+speed_m_s = 0.1
+gamma_deg = 0
+travel_m = 0.02
+)";
+  e = ErrorOf(plate);
+  EXPECT_NE(e.find("s.toml:10: key 'intruder.beta_deg': 95 is outside [-90, 90]"), std::string::npos) << e;
+  std::string t = plate;
+  t.replace(t.find("gamma_deg = 0\n"), 14, "");
+  t.replace(t.find("beta_deg = 95"), 13, "beta_deg = 30");
+  e = ErrorOf(t);
+  EXPECT_NE(e.find("motion.gamma_deg"), std::string::npos) << e;
+  t = plate;
+  t.replace(t.find("beta_deg = 95"), 13, "alpha_deg = 30");
+  e = ErrorOf(t);
+  EXPECT_NE(e.find("intruder.alpha_deg"), std::string::npos) << e;
+}
+
+// Li's signs on the CI plate (each check is beyond 2σ of its block
+// standard errors): pushed straight down a horizontal plate feels α_z > 0
+// and almost no α_x; a vertical plate dragged along +x feels α_x > 0
+// (resisting); pulled straight up a horizontal plate feels α_z < 0, weaker
+// than pushing down (Li 2013, Fig. 2: α_z(0, −90°) ≈ −0.3 α_z(0, 90°)
+// generic; our CI plate gives ≈ −0.23).
+TEST(PlateIntrusion, LiSignConventionsOnTheCiPlate) {
+  const ExperimentResult& down = Cached("plate-intrusion-6mm-ci", "beta_deg", 0);  // γ = 90
+  const BlockAverage az = down.Get("alpha_z_N_m3"), ax = down.Get("alpha_x_N_m3");
+  EXPECT_GT(az.mean, 2.0 * az.standard_error) << az.mean;
+  EXPECT_LT(std::fabs(ax.mean), 0.1 * az.mean + 2.0 * ax.standard_error) << ax.mean << " vs " << az.mean;
+
+  const ExperimentScene s = IntrusionScene(90, 0);
+  const ExperimentResult drag = RunExperiment(s, TestSetUp(), {});
+  ASSERT_EQ(drag.status, ExperimentStatus::COMPLETED);
+  const BlockAverage dx = drag.Get("alpha_x_N_m3");
+  EXPECT_GT(dx.mean, 2.0 * dx.standard_error) << dx.mean;
+  EXPECT_LT(drag.Get("F_x_N").mean, 0.0);  // the grains push back against +x
+  // Horizontal motion: the depth is constant, so α = F / (A depth) exactly.
+  const double A = s.intruder.length_m * s.intruder.width_m;
+  EXPECT_NEAR(drag.Get("depth_m").mean, s.intruder.depth_m, 1e-12);
+  EXPECT_NEAR(dx.mean, -drag.Get("F_x_N").mean / (A * s.intruder.depth_m), 1e-9 * dx.mean);
+  EXPECT_NEAR(drag.Get("alpha_z_N_m3").mean, drag.Get("F_z_N").mean / (A * s.intruder.depth_m),
+              1e-9 * dx.mean);
+
+  const ExperimentResult up = RunExperiment(IntrusionScene(0, -90), TestSetUp(), {});
+  ASSERT_EQ(up.status, ExperimentStatus::COMPLETED);
+  const BlockAverage uz = up.Get("alpha_z_N_m3");
+  EXPECT_LT(uz.mean, -2.0 * uz.standard_error) << uz.mean;
+  EXPECT_LT(std::fabs(uz.mean), az.mean - Sigma2(uz, az)) << uz.mean << " vs " << az.mean;
+  // Vertical motion: the per-sample depth moves with the plate; its window
+  // mean is near depth_m (the centre passes it at the window's middle).
+  EXPECT_NEAR(up.Get("depth_m").mean, 0.025, 0.002);
+  EXPECT_NEAR(down.Get("depth_m").mean, 0.025, 0.002);
+}
+
 }  // namespace
 }  // namespace grft::dem

@@ -3,7 +3,8 @@
 //   grft dem info BED [--json]
 //   grft dem run  STATE --steps N --out OUT [--checkpoint CK --checkpoint-every K] [--vtk-prefix P --vtk-every K]
 //   grft dem run  SCENE.toml [--set NAME=VALUE]... [--series F.csv] [--json]   (an experiment)
-//   grft dem table --scene SCENE.toml --sweep NAME=FROM:TO:STEP --out T.csv [--json]
+//   grft dem table --scene SCENE.toml --sweep NAME=FROM:TO:STEP [--sweep NAME2=...] --out T.csv [--json]
+//                  (several --sweep: the Cartesian product, the first varying slowest)
 // SIGINT/SIGTERM: a checkpoint is written and the command exits with 130.
 #include <algorithm>
 #include <cmath>
@@ -211,7 +212,9 @@ std::pair<std::string, double> ParseSet(const std::string& s, const std::string&
     throw Error(flag + " '" + s + "': '" + val + "' is not a number");
   bool known = false;
   for (const auto& k : dem::SweepableParameters()) known = known || k == name;
-  if (!known) throw Error(flag + " '" + s + "': '" + name + "' is not one of psi_deg, alpha_deg, depth_m, speed_m_s");
+  if (!known)
+    throw Error(flag + " '" + s + "': '" + name +
+                "' is not one of psi_deg, alpha_deg, depth_m, speed_m_s, beta_deg, gamma_deg");
   return {name, v};
 }
 
@@ -224,9 +227,7 @@ nlohmann::json ExperimentJson(const dem::ExperimentScene& sc, const dem::Prepare
   j["status"] = dem::ExperimentStatusToString(r.status);
   j["message"] = r.message;
   for (const auto& k : dem::SweepableParameters())
-    if ((k != "psi_deg" || sc.kind == dem::ExperimentKind::ROD_DRAG) &&
-        (k != "alpha_deg" || sc.kind == dem::ExperimentKind::PLATE_DRAG))
-      j[k] = dem::GetSweptParameter(sc, k);
+    if (dem::KindHasParameter(sc.kind, k)) j[k] = dem::GetSweptParameter(sc, k);
   nlohmann::json q = nlohmann::json::object();
   for (const auto& [name, b] : r.quantities)
     q[name] = {{"mean", JsonNumber(b.mean)}, {"standard_error", JsonNumber(b.standard_error)},
@@ -346,19 +347,33 @@ std::vector<ColumnSpec> KindColumns(dem::ExperimentKind k) {
     v.push_back({"mu_peff_std", "mu_peff", true});
     pair(&v, "f_x_Pa", "f_x_Pa", "f_z_Pa", "f_z_Pa", "f_x_std_Pa", "f_z_std_Pa");
     pair(&v, "F_x_N", "F_x_total_N", "F_z_N", "F_z_total_N", "F_x_std_N", "F_z_std_N");
+  } else if (k == dem::ExperimentKind::PLATE_INTRUSION) {
+    pair(&v, "alpha_x_N_m3", "alpha_x_N_m3", "alpha_z_N_m3", "alpha_z_N_m3", "alpha_x_std_N_m3",
+         "alpha_z_std_N_m3");
+    pair(&v, "F_x_N", "F_x_N", "F_z_N", "F_z_N", "F_x_std_N", "F_z_std_N");
+    // The mean centre depth in the window ("depth_m" is the target, a key).
+    v.push_back({"depth_mean_m", "depth_m", false});
   } else {
     pair(&v, "F_x_N", "F_x_N", "F_z_N", "F_z_N", "F_x_std_N", "F_z_std_N");
   }
   return v;
 }
 
-std::vector<std::string> TableColumns(const dem::ExperimentScene& sc, const std::string& swept) {
-  std::vector<std::string> c;
-  const std::string angle = sc.kind == dem::ExperimentKind::ROD_DRAG     ? "psi_deg"
-                            : sc.kind == dem::ExperimentKind::PLATE_DRAG ? "alpha_deg"
-                                                                         : "";
-  if (swept != angle) c.push_back(swept);
-  if (!angle.empty()) c.push_back(angle);
+// The key columns of a row: the swept parameters in --sweep order, then the
+// kind's angles that are not swept (rod psi_deg, plate alpha_deg,
+// plate_intrusion beta_deg and gamma_deg). For one sweep of the older kinds
+// this is the layout they always had.
+std::vector<std::string> KeyColumns(const dem::ExperimentScene& sc,
+                                    const std::vector<std::string>& swept) {
+  std::vector<std::string> c = swept;
+  for (const auto& a : dem::KindAngleParameters(sc.kind))
+    if (std::find(c.begin(), c.end(), a) == c.end()) c.push_back(a);
+  return c;
+}
+
+std::vector<std::string> TableColumns(const dem::ExperimentScene& sc,
+                                      const std::vector<std::string>& swept) {
+  std::vector<std::string> c = KeyColumns(sc, swept);
   for (const auto& s : KindColumns(sc.kind)) c.push_back(s.column);
   for (const char* d : {"drift_rel", "particles", "removed_particles", "window_start_s",
                         "window_end_s", "wall_s"})
@@ -366,14 +381,10 @@ std::vector<std::string> TableColumns(const dem::ExperimentScene& sc, const std:
   return c;
 }
 
-std::vector<double> TableRow(const dem::ExperimentScene& sc, const std::string& swept,
+std::vector<double> TableRow(const dem::ExperimentScene& sc, const std::vector<std::string>& swept,
                              const dem::ExperimentResult& r) {
   std::vector<double> row;
-  const std::string angle = sc.kind == dem::ExperimentKind::ROD_DRAG     ? "psi_deg"
-                            : sc.kind == dem::ExperimentKind::PLATE_DRAG ? "alpha_deg"
-                                                                         : "";
-  if (swept != angle) row.push_back(dem::GetSweptParameter(sc, swept));
-  if (!angle.empty()) row.push_back(dem::GetSweptParameter(sc, angle));
+  for (const auto& k : KeyColumns(sc, swept)) row.push_back(dem::GetSweptParameter(sc, k));
   for (const auto& s : KindColumns(sc.kind)) {
     const dem::BlockAverage& b = r.Get(s.quantity);
     // grft fit needs std > 0; a block SE of exactly zero (a force that is
@@ -407,7 +418,8 @@ std::vector<double> ParseSweepValues(const std::string& spec, const std::string&
 }
 
 struct TableFlags {
-  std::string scene, sweep, out, bed_cache;
+  std::string scene, out, bed_cache;
+  std::vector<std::string> sweep;  ///< one or more NAME=SPEC (the first varies slowest)
   std::vector<std::string> set;
   int threads = 1;
   bool threads_set = false;
@@ -421,6 +433,35 @@ std::string FmtList(const std::vector<double>& v) {
   return s;
 }
 
+struct Sweep {
+  std::string name, spec;       ///< spec: the whole NAME=... argument
+  std::vector<double> values;
+};
+
+// The rows of a table: the Cartesian product of the sweeps, the first sweep
+// varying slowest (row-major over the --sweep order).
+std::vector<std::vector<double>> SweepProduct(const std::vector<Sweep>& sweeps) {
+  std::vector<std::vector<double>> rows{{}};
+  for (const Sweep& s : sweeps) {
+    std::vector<std::vector<double>> next;
+    for (const auto& r : rows)
+      for (double v : s.values) {
+        next.push_back(r);
+        next.back().push_back(v);
+      }
+    rows = std::move(next);
+  }
+  return rows;
+}
+
+// "psi_deg=30" or "beta_deg=-60, gamma_deg=90".
+std::string RowLabel(const std::vector<Sweep>& sweeps, const std::vector<double>& vals) {
+  std::string s;
+  for (std::size_t i = 0; i < sweeps.size(); ++i)
+    s += (i ? ", " : "") + sweeps[i].name + "=" + FormatNumber(vals[i]);
+  return s;
+}
+
 void RunTable(const TableFlags& f) {
   // Validate everything before computing.
   dem::ExperimentScene base = dem::LoadExperimentScene(f.scene);
@@ -428,16 +469,33 @@ void RunTable(const TableFlags& f) {
     const auto [name, v] = ParseSet(s, "--set");
     dem::SetSweptParameter(&base, name, v);
   }
-  const auto eq = f.sweep.find('=');
-  if (eq == std::string::npos)
-    throw Error("--sweep '" + f.sweep + "': expected NAME=FROM:TO:STEP, e.g. psi_deg=0:90:10");
-  const std::string swept = f.sweep.substr(0, eq);
-  const std::vector<double> values = ParseSweepValues(f.sweep.substr(eq + 1), "--sweep " + swept);
-  for (double v : values) {
+  std::vector<Sweep> sweeps;
+  for (const std::string& arg : f.sweep) {
+    const auto eq = arg.find('=');
+    if (eq == std::string::npos)
+      throw Error("--sweep '" + arg + "': expected NAME=FROM:TO:STEP, e.g. psi_deg=0:90:10");
+    Sweep s;
+    s.name = arg.substr(0, eq);
+    s.spec = arg;
+    for (const Sweep& o : sweeps)
+      if (o.name == s.name) throw Error("--sweep " + s.name + " is given twice");
+    s.values = ParseSweepValues(arg.substr(eq + 1), "--sweep " + s.name);
+    sweeps.push_back(std::move(s));
+  }
+  if (sweeps.empty()) throw Error("--sweep is required");
+  std::vector<std::string> swept;
+  for (const Sweep& s : sweeps) swept.push_back(s.name);
+  const std::vector<std::vector<double>> combos = SweepProduct(sweeps);
+  auto scene_at = [&](const std::vector<double>& vals) {
     dem::ExperimentScene t = base;
-    dem::SetSweptParameter(&t, swept, v);  // throws for a bad name or value
+    for (std::size_t i = 0; i < sweeps.size(); ++i)
+      dem::SetSweptParameter(&t, sweeps[i].name, vals[i]);  // throws for a bad name or value
+    return t;
+  };
+  for (const auto& vals : combos) {
+    const dem::ExperimentScene t = scene_at(vals);
     std::string err;
-    if (!t.IsValid(&err)) throw Error("--sweep " + swept + "=" + FormatNumber(v) + ": " + err);
+    if (!t.IsValid(&err)) throw Error("--sweep " + RowLabel(sweeps, vals) + ": " + err);
   }
   if (std::filesystem::path(f.out).extension() != ".csv")
     throw Error("--out " + f.out + ": the table must end in .csv");
@@ -450,10 +508,15 @@ void RunTable(const TableFlags& f) {
     for (const auto& x : f.set) s += (s.empty() ? "" : " ") + x;
     return s;
   }();
+  const std::string sweep_str = [&] {
+    std::string s;
+    for (const auto& x : f.sweep) s += (s.empty() ? "" : " ") + x;
+    return s;
+  }();
 
-  // Resume: rows completed earlier with the same scene file, swept parameter
+  // Resume: rows completed earlier with the same scene file, swept parameters
   // and overrides are reused by value (so a sweep may also be refined or
-  // coarsened: only its missing values are computed).
+  // coarsened: only its missing rows are computed).
   Table done(cols);
   if (std::filesystem::exists(sidecar)) {
     Table old = ReadCsv(sidecar);
@@ -464,36 +527,62 @@ void RunTable(const TableFlags& f) {
                   old.Meta("set") + "' vs '" + set_str + "'); delete it to start over");
     done = old;
   }
-  const std::size_t swept_col = 0;  // the swept value is the first column
-  auto is_done = [&](double v) {
-    for (std::size_t r = 0; r < done.rows(); ++r)
-      if (std::fabs(done.At(r, swept_col) - v) <= 1e-9 * std::max(1.0, std::fabs(v))) return true;
-    return false;
+  // A row is identified by its swept values (the first columns).
+  auto same = [](double a, double b) { return std::fabs(a - b) <= 1e-9 * std::max(1.0, std::fabs(b)); };
+  auto find_row = [&](const std::vector<double>& vals) -> long {
+    for (std::size_t r = 0; r < done.rows(); ++r) {
+      bool match = true;
+      for (std::size_t c = 0; c < vals.size() && match; ++c) match = same(done.At(r, c), vals[c]);
+      if (match) return static_cast<long>(r);
+    }
+    return -1;
   };
   dem::SetUpOptions so;
   so.cache_dir = f.bed_cache;
   so.threads = f.threads_set ? f.threads : -1;
   so.progress = !f.quiet;
   dem::InstallInterruptHandlers();
-  // Metadata (from the first row's set-up).
-  std::vector<std::pair<std::string, std::string>> meta;
+  auto interrupted = [&]() {
+    std::cerr << "grft: interrupted; " << done.rows() << " completed rows are kept in "
+              << sidecar << " (rerun the same command to resume)\n";
+    std::exit(130);
+  };
+  // Metadata (from the first row's set-up, or kept in the sidecar).
   const dem::IntruderSpec& in = base.intruder;
   long computed = 0, skipped = 0;
   double dt = 0.0, phi = -1.0;
   long bed_n = 0;
   std::string bed_path;
-  for (std::size_t i = 0; i < values.size(); ++i) {
-    if (is_done(values[i])) {
+  bool any_missing = false;
+  for (const auto& vals : combos) any_missing = any_missing || find_row(vals) < 0;
+  if (base.kind == dem::ExperimentKind::PLATE_INTRUSION && any_missing) {
+    // The path of every row against the measured surface of the bed (the
+    // validation above used the fill height), so that no row fails midway.
+    std::string path;
+    dem::Simulation bed = [&] {
+      try {
+        return dem::LoadOrPrepareBed(base, so, &path);
+      } catch (const Error&) {
+        if (dem::InterruptRequested()) interrupted();
+        throw;
+      }
+    }();
+    const double surface = dem::MeasureBed(bed).height_m;
+    for (const auto& vals : combos) {
+      std::string err;
+      if (!dem::CheckPlateIntrusionPath(scene_at(vals), surface, bed.scene().box_m.x,
+                                        bed.scene().box_m.y, 2.0 * bed.scene().MaxRadius(), &err))
+        throw Error("--sweep " + RowLabel(sweeps, vals) + ": " + err + " (bed surface measured at " +
+                    FormatNumber(surface) + " m in " + path + ")");
+    }
+  }
+  for (std::size_t i = 0; i < combos.size(); ++i) {
+    const std::vector<double>& vals = combos[i];
+    if (find_row(vals) >= 0) {
       ++skipped;
       continue;
     }
-    dem::ExperimentScene sc = base;
-    dem::SetSweptParameter(&sc, swept, values[i]);
-    auto interrupted = [&]() {
-      std::cerr << "grft: interrupted; " << done.rows() << " completed rows are kept in "
-                << sidecar << " (rerun the same command to resume)\n";
-      std::exit(130);
-    };
+    dem::ExperimentScene sc = scene_at(vals);
     std::optional<dem::PreparedExperiment> prepared;
     try {
       prepared.emplace(dem::SetUpExperiment(sc, so));
@@ -508,22 +597,31 @@ void RunTable(const TableFlags& f) {
     bed_path = prep.bed_path;
     dem::RunExperimentOptions ro;
     ro.progress = !f.quiet;
-    ro.label = sc.name + " " + swept + "=" + FormatNumber(values[i]) + " (" +
-               std::to_string(i + 1) + "/" + std::to_string(values.size()) + ")";
+    ro.label = sc.name + " " + RowLabel(sweeps, vals) + " (" + std::to_string(i + 1) + "/" +
+               std::to_string(combos.size()) + ")";
     const dem::ExperimentResult r = dem::RunExperiment(prep, ro);
     if (r.status == dem::ExperimentStatus::INTERRUPTED) interrupted();
     done.AddRow(TableRow(sc, swept, r));
     done.SetMeta("scene_hash", base.text_hash);
-    done.SetMeta("sweep", f.sweep);
+    done.SetMeta("sweep", sweep_str);
     done.SetMeta("set", set_str);
     done.SetMeta("volume_fraction", FormatNumber(phi));
+    // Kept so that a table finished from the sidecar alone has them too.
+    done.SetMeta("dt_s", FormatNumber(dt));
+    done.SetMeta("bed_particles", std::to_string(bed_n));
     WriteCsv(done, sidecar);  // atomic: a row is either complete or absent
     ++computed;
     if (!f.quiet)
-      std::cerr << "[" << sc.name << "] row " << swept << " = " << FormatNumber(values[i])
+      std::cerr << "[" << sc.name << "] row " << (sweeps.size() == 1 ? swept[0] + " = " + FormatNumber(vals[0])
+                                                                  : RowLabel(sweeps, vals))
                 << " done (" << FormatNumber(r.wall_seconds) << " s)\n";
   }
   if (phi < 0 && done.HasMeta("volume_fraction")) phi = std::stod(done.Meta("volume_fraction"));
+  if (dt <= 0 && done.HasMeta("dt_s")) dt = std::stod(done.Meta("dt_s"));
+  if (bed_n <= 0 && done.HasMeta("bed_particles")) bed_n = std::stol(done.Meta("bed_particles"));
+  auto is_swept = [&](const std::string& n) {
+    return std::find(swept.begin(), swept.end(), n) != swept.end();
+  };
 
   // The final table: rows in sweep order, metadata first.
   Table out(cols);
@@ -533,7 +631,7 @@ void RunTable(const TableFlags& f) {
     t->SetMeta("kind", dem::ExperimentKindToString(base.kind));
     t->SetMeta("scene", base.source);
     t->SetMeta("scene_hash", base.text_hash);
-    t->SetMeta("sweep", f.sweep);
+    t->SetMeta("sweep", sweep_str);
     if (!set_str.empty()) t->SetMeta("set", set_str);
     t->SetMeta("grft_version", kGrftVersion);
     t->SetMeta("medium", base.bed.prepared() ? base.bed.medium.name : "(saved bed " + base.bed.file + ")");
@@ -547,8 +645,8 @@ void RunTable(const TableFlags& f) {
     }
     if (phi >= 0) t->SetMeta("volume_fraction", FormatNumber(phi));
     if (bed_n > 0) t->SetMeta("bed_particles", std::to_string(bed_n));
-    if (swept != "depth_m") t->SetMeta("depth_m", FormatNumber(in.depth_m));
-    if (swept != "speed_m_s") t->SetMeta("speed_m_s", FormatNumber(base.motion.speed_m_s));
+    if (!is_swept("depth_m")) t->SetMeta("depth_m", FormatNumber(in.depth_m));
+    if (!is_swept("speed_m_s")) t->SetMeta("speed_m_s", FormatNumber(base.motion.speed_m_s));
     t->SetMeta("travel_m", FormatNumber(base.motion.travel_m));
     t->SetMeta("average_from_m", FormatNumber(base.motion.AverageFrom()));
     t->SetMeta("shape", in.shape);
@@ -564,10 +662,24 @@ void RunTable(const TableFlags& f) {
       t->SetMeta("radius_m", FormatNumber(in.radius_m));
       t->SetMeta("length_m", FormatNumber(in.length_m));
     }
-    if (base.kind == dem::ExperimentKind::ROD_DRAG && swept != "psi_deg")
+    if (base.kind == dem::ExperimentKind::ROD_DRAG && !is_swept("psi_deg"))
       t->SetMeta("psi_deg", FormatNumber(in.psi_deg));
-    if (base.kind == dem::ExperimentKind::PLATE_DRAG && swept != "alpha_deg")
+    if (base.kind == dem::ExperimentKind::PLATE_DRAG && !is_swept("alpha_deg"))
       t->SetMeta("alpha_deg", FormatNumber(in.alpha_deg));
+    if (base.kind == dem::ExperimentKind::PLATE_INTRUSION) {
+      if (!is_swept("beta_deg")) t->SetMeta("beta_deg", FormatNumber(in.beta_deg));
+      if (!is_swept("gamma_deg")) t->SetMeta("gamma_deg", FormatNumber(base.motion.gamma_deg));
+      t->SetMeta("plate_area_m2", FormatNumber(in.length_m * in.width_m));
+      t->SetMeta("conventions",
+                 "Li et al. 2013: plate tangent t = (cos beta, 0, sin beta) along its length, "
+                 "width along lab y; velocity v = speed (cos gamma, 0, -sin gamma); z up");
+      t->SetMeta("columns",
+                 "alpha_z_N_m3 = F_z / (A z_c) (up), alpha_x_N_m3 = -F_x / (A z_c) (> 0 opposing "
+                 "+x), per sample, F the total force of the grains on the plate (all faces), "
+                 "A = plate_length_m x plate_width_m (one face), z_c the instantaneous depth of "
+                 "the plate centre; depth_mean_m its mean in the window (centre at depth_m at "
+                 "the middle of the window)");
+    }
     t->SetMeta("mu_body", in.mu_body >= 0 ? FormatNumber(in.mu_body)
                                           : (base.bed.prepared() ? FormatNumber(base.bed.medium.mu_body)
                                                                  : std::string("medium's")));
@@ -582,17 +694,16 @@ void RunTable(const TableFlags& f) {
     out.SetMeta("columns", "F_perp_N, F_par_N: sidewalls (Eq. 13); *_cap_*: the leading end cap in "
                            "the rod frame (par along the axis); *_total_*: the whole rod");
   }
-  for (double v : values)
-    for (std::size_t r = 0; r < done.rows(); ++r)
-      if (std::fabs(done.At(r, swept_col) - v) <= 1e-9 * std::max(1.0, std::fabs(v))) {
-        std::vector<double> row(cols.size());
-        for (std::size_t c = 0; c < cols.size(); ++c) row[c] = done.At(r, c);
-        out.AddRow(row);
-        break;
-      }
+  for (const auto& vals : combos) {
+    const long r = find_row(vals);
+    if (r < 0) continue;
+    std::vector<double> row(cols.size());
+    for (std::size_t c = 0; c < cols.size(); ++c) row[c] = done.At(static_cast<std::size_t>(r), c);
+    out.AddRow(row);
+  }
   WriteCsv(out, f.out);
   std::string endcap;
-  if (base.kind == dem::ExperimentKind::ROD_DRAG && swept == "psi_deg") {
+  if (base.kind == dem::ExperimentKind::ROD_DRAG && swept.size() == 1 && swept[0] == "psi_deg") {
     // The end-cap part as its own drag table (grft fit --model eq13 --part endcap).
     Table cap({"psi_deg", "F_perp_N", "F_par_N", "F_perp_std_N", "F_par_std_N"});
     add_meta(&cap);
@@ -619,14 +730,20 @@ void RunTable(const TableFlags& f) {
     j["rows"] = out.rows();
     j["computed_rows"] = computed;
     j["resumed_rows"] = skipped;
-    j["sweep"] = f.sweep;
+    if (sweeps.size() == 1) {
+      j["sweep"] = f.sweep[0];
+    } else {
+      j["sweep"] = f.sweep;
+    }
     j["bed"] = bed_path;
     j["volume_fraction"] = JsonNumber(phi);
     j["columns"] = cols;
     std::cout << j.dump(2) << "\n";
   } else {
+    std::string what;
+    for (const Sweep& s : sweeps) what += (what.empty() ? "" : " x ") + s.name + " = " + FmtList(s.values);
     std::cout << "wrote " << f.out << " (" << out.rows() << " rows: " << computed << " computed, "
-              << skipped << " resumed; " << swept << " = " << FmtList(values) << ")\n";
+              << skipped << " resumed; " << what << ")\n";
     if (!endcap.empty()) std::cout << "wrote " << endcap << " (end-cap part)\n";
     if (extra_rows)
       std::cout << "kept " << sidecar << ": it holds " << (done.rows() - out.rows())
@@ -643,8 +760,11 @@ void AddDemTableCommand(CLI::App* dem) {
                "(the format grft fit reads; resumable row by row)");
   table->add_option("--scene", t->scene, "experiment scene (data/scenes/*.toml)")->required();
   table->add_option("--sweep", t->sweep,
-                    "NAME=FROM:TO:STEP or NAME=V1,V2,... with NAME psi_deg, alpha_deg, depth_m or speed_m_s")
-      ->required();
+                    "NAME=FROM:TO:STEP or NAME=V1,V2,... with NAME psi_deg, alpha_deg, depth_m, "
+                    "speed_m_s, beta_deg or gamma_deg; repeatable: the rows are the Cartesian "
+                    "product, the first --sweep varying slowest")
+      ->required()
+      ->allow_extra_args(false);
   table->add_option("--out", t->out, "table to write (.csv); rod psi sweeps also write "
                                      "OUT-endcap.csv")
       ->required();
@@ -656,7 +776,9 @@ void AddDemTableCommand(CLI::App* dem) {
   table->add_flag("--json", t->json, "print a JSON summary");
   table->add_flag("--quiet", t->quiet, "no progress lines");
   table->callback([t, table]() {
-    t->command_line = "grft dem table --scene " + t->scene + " --sweep " + t->sweep + " --out " + t->out;
+    t->command_line = "grft dem table --scene " + t->scene;
+    for (const auto& s : t->sweep) t->command_line += " --sweep " + s;
+    t->command_line += " --out " + t->out;
     for (const auto& s : t->set) t->command_line += " --set " + s;
     (void)table;
     RunTable(*t);
@@ -701,7 +823,8 @@ void AddDemCommand(CLI::App& app) {
   run->add_option("--steps", r->steps, "steps to advance (bed/checkpoint)");
   run->add_option("--out", r->out, "state file to write at the end (bed/checkpoint)");
   run->add_option("--set", r->set, "scene: override a swept parameter, NAME=VALUE "
-                                   "(psi_deg, alpha_deg, depth_m, speed_m_s); repeatable");
+                                   "(psi_deg, alpha_deg, depth_m, speed_m_s, beta_deg, "
+                                   "gamma_deg); repeatable");
   run->add_option("--series", r->series, "scene: write the force time series (CSV)");
   run->add_option("--bed-cache", r->bed_cache,
                   "scene: folder of cached prepared beds (default $GRFT_DEM_CACHE or ./.grft-cache)");

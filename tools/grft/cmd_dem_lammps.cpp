@@ -47,6 +47,8 @@ dem::ExperimentScene LoadScene(const SceneFlags& f) {
       throw Error("--set '" + s + "': '" + val + "' is not a number");
     dem::SetSweptParameter(&sc, s.substr(0, eq), v);
   }
+  if (sc.kind == dem::ExperimentKind::PLATE_INTRUSION)  // refused before any bed is made
+    throw Error(f.scene + ": the LAMMPS export does not support plate_intrusion scenes");
   return sc;
 }
 

@@ -38,9 +38,9 @@ void CheckKeys(const TomlDoc& doc) {
                                              "max_settle_time_s", "steps_per_contact"};
   static const std::set<std::string> kIntruder = {
       "shape",    "width_m", "height_m", "length_m",  "radius_m",    "thickness_m", "segments",
-      "mu_body",  "psi_deg", "alpha_deg", "depth_m",  "clearance_m"};
+      "mu_body",  "psi_deg", "alpha_deg", "beta_deg", "depth_m",  "clearance_m"};
   static const std::set<std::string> kMotion = {"speed_m_s", "travel_m", "average_from_m",
-                                                "relax_s"};
+                                                "relax_s", "gamma_deg"};
   static const std::set<std::string> kRun = {"threads", "steps_per_contact", "max_impact_speed_m_s",
                                              "sample_every", "blocks", "insert_margin_m"};
   for (const auto& [key, node] : doc.root()) {
@@ -95,6 +95,14 @@ Pose Orientation(const ExperimentScene& s) {
     p.ex = {std::sin(a), 0.0, -std::cos(a)};  // leading normal n (face "front")
     p.ey = {0.0, 1.0, 0.0};                   // plate length
     p.ez = {std::cos(a), 0.0, std::sin(a)};   // tangent t (towards the upper edge)
+  } else if (s.kind == ExperimentKind::PLATE_INTRUSION) {
+    // Li's plate: its length l (body y, Shape::Plate's half_length) along
+    // the tangent t, its width w (body z) along lab y; n × t = ŷ, so the
+    // frame is right-handed and face "front" (body +x) looks up at β = 0.
+    const double b = s.intruder.beta_deg * kDeg;
+    p.ex = {-std::sin(b), 0.0, std::cos(b)};  // normal n
+    p.ey = {std::cos(b), 0.0, std::sin(b)};   // tangent t (length l)
+    p.ez = {0.0, 1.0, 0.0};                   // width w
   }
   return p;  // broadside: the identity (axis along lab y)
 }
@@ -163,6 +171,7 @@ std::string ExperimentKindToString(ExperimentKind k) {
     case ExperimentKind::ROD_DRAG: return "rod_drag";
     case ExperimentKind::PLATE_DRAG: return "plate_drag";
     case ExperimentKind::BROADSIDE: return "broadside";
+    case ExperimentKind::PLATE_INTRUSION: return "plate_intrusion";
   }
   return "unknown";
 }
@@ -171,7 +180,8 @@ ExperimentKind ExperimentKindFromString(const std::string& s, const std::string&
   if (s == "rod_drag") return ExperimentKind::ROD_DRAG;
   if (s == "plate_drag") return ExperimentKind::PLATE_DRAG;
   if (s == "broadside") return ExperimentKind::BROADSIDE;
-  throw Error(field + " = '" + s + "': allowed: rod_drag, plate_drag, broadside");
+  if (s == "plate_intrusion") return ExperimentKind::PLATE_INTRUSION;
+  throw Error(field + " = '" + s + "': allowed: rod_drag, plate_drag, broadside, plate_intrusion");
 }
 
 std::string ExperimentStatusToString(ExperimentStatus s) {
@@ -222,6 +232,78 @@ std::string BedSpec::CacheKey() const {
   return m.name + "-" + PackingToString(packing) + "-" + Fnv1a64Hex(os.str());
 }
 
+// ---------------------------------------------------------------------------
+// plate_intrusion geometry (experiment.hpp, "Conventions").
+
+double PlateIntrusionPath::DepthAt(double travel) const {
+  return surface_z_m - (start_centre_m.z + travel * direction.z);
+}
+
+PlateIntrusionPath PlateIntrusionGeometry(const ExperimentScene& s, double surface_z_m,
+                                          double lx_m, double ly_m) {
+  PlateIntrusionPath g;
+  const Pose pose = Orientation(s);  // ex = n, ey = t, ez = lab y
+  g.normal = pose.ex;
+  g.tangent = pose.ey;
+  const double gam = s.motion.gamma_deg * kDeg;
+  g.direction = {std::cos(gam), 0.0, -std::sin(gam)};
+  g.velocity_m_s = s.motion.speed_m_s * g.direction;
+  Vec3 c, h;
+  LabBox(s.intruder.MakeShape(), pose, &c, &h);  // the plate is centred: c = 0
+  g.half_extent_m = h;
+  const double travel = s.motion.travel_m;
+  g.mid_window_travel_m = 0.5 * (s.motion.AverageFrom() + travel);
+  g.surface_z_m = surface_z_m;
+  // Horizontally the path is centred in the box (equal room to both end
+  // walls); vertically the centre is depth_m below the surface at the
+  // middle of the averaging window.
+  g.start_centre_m = {0.5 * lx_m - 0.5 * travel * g.direction.x, 0.5 * ly_m,
+                      surface_z_m - s.intruder.depth_m - g.mid_window_travel_m * g.direction.z};
+  g.end_centre_m = g.start_centre_m + travel * g.direction;
+  return g;
+}
+
+double PlateIntrusionClearance(const ExperimentScene& s, double grain_diameter_m) {
+  return s.intruder.clearance_m >= 0 ? s.intruder.clearance_m : 2.0 * grain_diameter_m;
+}
+
+bool CheckPlateIntrusionPath(const ExperimentScene& s, double surface_z_m, double lx_m,
+                             double ly_m, double grain_diameter_m, std::string* error) {
+  const PlateIntrusionPath g = PlateIntrusionGeometry(s, surface_z_m, lx_m, ly_m);
+  const double c = PlateIntrusionClearance(s, grain_diameter_m);
+  const Vec3 h = g.half_extent_m;
+  const Vec3 a = g.start_centre_m, b = g.end_centre_m;
+  const double x0 = std::min(a.x, b.x) - h.x, x1 = std::max(a.x, b.x) + h.x;
+  const double z0 = std::min(a.z, b.z) - h.z, z1 = std::max(a.z, b.z) + h.z;
+  const std::string at = "plate_intrusion (beta_deg = " + FormatNumber(s.intruder.beta_deg) +
+                         ", gamma_deg = " + FormatNumber(s.motion.gamma_deg) + "): ";
+  const std::string cl = "the clearance " + FormatNumber(c) + " m (intruder.clearance_m" +
+                         (s.intruder.clearance_m >= 0 ? "" : ", default 2 grain diameters") + ")";
+  if (z1 > surface_z_m)
+    return ValidationFail(error, at + "the plate's top rises to " + FormatNumber(z1 - surface_z_m) +
+                                     " m above the bed surface during its travel (its centre is " +
+                                     FormatNumber(g.DepthAt(0)) + " m deep at the start, " +
+                                     FormatNumber(g.DepthAt(s.motion.travel_m)) +
+                                     " m at the end): increase intruder.depth_m or shorten "
+                                     "motion.travel_m or intruder.length_m");
+  if (z0 < c)
+    return ValidationFail(error, at + "the plate's bottom comes down to " + FormatNumber(z0) +
+                                     " m above the floor, within " + cl +
+                                     ": reduce intruder.depth_m or motion.travel_m, or use a deeper "
+                                     "bed (bed.box_m[2])");
+  if (x0 < c || x1 > lx_m - c)
+    return ValidationFail(error, at + "the plate's path spans x = " + FormatNumber(x0) + " .. " +
+                                     FormatNumber(x1) + " m, within " + cl + " of the end walls "
+                                     "at 0 and " + FormatNumber(lx_m) +
+                                     " m: shorten motion.travel_m or intruder.length_m, or use a "
+                                     "longer bed (bed.box_m[0])");
+  if (2.0 * h.y > ly_m - 2.0 * c)
+    return ValidationFail(error, at + "the plate is " + FormatNumber(2.0 * h.y) +
+                                     " m wide (intruder.width_m) in a bed " + FormatNumber(ly_m) +
+                                     " m wide (bed.box_m[1]): it needs " + cl + " to each side wall");
+  return true;
+}
+
 Shape IntruderSpec::MakeShape() const {
   const double hl = 0.5 * length_m;
   if (shape == "box") return Shape::Box(0.5 * width_m, hl, 0.5 * (height_m > 0 ? height_m : width_m));
@@ -237,11 +319,13 @@ bool ExperimentScene::IsValid(std::string* error) const {
       in.shape != "plate")
     return ValidationFail(error, "intruder.shape = '" + in.shape +
                                      "': allowed: box, cylinder, half_cylinder, plate");
-  if (kind == ExperimentKind::PLATE_DRAG && in.shape != "plate")
-    return ValidationFail(error, "experiment.kind = plate_drag needs intruder.shape = plate, got '" +
-                                     in.shape + "'");
-  if (kind != ExperimentKind::PLATE_DRAG && in.shape == "plate")
-    return ValidationFail(error, "intruder.shape = plate needs experiment.kind = plate_drag");
+  const bool plate_kind = kind == ExperimentKind::PLATE_DRAG || kind == ExperimentKind::PLATE_INTRUSION;
+  if (plate_kind && in.shape != "plate")
+    return ValidationFail(error, "experiment.kind = " + ExperimentKindToString(kind) +
+                                     " needs intruder.shape = plate, got '" + in.shape + "'");
+  if (!plate_kind && in.shape == "plate")
+    return ValidationFail(error, "intruder.shape = plate needs experiment.kind = plate_drag or "
+                                 "plate_intrusion");
   if (kind == ExperimentKind::BROADSIDE && in.psi_deg != 90.0)
     return ValidationFail(error, "broadside: intruder.psi_deg must be 90 (got " +
                                      FormatNumber(in.psi_deg) + ")");
@@ -249,6 +333,10 @@ bool ExperimentScene::IsValid(std::string* error) const {
     return ValidationFail(error, OutsideRange("intruder.psi_deg", in.psi_deg, "[0, 90] deg"));
   if (!InRange(in.alpha_deg, 0.0, 180.0))
     return ValidationFail(error, OutsideRange("intruder.alpha_deg", in.alpha_deg, "[0, 180] deg"));
+  if (!InRange(in.beta_deg, -90.0, 90.0))
+    return ValidationFail(error, OutsideRange("intruder.beta_deg", in.beta_deg, "[-90, 90] deg"));
+  if (!InRange(motion.gamma_deg, -90.0, 90.0))
+    return ValidationFail(error, OutsideRange("motion.gamma_deg", motion.gamma_deg, "[-90, 90] deg"));
   if (!InRange(in.depth_m, 0.0, 10.0))
     return ValidationFail(error, OutsideRange("intruder.depth_m", in.depth_m, "[0, 10] m"));
   if (!InRange(in.length_m, 1e-4, 10.0))
@@ -271,6 +359,14 @@ bool ExperimentScene::IsValid(std::string* error) const {
     return ValidationFail(error, OutsideRange("run.sample_every", static_cast<double>(run.sample_every), "[1, 1e6]"));
   std::string err;
   if (!in.MakeShape().IsValid(&err)) return ValidationFail(error, "intruder: " + err);
+  // plate_intrusion with a prepared bed: the path is checked before any bed
+  // exists, against the fill height (SetUpExperiment checks it again against
+  // the measured surface, which lies a few millimetres lower).
+  if (kind == ExperimentKind::PLATE_INTRUSION && bed.prepared() && bed.lx_m > 0 &&
+      !CheckPlateIntrusionPath(*this, bed.height_m, bed.lx_m, bed.ly_m,
+                               bed.medium.diameter_large_m, &err))
+    return ValidationFail(error, err + " (checked against the fill height bed.box_m[2] = " +
+                                     FormatNumber(bed.height_m) + " m)");
   return true;
 }
 
@@ -340,6 +436,10 @@ ExperimentScene ExperimentSceneFromToml(const TomlDoc& doc) {
   forbid("intruder.segments", in.shape == "half_cylinder");
   forbid("intruder.psi_deg", s.kind == ExperimentKind::ROD_DRAG);
   forbid("intruder.alpha_deg", s.kind == ExperimentKind::PLATE_DRAG);
+  for (const char* key : {"intruder.beta_deg", "motion.gamma_deg"})
+    if (s.kind != ExperimentKind::PLATE_INTRUSION && doc.Has(key))
+      throw Error(doc.Where(key) + ": only a plate_intrusion scene has it (this is " +
+                  ExperimentKindToString(s.kind) + ")");
   if (needs_width) in.width_m = doc.Number("intruder.width_m", 1e-4, 10.0);
   if (in.shape == "box") in.height_m = doc.NumberOr("intruder.height_m", in.width_m, 1e-4, 10.0);
   if (needs_radius) in.radius_m = doc.Number("intruder.radius_m", 1e-4, 10.0);
@@ -349,8 +449,11 @@ ExperimentScene ExperimentSceneFromToml(const TomlDoc& doc) {
   in.mu_body = doc.NumberOr("intruder.mu_body", -1.0, 0.0, 10.0);
   if (s.kind == ExperimentKind::ROD_DRAG) in.psi_deg = doc.Number("intruder.psi_deg", 0.0, 90.0);
   if (s.kind == ExperimentKind::PLATE_DRAG) in.alpha_deg = doc.Number("intruder.alpha_deg", 0.0, 180.0);
+  if (s.kind == ExperimentKind::PLATE_INTRUSION) in.beta_deg = doc.Number("intruder.beta_deg", -90.0, 90.0);
   in.depth_m = doc.Number("intruder.depth_m", 0.0, 10.0);
-  in.clearance_m = doc.NumberOr("intruder.clearance_m", 0.02, 0.0, 10.0);
+  // plate_intrusion: no clearance_m means 2 grain diameters (negative here).
+  in.clearance_m = doc.NumberOr("intruder.clearance_m",
+                                s.kind == ExperimentKind::PLATE_INTRUSION ? -1.0 : 0.02, 0.0, 10.0);
 
   // [motion]
   MotionSpec& m = s.motion;
@@ -358,6 +461,7 @@ ExperimentScene ExperimentSceneFromToml(const TomlDoc& doc) {
   m.travel_m = doc.Number("motion.travel_m", 1e-4, 100.0);
   m.average_from_m = doc.NumberOr("motion.average_from_m", -1.0, 0.0, 0.95 * m.travel_m);
   m.relax_s = doc.NumberOr("motion.relax_s", 0.05, 0.0, 100.0);
+  if (s.kind == ExperimentKind::PLATE_INTRUSION) m.gamma_deg = doc.Number("motion.gamma_deg", -90.0, 90.0);
 
   // [run]
   ExperimentRunSpec& r = s.run;
@@ -381,8 +485,26 @@ ExperimentScene LoadExperimentScene(const fs::path& path) {
 }
 
 const std::vector<std::string>& SweepableParameters() {
-  static const std::vector<std::string> k = {"psi_deg", "alpha_deg", "depth_m", "speed_m_s"};
+  static const std::vector<std::string> k = {"psi_deg",   "alpha_deg", "depth_m",
+                                             "speed_m_s", "beta_deg",  "gamma_deg"};
   return k;
+}
+
+bool KindHasParameter(ExperimentKind kind, const std::string& name) {
+  if (name == "psi_deg") return kind == ExperimentKind::ROD_DRAG;
+  if (name == "alpha_deg") return kind == ExperimentKind::PLATE_DRAG;
+  if (name == "beta_deg" || name == "gamma_deg") return kind == ExperimentKind::PLATE_INTRUSION;
+  return name == "depth_m" || name == "speed_m_s";
+}
+
+std::vector<std::string> KindAngleParameters(ExperimentKind kind) {
+  switch (kind) {
+    case ExperimentKind::ROD_DRAG: return {"psi_deg"};
+    case ExperimentKind::PLATE_DRAG: return {"alpha_deg"};
+    case ExperimentKind::PLATE_INTRUSION: return {"beta_deg", "gamma_deg"};
+    case ExperimentKind::BROADSIDE: return {};
+  }
+  return {};
 }
 
 void SetSweptParameter(ExperimentScene* s, const std::string& name, double value) {
@@ -400,6 +522,13 @@ void SetSweptParameter(ExperimentScene* s, const std::string& name, double value
     if (!InRange(value, 0.0, 180.0))
       throw Error(OutsideRange("sweep alpha_deg", value, "[0, 180] deg"));
     s->intruder.alpha_deg = value;
+  } else if (name == "beta_deg" || name == "gamma_deg") {
+    if (s->kind != ExperimentKind::PLATE_INTRUSION)
+      throw Error("sweep " + name + ": only a plate_intrusion scene has " + name + " (this is " +
+                  ExperimentKindToString(s->kind) + ")");
+    if (!InRange(value, -90.0, 90.0))
+      throw Error(OutsideRange("sweep " + name, value, "[-90, 90] deg"));
+    (name == "beta_deg" ? s->intruder.beta_deg : s->motion.gamma_deg) = value;
   } else if (name == "depth_m") {
     if (!InRange(value, 0.0, 10.0)) throw Error(OutsideRange("sweep depth_m", value, "[0, 10] m"));
     s->intruder.depth_m = value;
@@ -408,7 +537,7 @@ void SetSweptParameter(ExperimentScene* s, const std::string& name, double value
       throw Error(OutsideRange("sweep speed_m_s", value, "[1e-4, 10] m/s"));
     s->motion.speed_m_s = value;
   } else {
-    throw Error("sweep parameter '" + name + "': allowed: psi_deg, alpha_deg, depth_m, speed_m_s");
+    throw Error("sweep parameter '" + name + "': allowed: psi_deg, alpha_deg, depth_m, speed_m_s, beta_deg, gamma_deg");
   }
 }
 
@@ -417,7 +546,9 @@ double GetSweptParameter(const ExperimentScene& s, const std::string& name) {
   if (name == "alpha_deg") return s.intruder.alpha_deg;
   if (name == "depth_m") return s.intruder.depth_m;
   if (name == "speed_m_s") return s.motion.speed_m_s;
-  throw Error("sweep parameter '" + name + "': allowed: psi_deg, alpha_deg, depth_m, speed_m_s");
+  if (name == "beta_deg") return s.intruder.beta_deg;
+  if (name == "gamma_deg") return s.motion.gamma_deg;
+  throw Error("sweep parameter '" + name + "': allowed: psi_deg, alpha_deg, depth_m, speed_m_s, beta_deg, gamma_deg");
 }
 
 Simulation LoadOrPrepareBed(const ExperimentScene& scene, const SetUpOptions& o, std::string* path) {
@@ -463,33 +594,44 @@ PreparedExperiment SetUpExperiment(const ExperimentScene& scene, const SetUpOpti
 
   // Pose: orientation by kind, then placed so that the body's vertical
   // mid-point is depth_m below the surface, centred in y, its trailing
-  // extent clearance_m from the x- wall.
+  // extent clearance_m from the x- wall (plate_intrusion: placed by
+  // PlateIntrusionGeometry, its whole path checked against the measured
+  // surface; IsValid checked it against the fill height).
   const Shape shape = scene.intruder.MakeShape();
   Pose pose = Orientation(scene);
-  Vec3 c, h;
-  LabBox(shape, pose, &c, &h);
-  pose.origin = {scene.intruder.clearance_m + h.x - c.x, 0.5 * ly - c.y,
-                 surface - scene.intruder.depth_m - c.z};
-  const double lead_end = pose.origin.x + c.x + h.x + scene.motion.travel_m;
+  Vec3 velocity{scene.motion.speed_m_s, 0.0, 0.0};
   auto where = [&]() { return scene.source + ": " + scene.name + ": "; };
-  if (lead_end > lx - 2.0 * d)
-    throw Error(where() + "the body's leading extent reaches x = " + FormatNumber(lead_end) +
-                " m at the end of its travel, closer than 2 grain diameters to the far wall at " +
-                FormatNumber(lx) + " m (shorten motion.travel_m or intruder.clearance_m, or use a "
-                "longer bed)");
-  if (2.0 * h.y > ly - 2.0 * d)
-    throw Error(where() + "the body spans " + FormatNumber(2.0 * h.y) +
-                " m across the bed, which is " + FormatNumber(ly) +
-                " m wide; it needs one grain diameter to each side wall");
-  const double bottom = pose.origin.z + c.z - h.z, top = pose.origin.z + c.z + h.z;
-  if (bottom < 2.0 * d)
-    throw Error(where() + "the body's bottom is " + FormatNumber(bottom) +
-                " m above the floor, less than 2 grain diameters (reduce intruder.depth_m = " +
-                FormatNumber(scene.intruder.depth_m) + " m)");
-  if (top > surface)
-    throw Error(where() + "the body's top is above the bed surface (depth_m = " +
-                FormatNumber(scene.intruder.depth_m) + " m < half its height " + FormatNumber(h.z) +
-                " m)");
+  if (scene.kind == ExperimentKind::PLATE_INTRUSION) {
+    if (!CheckPlateIntrusionPath(scene, surface, lx, ly, d, &err))
+      throw Error(where() + err + " (bed surface measured at " + FormatNumber(surface) + " m)");
+    const PlateIntrusionPath g = PlateIntrusionGeometry(scene, surface, lx, ly);
+    pose.origin = g.start_centre_m;
+    velocity = g.velocity_m_s;
+  } else {
+    Vec3 c, h;
+    LabBox(shape, pose, &c, &h);
+    pose.origin = {scene.intruder.clearance_m + h.x - c.x, 0.5 * ly - c.y,
+                   surface - scene.intruder.depth_m - c.z};
+    const double lead_end = pose.origin.x + c.x + h.x + scene.motion.travel_m;
+    if (lead_end > lx - 2.0 * d)
+      throw Error(where() + "the body's leading extent reaches x = " + FormatNumber(lead_end) +
+                  " m at the end of its travel, closer than 2 grain diameters to the far wall at " +
+                  FormatNumber(lx) + " m (shorten motion.travel_m or intruder.clearance_m, or use a "
+                  "longer bed)");
+    if (2.0 * h.y > ly - 2.0 * d)
+      throw Error(where() + "the body spans " + FormatNumber(2.0 * h.y) +
+                  " m across the bed, which is " + FormatNumber(ly) +
+                  " m wide; it needs one grain diameter to each side wall");
+    const double bottom = pose.origin.z + c.z - h.z, top = pose.origin.z + c.z + h.z;
+    if (bottom < 2.0 * d)
+      throw Error(where() + "the body's bottom is " + FormatNumber(bottom) +
+                  " m above the floor, less than 2 grain diameters (reduce intruder.depth_m = " +
+                  FormatNumber(scene.intruder.depth_m) + " m)");
+    if (top > surface)
+      throw Error(where() + "the body's top is above the bed surface (depth_m = " +
+                  FormatNumber(scene.intruder.depth_m) + " m < half its height " + FormatNumber(h.z) +
+                  " m)");
+  }
 
   EngineOptions eo;
   eo.max_impact_speed_m_s = std::max(scene.run.max_impact_speed_m_s, 2.0 * scene.motion.speed_m_s);
@@ -501,7 +643,7 @@ PreparedExperiment SetUpExperiment(const ExperimentScene& scene, const SetUpOpti
 
   Motion mo;
   mo.kind = Motion::Kind::PRESCRIBED;
-  mo.velocity_m_s = {scene.motion.speed_m_s, 0.0, 0.0};
+  mo.velocity_m_s = velocity;
   mo.start_time_s = static_cast<double>(relax_steps) * eo.dt_s;
   ContactParams cp = sc.medium.ParticleBody();
   if (scene.intruder.mu_body >= 0) cp.mu = scene.intruder.mu_body;
@@ -633,6 +775,30 @@ void ReduceSeries(const ExperimentScene& scene, const Shape& shape, double /*sta
     col("F_x_total_N") = v[4];
     col("F_z_total_N") = v[5];
     main = "sigma_Pa";
+  } else if (scene.kind == ExperimentKind::PLATE_INTRUSION) {
+    // Li 2013's stress per unit depth from the TOTAL force on the plate (all
+    // faces, as Li measured the whole plate), each sample normalised by the
+    // depth of the centre at that sample: z_c = depth_m + (s − s_mid) sin γ
+    // for travel s (PlateIntrusionPath::DepthAt; the surface cancels).
+    const PlateIntrusionPath g = PlateIntrusionGeometry(scene, 0.0, 0.0, 0.0);
+    const double area = scene.intruder.length_m * scene.intruder.width_m;  // one face
+    std::vector<double> ax(n), az(n), fx(n), fz(n), zc(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      zc[k] = g.DepthAt(s.travel_m[k]);
+      if (!(zc[k] > 0))
+        throw Error(scene.name + ": the plate's centre is at depth " + FormatNumber(zc[k]) +
+                    " m at travel " + FormatNumber(s.travel_m[k]) + " m (above the surface)");
+      fx[k] = s.total_N[k].x;
+      fz[k] = s.total_N[k].z;
+      ax[k] = -fx[k] / (area * zc[k]);  // > 0: opposes +x
+      az[k] = fz[k] / (area * zc[k]);   // > 0: up
+    }
+    col("alpha_x_N_m3") = ax;
+    col("alpha_z_N_m3") = az;
+    col("F_x_N") = fx;
+    col("F_z_N") = fz;
+    col("depth_m") = zc;
+    main = "alpha_z_N_m3";  // or alpha_x_N_m3, whichever is larger (below)
   } else {
     std::vector<double> fx(n), fz(n), dr(n), li(n);
     for (std::size_t k = 0; k < n; ++k) {
@@ -664,6 +830,9 @@ void ReduceSeries(const ExperimentScene& scene, const Shape& shape, double /*sta
                           std::fabs(sg.mean);
     r->quantities.insert(r->quantities.begin() + 2, {"mu_peff", mu});
   }
+  if (scene.kind == ExperimentKind::PLATE_INTRUSION &&
+      std::fabs(r->Get("alpha_x_N_m3").mean) > std::fabs(r->Get("alpha_z_N_m3").mean))
+    main = "alpha_x_N_m3";
   // Drift: second half of the window against the first half.
   for (const auto& [name, values] : cols) {
     if (name != main) continue;
@@ -695,7 +864,7 @@ ExperimentResult RunExperiment(PreparedExperiment& prep, const RunExperimentOpti
   std::vector<Vec3> acc(nf);
   double acc_contacts = 0.0;
   long in_sample = 0;
-  const double x0 = body.pose().origin.x;
+  const Vec3 x0 = body.pose().origin;
   const long total = prep.motion_steps;
   r.status = ExperimentStatus::COMPLETED;
   r.message = "dragged " + FormatNumber(scene.motion.travel_m) + " m at " +
@@ -738,7 +907,7 @@ ExperimentResult RunExperiment(PreparedExperiment& prep, const RunExperimentOpti
         const double rate = static_cast<double>(done + 1) / el;
         const double eta = static_cast<double>(total - done - 1) / rate;
         std::fprintf(stderr, "\r[%s] step %ld/%ld  travel %.4g m  F = (%.3g, %.3g, %.3g) N  ETA %02ld:%02ld ",
-                     o.label.c_str(), done + 1, total, body.pose().origin.x - x0,
+                     o.label.c_str(), done + 1, total, Norm(body.pose().origin - x0),
                      s.total_N.empty() ? 0.0 : s.total_N.back().x,
                      s.total_N.empty() ? 0.0 : s.total_N.back().y,
                      s.total_N.empty() ? 0.0 : s.total_N.back().z, static_cast<long>(eta) / 60,

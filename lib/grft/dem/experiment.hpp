@@ -7,7 +7,7 @@
 // Scene TOML (every key is checked; unknown keys are errors with file:line):
 //
 //   [experiment]
-//   kind = "rod_drag"          # rod_drag | plate_drag | broadside
+//   kind = "rod_drag"          # rod_drag | plate_drag | broadside | plate_intrusion
 //   name = "rod-drag-6mm-ci"   # optional (default: the file stem)
 //   description = "..."        # optional
 //
@@ -33,13 +33,20 @@
 //   mu_body = 0.27             # optional: default the medium's mu_body
 //   psi_deg = 90               # rod_drag: angle between axis and velocity
 //   alpha_deg = 90             # plate_drag: tangent angle (docs/lift.md)
+//   beta_deg = 0               # plate_intrusion: attack angle β in [-90, 90]
 //   depth_m = 0.035            # depth of the body's vertical mid-point
-//                              # below the bed surface (Sec. 3.2.3)
+//                              # below the bed surface (Sec. 3.2.3);
+//                              # plate_intrusion: of the plate's centre at
+//                              # the middle of the averaging window
 //   clearance_m = 0.02         # optional: gap between the x- wall and the
-//                              # body's trailing extent at the start
+//                              # body's trailing extent at the start;
+//                              # plate_intrusion: the least gap between the
+//                              # plate (over its whole travel) and any wall
+//                              # or the floor (default 2 grain diameters)
 //
 //   [motion]
-//   speed_m_s = 0.10           # along lab +x
+//   speed_m_s = 0.10           # along lab +x (plate_intrusion: along v̂(γ))
+//   gamma_deg = 90             # plate_intrusion only: direction of motion γ
 //   travel_m = 0.08            # distance dragged
 //   average_from_m = 0.03      # optional: the steady window starts here
 //                              # (default 0.4 x travel_m) and ends at travel_m
@@ -71,6 +78,23 @@
 //    f_z = σ cos α + τ sin α, exactly the convention of docs/lift.md.
 //  * broadside: the body axis along lab y (ψ = 90°); F_x, F_z of the total
 //    force (drag = −F_x, lift = F_z; Fig. 42).
+//  * plate_intrusion (Li, Zhang & Goldman 2013, Science 339:1408; the
+//    conventions of lift/li2013.hpp): a thin plate, length l = length_m
+//    along its tangent t = (cos β, 0, sin β) in the x-z plane (β =
+//    beta_deg ∈ [−90°, 90°]; β = 0 horizontal, β > 0 its +x end higher),
+//    width w = width_m along lab y, thickness thickness_m along its normal
+//    n = (−sin β, 0, cos β) (body x: face "front" looks up for β = 0), moves
+//    at v = speed · (cos γ, 0, −sin γ) (γ = gamma_deg ∈ [−90°, 90°]; 90°
+//    straight down, −90° straight up, 0 along +x). Its centre is at depth_m
+//    below the surface at the middle of the averaging window, centred in y
+//    and with its horizontal path centred in x (PlateIntrusionGeometry).
+//    With F the TOTAL force of the grains on the plate (all faces) and
+//    z_c(t) the instantaneous depth of the centre, per sample
+//    α_z = F_z / (A z_c) (up) and α_x = −F_x / (A z_c) (> 0 when the
+//    horizontal force opposes +x, also for vertical motion), A = l w (one
+//    face). Note: plate_drag puts width_m along its tangent and length_m
+//    across the bed; plate_intrusion follows Li's plate (l in the plane of
+//    motion, w across it).
 #pragma once
 
 #include <cstdint>
@@ -92,7 +116,7 @@ class TomlDoc;
 
 namespace grft::dem {
 
-enum class ExperimentKind { ROD_DRAG, PLATE_DRAG, BROADSIDE };
+enum class ExperimentKind { ROD_DRAG, PLATE_DRAG, BROADSIDE, PLATE_INTRUSION };
 std::string ExperimentKindToString(ExperimentKind k);  ///< "rod_drag", ...
 ExperimentKind ExperimentKindFromString(const std::string& s, const std::string& field);
 
@@ -121,9 +145,13 @@ struct IntruderSpec {
   double mu_body = -1.0;       ///< negative: the medium's mu_body
   double psi_deg = 90.0;
   double alpha_deg = 90.0;
+  double beta_deg = 0.0;       ///< plate_intrusion: attack angle β [deg]
   double depth_m = 0.03;
-  double clearance_m = 0.02;
-  /// The body shape (body frame, docs in intruder.hpp).
+  double clearance_m = 0.02;   ///< plate_intrusion: negative = 2 grain diameters
+  /// The body shape (body frame, docs in intruder.hpp). For a plate the
+  /// body y extent is length_m and the body z extent width_m (plate_drag:
+  /// width along the tangent; plate_intrusion's pose puts body y along the
+  /// tangent, so there length_m lies along t and width_m along lab y).
   Shape MakeShape() const;
 };
 
@@ -132,6 +160,7 @@ struct MotionSpec {
   double travel_m = 0.05;
   double average_from_m = -1.0;  ///< negative: 0.4 x travel_m
   double relax_s = 0.05;
+  double gamma_deg = 0.0;        ///< plate_intrusion: direction of motion γ [deg]
   double AverageFrom() const { return average_from_m < 0 ? 0.4 * travel_m : average_from_m; }
 };
 
@@ -162,12 +191,47 @@ struct ExperimentScene {
 ExperimentScene LoadExperimentScene(const std::filesystem::path& path);
 ExperimentScene ExperimentSceneFromToml(const TomlDoc& doc);
 
-/// Names accepted by SetSweptParameter: psi_deg, alpha_deg, depth_m, speed_m_s.
+/// Names accepted by SetSweptParameter: psi_deg, alpha_deg, depth_m,
+/// speed_m_s, beta_deg, gamma_deg.
 const std::vector<std::string>& SweepableParameters();
+/// Whether a scene of this kind has the parameter (psi_deg: rod_drag only,
+/// alpha_deg: plate_drag only, beta_deg and gamma_deg: plate_intrusion only).
+bool KindHasParameter(ExperimentKind kind, const std::string& name);
+/// The angle parameters a kind's tables always carry as key columns:
+/// rod_drag {psi_deg}, plate_drag {alpha_deg}, plate_intrusion {beta_deg,
+/// gamma_deg}, broadside {}.
+std::vector<std::string> KindAngleParameters(ExperimentKind kind);
 /// Sets one swept parameter; throws grft::Error (naming the parameter, the
 /// value and the allowed range) for an unknown name or a bad value.
 void SetSweptParameter(ExperimentScene* scene, const std::string& name, double value);
 double GetSweptParameter(const ExperimentScene& scene, const std::string& name);
+
+/// Where a plate_intrusion scene puts its plate (experiment.hpp,
+/// "Conventions"), for a bed whose surface is at surface_z_m in a box
+/// lx_m × ly_m. Pure geometry: no bed is loaded.
+struct PlateIntrusionPath {
+  Vec3 tangent;              ///< t = (cos β, 0, sin β): the plate's length direction
+  Vec3 normal;               ///< n = (−sin β, 0, cos β): body x, face "front"
+  Vec3 direction;            ///< v̂ = (cos γ, 0, −sin γ)
+  Vec3 velocity_m_s;         ///< speed · v̂
+  Vec3 start_centre_m;       ///< the plate's centre when the motion starts
+  Vec3 end_centre_m;         ///< ... and after travel_m
+  Vec3 half_extent_m;        ///< lab AABB half extents of the plate
+  double mid_window_travel_m = 0.0;  ///< travel at the middle of the window
+  double surface_z_m = 0.0;          ///< the surface it was placed for
+  /// Depth of the centre below the surface after `travel_m` of travel.
+  double DepthAt(double travel_m) const;
+};
+PlateIntrusionPath PlateIntrusionGeometry(const ExperimentScene& scene, double surface_z_m,
+                                          double lx_m, double ly_m);
+/// The clearance a plate_intrusion keeps from the walls and the floor:
+/// intruder.clearance_m, or 2 grain diameters when it is not given.
+double PlateIntrusionClearance(const ExperimentScene& scene, double grain_diameter_m);
+/// Checks that the plate stays inside the bed over its whole travel: its
+/// top below the surface, its lab extent at least the clearance from every
+/// wall and from the floor. On failure a one-line message naming the keys.
+bool CheckPlateIntrusionPath(const ExperimentScene& scene, double surface_z_m, double lx_m,
+                             double ly_m, double grain_diameter_m, std::string* error);
 
 struct SetUpOptions {
   /// Folder for prepared beds (file name from BedSpec::CacheKey). Empty:
@@ -225,11 +289,15 @@ struct ExperimentResult {
   ///              F_perp_total_N, F_par_total_N, F_z_total_N
   ///  plate_drag: sigma_Pa, tau_Pa, mu_peff, f_x_Pa, f_z_Pa, F_x_total_N, F_z_total_N
   ///  broadside:  F_x_N, F_z_N, drag_N, lift_N
+  ///  plate_intrusion: alpha_x_N_m3, alpha_z_N_m3, F_x_N, F_z_N, depth_m
+  ///              (α per sample with the sample's centre depth; depth_m is
+  ///              the mean centre depth in the window)
   /// (mu_peff = mean τ / mean σ, its error propagated from theirs.)
   std::vector<std::pair<std::string, BlockAverage>> quantities;
   double window_start_s = 0.0, window_end_s = 0.0;
   /// Steadiness check: (mean of the window's 2nd half − 1st half) / |mean|
-  /// of the main drag quantity (F_perp_total_N, sigma_Pa or drag_N).
+  /// of the main drag quantity (F_perp_total_N, sigma_Pa or drag_N;
+  /// plate_intrusion: whichever of alpha_x_N_m3, alpha_z_N_m3 has the larger |mean|).
   double drift_rel = 0.0;
   long particles = 0;
   long removed_particles = 0;

@@ -67,6 +67,9 @@ std::string KeyColumn(ExperimentKind k) {
 
 LammpsRunSpec ExperimentLammpsSpec(const PreparedExperiment& prep) {
   const ExperimentScene& sc = prep.scene;
+  if (sc.kind == ExperimentKind::PLATE_INTRUSION)
+    throw Error(sc.name + ": the LAMMPS export does not support plate_intrusion scenes (its "
+                "import reduces rod_drag, plate_drag and broadside runs only)");
   LammpsRunSpec spec;
   spec.steps = prep.motion_steps;
   spec.sample_every = std::min(sc.run.sample_every, prep.motion_steps);
