@@ -571,5 +571,41 @@ TEST(PlateIntrusion, LiSignConventionsOnTheCiPlate) {
   EXPECT_NEAR(down.Get("depth_m").mean, 0.025, 0.002);
 }
 
+// The committed map (data/dem/plastic-6mm-plate-intrusion.csv: the full
+// scene, β = −60..90° × γ = −90..90°): Li's signs and the mirror symmetries
+// of vertical motion, between independent runs (15 % of the pair's mean:
+// the run-to-run spread, larger than the block errors).
+TEST(PlateIntrusion, FullSizeMapHasLisSignsAndMirrorSymmetry) {
+  const Table t = ReadCsv(std::string(GRFT_SOURCE_DIR) + "/data/dem/plastic-6mm-plate-intrusion.csv");
+  ASSERT_EQ(t.rows(), 30u);
+  EXPECT_EQ(t.columns()[0], "beta_deg");
+  EXPECT_EQ(t.columns()[1], "gamma_deg");
+  EXPECT_EQ(t.Meta("kind"), "plate_intrusion");
+  std::map<std::pair<int, int>, std::pair<double, double>> a;  // (β, γ) → (α_x, α_z)
+  for (std::size_t r = 0; r < t.rows(); ++r)
+    a[{static_cast<int>(t.Column("beta_deg")[r]), static_cast<int>(t.Column("gamma_deg")[r])}] = {
+        t.Column("alpha_x_N_m3")[r], t.Column("alpha_z_N_m3")[r]};
+  const double zeta = a.at({0, 90}).second;
+  ASSERT_GT(zeta, 0.0);
+  for (const auto& [k, v] : a) {
+    EXPECT_LE(v.second, zeta) << k.first << " " << k.second;  // pushing a flat plate down: the largest α_z
+    if (k.second == -90) {
+      EXPECT_LT(v.second, 0.0) << k.first;  // pulling up: pulled down
+    }
+    if (k.second == 0) {
+      EXPECT_GT(v.first, 0.0) << k.first;  // dragging along +x: resisted
+    }
+  }
+  for (int g : {-90, 90}) {
+    EXPECT_LT(std::fabs(a.at({0, g}).first), 0.05 * zeta);
+    EXPECT_LT(std::fabs(a.at({90, g}).first), 0.05 * zeta);
+    for (int b : {30, 60}) {
+      const auto p = a.at({b, g}), m = a.at({-b, g});
+      EXPECT_NEAR(p.second, m.second, 0.15 * 0.5 * std::fabs(p.second + m.second)) << b << " " << g;
+      EXPECT_NEAR(p.first, -m.first, 0.15 * 0.5 * std::fabs(p.first - m.first)) << b << " " << g;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace grft::dem
