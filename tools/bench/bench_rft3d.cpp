@@ -14,12 +14,13 @@
 namespace {
 using namespace grft::rft3d;
 
-// A sphere of radius 2 cm with h chosen for about 10,000 triangles.
+// A sphere of radius 2 cm with the coarsest h giving at least 10,000
+// triangles (10,016).
 const Body& Sphere10k() {
   static const Body b = [] {
-    double h = 0.0012;
+    double h = 0.004;
     Body s = MakeSphere(0.02, h);
-    while (s.elements.size() < 10000) s = MakeSphere(0.02, h *= 0.97);
+    while (s.elements.size() < 10000) s = MakeSphere(0.02, h *= 0.99);
     return s;
   }();
   return b;

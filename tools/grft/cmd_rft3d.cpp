@@ -601,7 +601,10 @@ void PlotMaps(const std::string& path, const rft3d::LiSeries& law, const std::st
   const char* colors[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2",
                           "#7f7f7f", "#bcbd22", "#17becf"};
   const double z = law.zeta_N_m3 / 1e3;  // plot in kN/m^3
-  gp << "set multiplot layout 1,2 title \"" << law_label.substr(0, 100) << "\" noenhanced font 'Sans,10'\n";
+  std::string title = law_label.substr(0, 110);
+  if (compare) title += "\\ndashed: " + compare_label.substr(0, 80);
+  if (data) title += (compare ? "; " : "\\n") + std::string("points: the data with their standard errors");
+  gp << "set multiplot layout 1,2 title \"" << title << "\" noenhanced font 'Sans,10'\n";
   for (int comp = 0; comp < 2; ++comp) {
     gp << "set title '" << (comp == 0 ? "{/Symbol a}_x" : "{/Symbol a}_z") << "'\n"
        << "set xlabel '{/Symbol b} (deg)'\nset ylabel 'kN/m^3'\nset xrange [-90:90]\nset xtics 30\n"
@@ -645,10 +648,6 @@ void PlotMaps(const std::string& path, const rft3d::LiSeries& law, const std::st
     gp << plot.str() << "\n";
   }
   gp << "unset multiplot\n";
-  if (compare)
-    gp.str(gp.str().insert(gp.str().find('\n') + 1,
-                           "set label 1 \"dashed: " + compare_label.substr(0, 80) +
-                               "\" at screen 0.5, screen 0.03 center noenhanced font 'Sans,8'\n"));
   (void)z;
   RunGnuplot(path, gp.str(), blocks, 1200, 560);
 }
@@ -680,8 +679,12 @@ void RunFit(const FitFlags& f) {
   const rft3d::Rft3dSet set = rft3d::FittedSet(fit, name, prov);
   if (!f.plot.empty()) {
     const rft3d::LiSeries gen = rft3d::LiSeries::Generic(fit.zeta_N_m3);
-    PlotMaps(f.plot, fit.law, "Li 2013 form fitted to " + f.table + " (chi2/dof " +
-                                  FormatNumber(fit.reduced_chi2) + ")",
+    std::ostringstream q;
+    q.precision(3);
+    q << fit.reduced_chi2;
+    PlotMaps(f.plot, fit.law, "Li 2013 form, order (" + std::to_string(o.order_beta) + ", " +
+                                  std::to_string(o.order_gamma) + "), fitted to " + f.table +
+                                  " (chi2/dof " + q.str() + ")",
              &gen, "Li's generic shape with the same zeta", &data);
   }
   if (!f.out.empty()) WriteFileAtomic(f.out, rft3d::ToToml(set));

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <complex>
 #include <iomanip>
 #include <sstream>
 
@@ -108,26 +107,40 @@ LiSeries LiSeries::Generic(double zeta_N_m3) {
   return s;
 }
 
-Alpha LiSeries::Evaluate(double cb, double sb, double cg, double sg) const {
-  // e^{i(2mβ + nγ)} = w^m u^n with w = e^{2iβ}, u = e^{iγ}.
-  using C = std::complex<double>;
-  const C w(cb * cb - sb * sb, 2.0 * sb * cb), u(cg, sg);
-  C wp[2 * kMaxOrder + 1], up[kMaxOrder + 1];
-  const int mb = order_beta(), ng = order_gamma();
-  wp[kMaxOrder] = 1.0;
-  for (int m = 1; m <= mb; ++m) {
-    wp[kMaxOrder + m] = wp[kMaxOrder + m - 1] * w;
-    wp[kMaxOrder - m] = std::conj(wp[kMaxOrder + m]);  // |w| = 1
+LiSeriesEvaluator::LiSeriesEvaluator(const LiSeries& s)
+    : zeta_(s.zeta_N_m3), order_beta_(s.order_beta()), order_gamma_(s.order_gamma()) {
+  for (const FourierTerm& t : s.terms)
+    terms_.push_back({t.m + kMaxOrder, t.n, t.is_cos(), t.for_z(), t.value});
+}
+
+Alpha LiSeriesEvaluator::operator()(double cb, double sb, double cg, double sg) const {
+  // e^{i(2mβ + nγ)} = w^m u^n with w = e^{2iβ}, u = e^{iγ}. Complex numbers
+  // by hand: std::complex's operator* calls __muldc3 (the C99 NaN/inf
+  // recovery) without -ffast-math.
+  struct Cx {
+    double re, im;
+  };
+  auto mul = [](Cx a, Cx b) { return Cx{a.re * b.re - a.im * b.im, a.re * b.im + a.im * b.re}; };
+  const Cx w{cb * cb - sb * sb, 2.0 * sb * cb}, u{cg, sg};
+  Cx wp[2 * kMaxOrder + 1], up[kMaxOrder + 1];
+  wp[kMaxOrder] = {1.0, 0.0};
+  for (int m = 1; m <= order_beta_; ++m) {
+    wp[kMaxOrder + m] = mul(wp[kMaxOrder + m - 1], w);
+    wp[kMaxOrder - m] = {wp[kMaxOrder + m].re, -wp[kMaxOrder + m].im};  // |w| = 1
   }
-  up[0] = 1.0;
-  for (int n = 1; n <= ng; ++n) up[n] = up[n - 1] * u;
+  up[0] = {1.0, 0.0};
+  for (int n = 1; n <= order_gamma_; ++n) up[n] = mul(up[n - 1], u);
   double ax = 0.0, az = 0.0;
-  for (const FourierTerm& t : terms) {
-    const C e = wp[kMaxOrder + t.m] * up[t.n];
-    const double f = t.is_cos() ? e.real() : e.imag();
-    (t.for_z() ? az : ax) += t.value * f;
+  for (const Term& t : terms_) {
+    const Cx e = mul(wp[t.m_index], up[t.n]);
+    const double f = t.cos ? e.re : e.im;
+    (t.z ? az : ax) += t.value * f;
   }
-  return {zeta_N_m3 * ax, zeta_N_m3 * az};
+  return {zeta_ * ax, zeta_ * az};
+}
+
+Alpha LiSeries::Evaluate(double cb, double sb, double cg, double sg) const {
+  return LiSeriesEvaluator(*this)(cb, sb, cg, sg);
 }
 
 Alpha LiSeries::EvaluateAngles(double beta, double gamma) const {
@@ -281,13 +294,19 @@ std::string ToToml(const Rft3dSet& s) {
 
 // ---- element laws -----------------------------------------------------------
 
-LiElementLaw::LiElementLaw(LiSeries series) : series_(std::move(series)) {
+namespace {
+const LiSeries& Checked(const LiSeries& s) {
   std::string err;
-  if (!series_.IsValid(&err)) throw Error("Li 2013 law: " + err);
+  if (!s.IsValid(&err)) throw Error("Li 2013 law: " + err);
+  return s;
 }
+}  // namespace
+
+LiElementLaw::LiElementLaw(LiSeries series)
+    : series_(Checked(series)), eval_(series_) {}
 
 PlaneStress LiElementLaw::Stress(double cb, double sb, double cg, double sg, double depth) const {
-  const Alpha a = series_.Evaluate(cb, sb, cg, sg);
+  const Alpha a = eval_(cb, sb, cg, sg);
   return {-a.x_N_m3 * depth, a.z_N_m3 * depth};
 }
 

@@ -89,6 +89,25 @@ struct LiSeries {
   bool IsValid(std::string* error) const;
 };
 
+/// A series prepared for many evaluations (the element loop): the orders
+/// and the terms' indices computed once. Same arithmetic, same bits as
+/// LiSeries::Evaluate.
+class LiSeriesEvaluator {
+ public:
+  explicit LiSeriesEvaluator(const LiSeries& series);
+  Alpha operator()(double cos_beta, double sin_beta, double cos_gamma, double sin_gamma) const;
+
+ private:
+  struct Term {
+    int m_index, n;  // m + max order, n
+    bool cos, z;
+    double value;
+  };
+  double zeta_;
+  int order_beta_, order_gamma_;
+  std::vector<Term> terms_;
+};
+
 /// Reads a 3D RFT parameter set (TOML):
 ///   name = "..."            # optional
 ///   description = "..."     # optional
@@ -143,6 +162,7 @@ class LiElementLaw final : public ElementLaw {
 
  private:
   LiSeries series_;
+  LiSeriesEvaluator eval_;
 };
 
 /// The thesis's own plate stresses (Chapter IV, Fig. 44-45: a table, the

@@ -64,12 +64,12 @@ ForceResult Accumulate(const Body& body, StressFn&& stress, const Pose& pose, co
     if (!(n.dot(v) > kLeadingTol * speed)) continue;
     // Characteristic plane: e_h from n's horizontal part (else v's, else +x).
     double hx, hy;
-    const double nh = std::hypot(n.x(), n.y());
+    const double nh = std::sqrt(n.x() * n.x() + n.y() * n.y());  // (hypot is slow; no overflow here)
     if (nh > 1e-12) {
       hx = n.x() / nh;
       hy = n.y() / nh;
     } else {
-      const double vh = std::hypot(v.x(), v.y());
+      const double vh = std::sqrt(v.x() * v.x() + v.y() * v.y());
       if (vh > 1e-12 * speed) {
         hx = v.x() / vh;
         hy = v.y() / vh;
@@ -83,13 +83,13 @@ ForceResult Accumulate(const Body& body, StressFn&& stress, const Pose& pose, co
     const double rx = sgn * hx, ry = sgn * hy;  // e_r
     const double v_r = sgn * vh_along;           // >= 0
     const double v_z = v.z();
-    const double vp = std::hypot(v_r, v_z);
+    const double vp = std::sqrt(v_r * v_r + v_z * v_z);
     const double n_r = n.x() * rx + n.y() * ry;
     const double n_z = n.z();
     const double cg = v_r / vp, sg = -v_z / vp;
     double cb, sb;
     if (n_z != 0.0) {
-      const double np = std::hypot(n_r, n_z);
+      const double np = std::sqrt(n_r * n_r + n_z * n_z);
       cb = std::fabs(n_z) / np;
       sb = (n_z > 0 ? -n_r : n_r) / np;
     } else {
@@ -147,10 +147,11 @@ ForceResult EvaluateForcesLi(const Body& body, const LiSeries& law, const Pose& 
                              const Twist& twist, const EvaluateOptions& options) {
   std::string err;
   if (!law.IsValid(&err)) throw Error("Li 2013 law: " + err);
+  const LiSeriesEvaluator eval(law);
   return Accumulate(
       body,
-      [&law](double cb, double sb, double cg, double sg, double d) {
-        const Alpha a = law.Evaluate(cb, sb, cg, sg);
+      [&eval](double cb, double sb, double cg, double sg, double d) {
+        const Alpha a = eval(cb, sb, cg, sg);
         return PlaneStress{-a.x_N_m3 * d, a.z_N_m3 * d};
       },
       pose, twist, options);
