@@ -56,7 +56,8 @@ plot NaN
 unset multiplot
 GP
 "$grft" rft3d alpha --zeta-N-m3 1e6 --plot "$out/rft3d-alpha-generic.png"
-if [ -f fits/plastic-6mm-rft3d.toml ] && [ -f data/dem/plastic-6mm-plate-intrusion.csv ]; then
-  "$grft" rft3d fit --table data/dem/plastic-6mm-plate-intrusion.csv --plot "$out/rft3d-alpha-plastic-6mm-dem.png" >/dev/null
-fi
+map=data/dem/plastic-6mm-plate-intrusion.csv
+"$grft" rft3d fit --table "$map" --covariance-scaling residual --plot "$out/rft3d-alpha-plastic-6mm-dem.png" >/dev/null
+"$grft" rft3d fit --table "$map" --order-gamma 2 --covariance-scaling residual \
+  --plot "$out/rft3d-alpha-plastic-6mm-dem-order12.png" >/dev/null
 echo "wrote $out/rft3d-angles.png and the alpha maps"
