@@ -608,7 +608,7 @@ void PlotMaps(const std::string& path, const rft3d::LiSeries& law, const std::st
   for (int comp = 0; comp < 2; ++comp) {
     gp << "set title '" << (comp == 0 ? "{/Symbol a}_x" : "{/Symbol a}_z") << "'\n"
        << "set xlabel '{/Symbol b} (deg)'\nset ylabel 'kN/m^3'\nset xrange [-90:90]\nset xtics 30\n"
-       << "set grid\nset key below font 'Sans,8' maxrows 3\n";
+       << "set grid\nset key below font 'Sans,8' maxrows 3\nset bmargin 6\n";
     std::ostringstream plot;
     plot << "plot ";
     for (std::size_t gi = 0; gi < gammas.size(); ++gi) {
@@ -713,6 +713,13 @@ void RunFit(const FitFlags& f) {
     nlohmann::json dim = nlohmann::json::object();
     for (const auto& term : fit.law.terms) dim[term.Name()] = term.value;
     j["dimensionless"] = dim;
+    nlohmann::json res = nlohmann::json::array();
+    for (std::size_t i = 0; i < data.size(); ++i)
+      res.push_back({{"beta_deg", data[i].beta_rad / kDeg},
+                     {"gamma_deg", data[i].gamma_rad / kDeg},
+                     {"residual_x_N_m3", fit.residual_x_N_m3[i]},
+                     {"residual_z_N_m3", fit.residual_z_N_m3[i]}});
+    j["residuals"] = res;  // observed − fitted, per row
     if (!f.out.empty()) j["out"] = f.out;
     if (!f.plot.empty()) j["plot"] = f.plot;
     std::cout << j.dump(2) << "\n";
