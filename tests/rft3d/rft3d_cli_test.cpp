@@ -188,6 +188,20 @@ TEST(Rft3dCli, BadInputIsOneLineExitTwoAndWritesNothing) {
                         d),
                 "open.stl");
   EXPECT_FALSE(fs::exists(vtk));
+  // A zero-area triangle (a repeated vertex) and a non-manifold edge.
+  std::ofstream z(d / "zero.obj");
+  z << "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 2 3 4\nf 3 1 4\nf 1 2 2\n";
+  z.close();
+  ExpectRefused(RunGrft("rft3d force --mesh " + (d / "zero.obj").string() +
+                            " --velocity-m-s 1,0,0 --vtk " + vtk.string(),
+                        d),
+                "zero.obj");
+  EXPECT_FALSE(fs::exists(vtk));
+  std::ofstream nm(d / "fin.obj");  // a tetrahedron with a fin on one edge: 3 faces share it
+  nm << "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nv 1 1 -1\nf 1 3 2\nf 1 2 4\nf 2 3 4\nf 3 1 4\nf 1 2 5\n";
+  nm.close();
+  ExpectRefused(RunGrft("rft3d force --mesh " + (d / "fin.obj").string() + " --velocity-m-s 1,0,0", d),
+                "fin.obj");
   // A fit of a table with a bad angle writes no set.
   std::ofstream t(d / "bad.csv");
   t << "beta_deg,gamma_deg,alpha_x_N_m3,alpha_z_N_m3\n100,0,1,1\n";

@@ -715,8 +715,8 @@ void RunFit(const FitFlags& f) {
     j["dimensionless"] = dim;
     nlohmann::json res = nlohmann::json::array();
     for (std::size_t i = 0; i < data.size(); ++i)
-      res.push_back({{"beta_deg", data[i].beta_rad / kDeg},
-                     {"gamma_deg", data[i].gamma_rad / kDeg},
+      res.push_back({{"beta_deg", t.Column("beta_deg")[i]},
+                     {"gamma_deg", t.Column("gamma_deg")[i]},
                      {"residual_x_N_m3", fit.residual_x_N_m3[i]},
                      {"residual_z_N_m3", fit.residual_z_N_m3[i]}});
     j["residuals"] = res;  // observed − fitted, per row
