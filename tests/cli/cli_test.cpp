@@ -187,3 +187,22 @@ TEST(CliHelp, EverySubcommandHasHelp) {
 
 }  // namespace
 }  // namespace grft
+
+namespace grft {
+namespace {
+
+TEST(CliMain, UnknownSubcommandIsNamedWithTheAllowedOnesEvenWithHelp) {
+  const auto d = testing::FreshDir("unknown-subcommand");
+  for (const std::string args : {"frobnicate", "frobnicate --help", "frobnicate --json x"}) {
+    const testing::CliRun r = testing::RunGrft(args, d);
+    EXPECT_EQ(r.exit_code, 2) << args;
+    EXPECT_NE(r.err.find("unknown subcommand 'frobnicate'"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("predict"), std::string::npos) << r.err;
+    EXPECT_EQ(r.out, "") << args;
+  }
+  // A known subcommand's help still works.
+  EXPECT_EQ(testing::RunGrft("predict --help", d).exit_code, 0);
+}
+
+}  // namespace
+}  // namespace grft

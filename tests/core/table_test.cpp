@@ -69,3 +69,18 @@ TEST(Table, MissingColumnNamesWhatExists) {
 
 }  // namespace
 }  // namespace grft
+
+namespace {
+TEST(Table, ByteOrderMarkAndCrlfLineEndsAreRead) {
+  // As a spreadsheet saves a CSV: a UTF-8 BOM before the header, CRLF ends.
+  const grft::Table t = grft::ParseCsv("\xEF\xBB\xBF# source: lab\r\npsi_deg,F_N\r\n0,1.5\r\n90,2\r\n", "lab.csv");
+  ASSERT_EQ(t.columns().size(), 2u);
+  EXPECT_EQ(t.columns()[0], "psi_deg");
+  EXPECT_EQ(t.Meta("source"), "lab");
+  ASSERT_EQ(t.rows(), 2u);
+  EXPECT_EQ(t.Column("F_N")[1], 2.0);
+  // Without the metadata line the BOM sits right before the first column.
+  const grft::Table u = grft::ParseCsv("\xEF\xBB\xBFpsi_deg,F_N\r\n0,1\r\n", "lab2.csv");
+  EXPECT_TRUE(u.HasColumn("psi_deg"));
+}
+}  // namespace

@@ -49,3 +49,12 @@ TEST(TomlDoc, SyntaxErrorHasLine) {
 
 }  // namespace
 }  // namespace grft
+
+namespace {
+TEST(TomlDoc, ByteOrderMarkAndCrlfLineEndsAreRead) {
+  const grft::TomlDoc d =
+      grft::TomlDoc::FromString("\xEF\xBB\xBFname = \"x\"\r\n[body]\r\nlength_m = 0.3\r\n", "set.toml");
+  EXPECT_EQ(d.String("name"), "x");
+  EXPECT_EQ(d.Number("body.length_m", 0, 1), 0.3);
+}
+}  // namespace

@@ -41,6 +41,33 @@ TEST(DemCli, BedThenInfoJson) {
 // --relax adds the relaxation in the medium's own Eq. 29 law after the
 // static-friction settling (bed.hpp, stage 4): at least 0.02 s more
 // simulated time, and the loose bed does not get looser.
+// Progress into a log file (stderr not a terminal): whole lines, no carriage
+// returns, one per update (GRFT_PROGRESS_INTERVAL_S=0 makes every update due).
+TEST(DemCli, ProgressInALogFileIsOneLinePerUpdate) {
+  const auto dir = std::filesystem::temp_directory_path();
+  const auto bed = dir / "grft_dem_cli_progress.grftbed", log = dir / "grft_dem_cli_progress.log";
+  std::filesystem::remove(bed);
+  const std::string cmd = "GRFT_PROGRESS_INTERVAL_S=0 " + std::string(GRFT_EXE) + " dem bed --medium " + Medium() +
+                          " --box 0.036x0.036x0.02 --seed 3 --threads 1 --out " + bed.string() + " 2> " +
+                          log.string();
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  std::ifstream in(log);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string text = ss.str();
+  EXPECT_EQ(text.find('\r'), std::string::npos);
+  int lines = 0, progress = 0;
+  std::istringstream ls(text);
+  for (std::string l; std::getline(ls, l);) {
+    ++lines;
+    progress += l.rfind("[dem bed", 0) == 0;
+  }
+  EXPECT_GT(progress, 2) << text.substr(0, 400);
+  EXPECT_EQ(lines, progress) << text.substr(0, 400);
+  std::filesystem::remove(bed);
+  std::filesystem::remove(log);
+}
+
 TEST(DemCli, RelaxFlagRelaxesInTheMediumLaw) {
   const auto dir = std::filesystem::temp_directory_path();
   const auto plain = dir / "grft_dem_cli_plain.grftbed", relaxed = dir / "grft_dem_cli_relaxed.grftbed";

@@ -15,8 +15,10 @@
 
 #include "cli_common.hpp"
 #include "dem_cli_util.hpp"
+#include "grft/core/progress.hpp"
 #include "commands.hpp"
 #include "grft/core/error.hpp"
+#include "grft/core/progress.hpp"
 #include "grft/core/files.hpp"
 #include "grft/dem/medium.hpp"
 #include "grft/dem/repose.hpp"
@@ -146,18 +148,21 @@ void RunRepose(const ReposeFlags& f) {
   std::vector<dem::ReposeResult> rs;
   for (std::uint64_t seed : seeds) {
     o.bed.seed = seed;
+    ProgressLine line;  // in place on a terminal, whole lines every 10 s in a log
     auto progress = [&](const dem::ReposeSample& q) {
       if (dem::InterruptRequested()) {  // nothing to keep: no file is written before the end
         std::fprintf(stderr, "\ngrft: interrupted; nothing was written\n");
         std::exit(130);
       }
-      if (f.quiet) return;
-      std::fprintf(stderr, "\rseed %llu: t = %5.2f / %.2f s, tilt %5.2f deg, surface %6.2f deg, KE %.2e m g d   ",
-                   static_cast<unsigned long long>(seed), q.t_s, o.tilt_deg / o.rate_deg_s + o.hold_s,
-                   q.tilt_deg, q.angle_deg, q.ke_mgd);
+      if (f.quiet || !line.Due()) return;
+      char buf[256];
+      std::snprintf(buf, sizeof buf, "seed %llu: t = %5.2f / %.2f s, tilt %5.2f deg, surface %6.2f deg, KE %.2e m g d",
+                    static_cast<unsigned long long>(seed), q.t_s, o.tilt_deg / o.rate_deg_s + o.hold_s,
+                    q.tilt_deg, q.angle_deg, q.ke_mgd);
+      line.Print(buf);
     };
     rs.push_back(dem::MeasureAngleOfRepose(o, progress));
-    if (!f.quiet) std::fprintf(stderr, "\n");
+    if (!f.quiet) line.Finish();
   }
   const Summary s = Summarize(rs);
 

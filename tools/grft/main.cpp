@@ -5,6 +5,7 @@
 #include <exception>
 #include <algorithm>
 #include <iostream>
+#include <string>
 
 #include "commands.hpp"
 #include "grft/core/error.hpp"
@@ -17,6 +18,26 @@ int main(int argc, char** argv) {
   std::stable_sort(registry.begin(), registry.end(),
                    [](const auto& a, const auto& b) { return a.first < b.first; });
   for (const auto& entry : registry) entry.second(app);
+  // An unknown first word is a mistyped subcommand: say so (CLI11 would
+  // report "A subcommand is required", or print the main help for
+  // `grft frobnicate --help` and exit 0).
+  if (argc > 1 && argv[1][0] != '-') {
+    const std::string word = argv[1];
+    std::string allowed;
+    bool known = false;
+    for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) {
+      known = known || sub->get_name() == word;
+      allowed += (allowed.empty() ? "" : " | ") + sub->get_name();
+    }
+    if (!known) {
+      std::string shown = word.substr(0, 60);
+      for (char& c : shown)
+        if (static_cast<unsigned char>(c) < 0x20) c = '?';
+      std::cerr << "grft: error: unknown subcommand '" << shown << "' (allowed: " << allowed
+                << "; see grft --help)\n";
+      return 2;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -73,4 +73,11 @@ std::string Fnv1a64Hex(const std::string& bytes) {
   return buf;
 }
 
+std::string StripUtf8Bom(const std::string& text) {
+  if (text.size() >= 3 && static_cast<unsigned char>(text[0]) == 0xEF &&
+      static_cast<unsigned char>(text[1]) == 0xBB && static_cast<unsigned char>(text[2]) == 0xBF)
+    return text.substr(3);
+  return text;
+}
+
 }  // namespace grft

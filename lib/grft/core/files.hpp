@@ -25,4 +25,7 @@ std::string ReadFile(const std::filesystem::path& path);
 /// SHA-256-free content fingerprint (FNV-1a 64-bit, hex) for provenance.
 std::string Fnv1a64Hex(const std::string& bytes);
 
+/// `text` without a leading UTF-8 byte-order mark (EF BB BF), if it has one.
+std::string StripUtf8Bom(const std::string& text);
+
 }  // namespace grft

@@ -102,7 +102,10 @@ std::string Table::ToCsv() const {
   return os.str();
 }
 
-Table ParseCsv(const std::string& text, const std::string& source) {
+Table ParseCsv(const std::string& text_in, const std::string& source) {
+  // A UTF-8 byte-order mark (spreadsheets write one) is not part of the
+  // first column's name; CR of CRLF line ends is trimmed with the cells.
+  const std::string text = StripUtf8Bom(text_in);
   Table table;
   std::vector<std::pair<std::string, std::string>> meta;
   std::istringstream in(text);

@@ -12,7 +12,7 @@ TomlDoc TomlDoc::FromString(const std::string& text, const std::string& source) 
   TomlDoc doc;
   doc.source_ = source;
   try {
-    doc.root_ = toml::parse(text, source);
+    doc.root_ = toml::parse(StripUtf8Bom(text), source);
   } catch (const toml::parse_error& e) {
     throw Error(Located(source, static_cast<int>(e.source().begin.line),
                         "TOML syntax error: " + std::string(e.description())));

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "grft/core/error.hpp"
+#include "grft/core/progress.hpp"
 #include "grft/core/files.hpp"
 #include "grft/core/toml_util.hpp"
 #include "grft/dem/io.hpp"
@@ -851,7 +852,7 @@ void ReduceSeries(const ExperimentScene& scene, const Shape& shape, double /*sta
 ExperimentResult RunExperiment(PreparedExperiment& prep, const RunExperimentOptions& o) {
   using Clock = std::chrono::steady_clock;
   const auto t_wall0 = Clock::now();
-  auto last_print = t_wall0;
+  ProgressLine line;  // in place on a terminal, whole lines every 10 s in a log
   ExperimentResult r;
   const ExperimentScene& scene = prep.scene;
   RigidIntruder& body = *prep.body;
@@ -899,24 +900,21 @@ ExperimentResult RunExperiment(PreparedExperiment& prep, const RunExperimentOpti
       acc_contacts = 0.0;
       in_sample = 0;
     }
-    if (o.progress && (done & 255) == 0) {
-      const auto now = Clock::now();
-      if (std::chrono::duration<double>(now - last_print).count() > 1.0) {
-        last_print = now;
-        const double el = std::chrono::duration<double>(now - t_wall0).count();
-        const double rate = static_cast<double>(done + 1) / el;
-        const double eta = static_cast<double>(total - done - 1) / rate;
-        std::fprintf(stderr, "\r[%s] step %ld/%ld  travel %.4g m  F = (%.3g, %.3g, %.3g) N  ETA %02ld:%02ld ",
-                     o.label.c_str(), done + 1, total, Norm(body.pose().origin - x0),
-                     s.total_N.empty() ? 0.0 : s.total_N.back().x,
-                     s.total_N.empty() ? 0.0 : s.total_N.back().y,
-                     s.total_N.empty() ? 0.0 : s.total_N.back().z, static_cast<long>(eta) / 60,
-                     static_cast<long>(eta) % 60);
-        std::fflush(stderr);
-      }
+    if (o.progress && (done & 255) == 0 && line.Due()) {
+      const double el = std::chrono::duration<double>(Clock::now() - t_wall0).count();
+      const double rate = static_cast<double>(done + 1) / el;
+      const double eta = static_cast<double>(total - done - 1) / rate;
+      char buf[512];
+      std::snprintf(buf, sizeof buf, "[%s] step %ld/%ld  travel %.4g m  F = (%.3g, %.3g, %.3g) N  ETA %02ld:%02ld",
+                    o.label.c_str(), done + 1, total, Norm(body.pose().origin - x0),
+                    s.total_N.empty() ? 0.0 : s.total_N.back().x,
+                    s.total_N.empty() ? 0.0 : s.total_N.back().y,
+                    s.total_N.empty() ? 0.0 : s.total_N.back().z, static_cast<long>(eta) / 60,
+                    static_cast<long>(eta) % 60);
+      line.Print(buf);
     }
   }
-  if (o.progress) std::fprintf(stderr, "\n");
+  if (o.progress) line.Finish();
   r.particles = static_cast<long>(sim.particles().size());
   r.removed_particles = prep.removed_particles;
   r.volume_fraction = prep.volume_fraction;

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "grft/core/error.hpp"
+#include "grft/core/progress.hpp"
 #include "grft/dem/io.hpp"
 
 namespace grft::dem {
@@ -66,7 +67,7 @@ RunResult Run(Simulation& sim, const RunOptions& o) {
   if (!o.IsValid(&err)) throw Error(err);
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
-  auto last_print = t0;
+  ProgressLine line;  // in place on a terminal, whole lines every 10 s in a log
   RunResult r;
   const long start = sim.step();
   const double n = static_cast<double>(sim.particles().size());
@@ -106,20 +107,17 @@ RunResult Run(Simulation& sim, const RunOptions& o) {
                   FormatNumber(o.stop_kinetic_energy_per_particle_J) + " J";
       break;
     }
-    if (o.progress) {
-      const auto now = Clock::now();
-      if (std::chrono::duration<double>(now - last_print).count() > 1.0) {
-        last_print = now;
-        const double el = std::chrono::duration<double>(now - t0).count();
-        const double rate = static_cast<double>(done) / el;
-        std::fprintf(stderr, "\r[%s] step %ld/%ld  t = %.4g s  KE = %.3g J  %.3g particle-steps/s  ETA %s ",
-                     o.label.c_str(), done, o.steps, sim.time(), sim.KineticEnergy(), rate * n,
-                     Hms(static_cast<double>(o.steps - done) / rate).c_str());
-        std::fflush(stderr);
-      }
+    if (o.progress && line.Due()) {
+      const double el = std::chrono::duration<double>(Clock::now() - t0).count();
+      const double rate = static_cast<double>(done) / el;
+      char buf[512];
+      std::snprintf(buf, sizeof buf, "[%s] step %ld/%ld  t = %.4g s  KE = %.3g J  %.3g particle-steps/s  ETA %s",
+                    o.label.c_str(), done, o.steps, sim.time(), sim.KineticEnergy(), rate * n,
+                    Hms(static_cast<double>(o.steps - done) / rate).c_str());
+      line.Print(buf);
     }
   }
-  if (o.progress) std::fprintf(stderr, "\n");
+  if (o.progress) line.Finish();
   if (r.status != RunStatus::INTERRUPTED && !o.checkpoint_path.empty()) checkpoint();
   r.steps_done = done;
   r.kinetic_energy_J = sim.KineticEnergy();
