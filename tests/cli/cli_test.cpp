@@ -2,6 +2,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
+
+#include <sys/wait.h>
 
 #include <nlohmann/json.hpp>
 
@@ -202,6 +206,18 @@ TEST(CliMain, UnknownSubcommandIsNamedWithTheAllowedOnesEvenWithHelp) {
   }
   // A known subcommand's help still works.
   EXPECT_EQ(testing::RunGrft("predict --help", d).exit_code, 0);
+}
+
+TEST(CliMain, AFailedWriteToStandardOutputIsAFailure) {
+  // /dev/full accepts the open and fails every write (ENOSPC).
+  if (!std::filesystem::exists("/dev/full")) GTEST_SKIP() << "no /dev/full";
+  const std::string law = std::string(GRFT_SOURCE_DIR) + "/fits/glass-3mm-lp.toml";
+  for (const std::string json : {"", " --json"}) {
+    const std::string cmd = std::string("'") + GRFT_EXE + "' predict --law " + law + " --amplitude-ratio 0.2" +
+                            json + " > /dev/full 2> /dev/null";
+    const int st = std::system(cmd.c_str());
+    EXPECT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 1) << json;
+  }
 }
 
 }  // namespace

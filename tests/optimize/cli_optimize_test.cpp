@@ -48,6 +48,17 @@ TEST(CliOptimize, ActiveConstraintAndLandscapePlot) {
   EXPECT_GT(std::filesystem::file_size(png), 1000u);
 }
 
+TEST(CliOptimize, EvaluationBudgetsAndSegmentCountsMustBePositive) {
+  const auto dir = FreshDir("optimize-budget");
+  for (const char* bad : {"--max-evaluations 0", "--max-evaluations -1", "--local-max-evaluations 0",
+                          "--segments 0"}) {
+    const auto r = RunGrft(std::string("optimize --law fits/glass-3mm-lp.toml ") + bad, dir);
+    EXPECT_EQ(r.exit_code, 2) << bad;
+    EXPECT_NE(r.err.find(std::string(bad).substr(0, std::string(bad).find(' '))), std::string::npos) << r.err;
+    EXPECT_EQ(r.out, "") << bad;
+  }
+}
+
 TEST(CliOptimize, BadInputIsRejectedBeforeComputing) {
   const auto dir = FreshDir("optimize-bad");
   auto r = RunGrft("optimize --law fits/glass-3mm-lp.toml --vars amplitude_ratio,periods", dir);

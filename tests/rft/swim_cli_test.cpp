@@ -78,6 +78,13 @@ TEST(SwimCli, BadInputIsRejectedBeforeComputing) {
   r = Exec("swim --law " + Law("glass-3mm-lp") + " --plot out.txt");
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.out.find("must end in .png or .svg"), std::string::npos) << r.out;
+  // Values the defaults' sentinels used to swallow (a test that they no longer pass silently).
+  for (const char* bad : {" --segments 0", " --segments -1", " --body robot --joint-amplitude-deg nan",
+                          " --body robot --joint-amplitude-deg 91"}) {
+    r = Exec("swim --law " + Law("glass-3mm-lp") + bad);
+    EXPECT_EQ(r.status, 2) << bad;
+    EXPECT_NE(r.out.find(std::string(bad).substr(std::string(bad).rfind("--"), 10)), std::string::npos) << r.out;
+  }
 }
 
 }  // namespace

@@ -54,6 +54,10 @@ nlohmann::json ResultToJson(const rft::Result& r);
 /// Parses "from:to:step" (step > 0, from <= to) into the list of values.
 std::vector<double> ParseRange(const std::string& spec, const std::string& flag);
 
+/// CLI11 check for a number the user gives: finite and within [lo, hi]
+/// (CLI::Range lets NaN through: its comparisons are false for NaN).
+CLI::Validator FiniteIn(double lo, double hi);
+
 /// Prints text to stdout, or writes it atomically to a file when path is set.
 void Emit(const std::string& text, const std::string& path);
 

@@ -422,7 +422,8 @@ void AddOptimizeCommand(CLI::App& app) {
   cmd->add_option("--thrust-scale", f->thrust_scale, "factor on the body thrust (default 1)");
   cmd->add_option("--amplitude-ratio", f->amplitude_ratio, "fixed A/lambda when not a variable (default 0.2)");
   cmd->add_option("--periods", f->periods, "fixed xi when not a variable (default 1)");
-  cmd->add_option("--segments", f->segments, "fixed N when not a variable (segmented 12, robot 7)");
+  cmd->add_option("--segments", f->segments, "fixed N when not a variable (segmented 12, robot 7)")
+      ->check(CLI::Range(1, 1000));
   cmd->add_option("--body", f->body, "time-resolved body: sinusoid | segmented | robot (default sinusoid)");
   cmd->add_option("--elements", f->elements, "time-resolved force points (default 40)");
   cmd->add_option("--robot-elements", f->robot_elements, "robot elements (default 49)");
@@ -433,8 +434,10 @@ void AddOptimizeCommand(CLI::App& app) {
   cmd->add_option("--global", f->global, "direct-l | crs2 | mlsl | none (default direct-l)");
   cmd->add_option("--local", f->local, "auto | bobyqa | cobyla | none (default auto)");
   cmd->add_option("--max-evaluations", f->max_evaluations,
-                  "global evaluation budget (default 60 per variable)");
-  cmd->add_option("--local-max-evaluations", f->local_max_evaluations, "local budget (default 300)");
+                  "global evaluation budget (default 60 per variable)")
+      ->check(CLI::Range(1, 10000000));
+  cmd->add_option("--local-max-evaluations", f->local_max_evaluations, "local budget (default 300)")
+      ->check(CLI::Range(1, 10000000));
   cmd->add_option("--seed", f->seed, "seed for crs2/mlsl (default 1)");
   cmd->add_flag("--json", f->json, "print JSON instead of a table");
   cmd->add_option("--plot", f->plot, "landscape heat map over A/lambda and xi (FILE.png|svg)");

@@ -304,11 +304,13 @@ void AddSwimCommand(CLI::App& app) {
                   "sinusoid (continuous) | segmented (Eq. 31) | robot (Eq. 32); default "
                   "sinusoid, or segmented when --segments is given");
   cmd->add_option("--segments", f->segments,
-                  "N: segments (segmented, default 60) or driven actuators (robot, default 7)");
+                  "N: segments (segmented, default 60) or driven actuators (robot, default 7)")
+      ->check(CLI::Range(1, 1000));
   cmd->add_option("--elements", f->elements, "force points along the body (default 60)");
   cmd->add_option("--robot-elements", f->robot_elements, "robot elements, actuators + 1 (default 49)");
   cmd->add_option("--joint-amplitude-deg", f->joint_amplitude_deg,
-                  "robot: beta_0 of Eq. 32 in degrees (default: from --amplitude-ratio)");
+                  "robot: beta_0 of Eq. 32 in degrees (default: from --amplitude-ratio)")
+      ->check(FiniteIn(0.0, 90.0));
   cmd->add_option("--cycles", f->cycles, "cycles to integrate (default 2)");
   cmd->add_option("--steps-per-cycle", f->steps, "time steps per cycle (default 100)");
   cmd->add_option("--frequency-hz", f->frequency_hz, "undulation frequency f (default 1)");

@@ -56,5 +56,12 @@ int main(int argc, char** argv) {
     std::cerr << "grft: failure: " << e.what() << "\n";
     return 1;
   }
+  // Results printed to stdout must have reached it: a full disk or a closed
+  // pipe (e.g. > /dev/full) is a failure, not a success with nothing written.
+  std::cout.flush();
+  if (!std::cout || std::fflush(stdout) != 0 || std::ferror(stdout)) {
+    std::cerr << "grft: error: writing the result to standard output failed\n";
+    return 1;
+  }
   return 0;
 }
