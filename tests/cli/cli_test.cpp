@@ -1,6 +1,7 @@
 // End-to-end tests of `grft predict` and `grft sweep`.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -206,6 +207,22 @@ TEST(CliMain, UnknownSubcommandIsNamedWithTheAllowedOnesEvenWithHelp) {
   }
   // A known subcommand's help still works.
   EXPECT_EQ(testing::RunGrft("predict --help", d).exit_code, 0);
+}
+
+TEST(CliMain, InputEchoedIntoAnErrorStaysOnOneLine) {
+  const auto d = testing::FreshDir("one-line");
+  // (sh's printf: a newline, a carriage return, U+2028 in octal UTF-8)
+  for (const std::string bad : {"\"$(printf 'a\\nb')\"", "\"$(printf 'a\\rb')\"",
+                                "\"$(printf 'a\\342\\200\\250b')\""}) {
+    const testing::CliRun r = testing::RunGrft("predict --law " + bad + " --amplitude-ratio 0.2", d);
+    EXPECT_EQ(r.exit_code, 2) << bad;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_EQ(r.err.find('\r'), std::string::npos) << r.err;
+  }
+  // A 100 kB value (one argument may hold 128 kB) is not echoed whole.
+  const testing::CliRun r = testing::RunGrft("predict --law " + std::string(100000, 'q') + " --amplitude-ratio 0.2", d);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_LT(r.err.size(), 3000u);
 }
 
 TEST(CliMain, AFailedWriteToStandardOutputIsAFailure) {

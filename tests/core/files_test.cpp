@@ -2,8 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <utility>
 
 #include "grft/core/error.hpp"
 
@@ -55,6 +59,61 @@ TEST(WriteFileAtomic, MissingDirectoryIsNamed) {
                  "cannot write /nonexistent-grft-dir/x.csv: directory /nonexistent-grft-dir does "
                  "not exist");
   }
+}
+
+std::string Slurp(const fs::path& p) {
+  std::ifstream in(p);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+TEST(WriteFileAtomic, RefusesSymbolicLinksDirectoriesAndSpecialFiles) {
+  // Renaming over a link would replace the link, over a device node the
+  // device (as root, --out /dev/null). A FIFO stands in for the device.
+  const fs::path d = TempDir();
+  const fs::path target = d / "target.txt", link = d / "link.txt", fifo = d / "fifo";
+  WriteFileAtomic(target, "original\n");
+  fs::create_symlink(target, link);
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  for (const auto& [p, what] : {std::pair{link, "symbolic link"}, {d, "directory"}, {fifo, "special file"}}) {
+    try {
+      WriteFileAtomic(p, "new\n");
+      ADD_FAILURE() << p;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(p.string()), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_TRUE(fs::is_symlink(link));
+  EXPECT_TRUE(fs::is_fifo(fifo));
+  EXPECT_EQ(Slurp(target), "original\n");
+  // A regular file is still replaced.
+  WriteFileAtomic(target, "replaced\n");
+  EXPECT_EQ(Slurp(target), "replaced\n");
+}
+
+TEST(ReadFile, StopsAtTheLimitAndRefusesDirectories) {
+  if (fs::exists("/dev/zero")) {
+    try {
+      ReadFile("/dev/zero", std::size_t{4} << 20);  // endless: must stop after 4 MiB
+      FAIL();
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("larger than 4 MiB"), std::string::npos) << e.what();
+    }
+  }
+  const fs::path d = TempDir();
+  EXPECT_THROW(ReadFile(d), Error);
+  WriteFileAtomic(d / "small.txt", std::string(3000, 'x'));
+  EXPECT_EQ(ReadFile(d / "small.txt").size(), 3000u);
+  EXPECT_THROW(ReadFile(d / "small.txt", 2000), Error);
+}
+
+TEST(OneLineMessage, EscapesLineBreaksAndControlsAndCapsTheLength) {
+  EXPECT_EQ(OneLineMessage("a\nb\rc\td\x01" "e\x7f"), "a\\nb\\rc\\td\\x01" "e\\x7f");
+  EXPECT_EQ(OneLineMessage("x\xE2\x80\xA8y\xE2\x80\xA9z"), "x\\u2028y\\u2029z");
+  EXPECT_EQ(OneLineMessage("caf\xC3\xA9 \xCE\xB2"), "caf\xC3\xA9 \xCE\xB2");  // other UTF-8 kept
+  const std::string big(10000, 'v');
+  const std::string m = OneLineMessage(big, 100);
+  EXPECT_EQ(m, std::string(100, 'v') + " ... (9900 more bytes)");
 }
 
 TEST(Fnv1a64, MatchesPublishedTestVectors) {

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <random>
 
+#include <limits>
 #include <gtest/gtest.h>
 
 #include "dem_test_util.hpp"
@@ -224,6 +225,71 @@ TEST(DemEngine, CorruptOrTruncatedStateIsRejected) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("y.bin: not a grft DEM state file"), std::string::npos);
   }
+}
+
+// Crafted states whose checksum is re-sealed (the fuzzing of issue 18 found
+// them): every field is bounded on read and the message names the file.
+std::string Reseal(std::string b) {
+  // The state format's checksum (io.cpp): FNV-1a over all but the last 8
+  // bytes, with the format's own offset basis 1469598103934665603 (one digit
+  // short of the published 14695981039346656037; kept, it is the format).
+  std::uint64_t h = 1469598103934665603ull;
+  for (std::size_t i = 0; i + 8 < b.size(); ++i) {
+    h ^= static_cast<unsigned char>(b[i]);
+    h *= 1099511628211ull;
+  }
+  std::memcpy(b.data() + b.size() - 8, &h, 8);
+  return b;
+}
+
+TEST(DemEngine, ResealedStatesWithAbsurdFieldsAreRejectedNamingTheFile) {
+  Simulation a = Gas(1);
+  const std::string good = SerializeState(a, StateKind::CHECKPOINT);
+  ASSERT_NO_THROW(ParseState(Reseal(good), "ok.ckpt"));
+  // Layout from the end: n particles of 102 bytes (id 4, species 1, flags 1,
+  // x, v, f, x_build 24 each), before them n (8), builds (8), step (8),
+  // reorder_every_builds (4), seven doubles, and box_m (24).
+  const std::size_t n = a.particles().size(), end = good.size() - 8;
+  const std::size_t p0 = end - n * 102, step_at = p0 - 24, box_at = step_at - 4 - 7 * 8 - 24;
+  auto with = [&](std::size_t at, const void* bytes, std::size_t len) {
+    std::string b = good;
+    std::memcpy(b.data() + at, bytes, len);
+    return Reseal(b);
+  };
+  auto message = [](const std::string& b) {
+    try {
+      ParseState(b, "crafted.ckpt");
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  const std::int64_t huge_step = std::numeric_limits<std::int64_t>::max();
+  EXPECT_NE(message(with(step_at, &huge_step, 8)).find("crafted.ckpt: step"), std::string::npos);
+  const std::int64_t negative = -5;
+  EXPECT_NE(message(with(step_at, &negative, 8)).find("crafted.ckpt: step"), std::string::npos);
+  const double far = 1e17;  // x of the last particle: overflowed the cell grid before
+  const std::string m_far = message(with(end - 102 + 6, &far, 8));
+  EXPECT_NE(m_far.find("crafted.ckpt: particle " + std::to_string(n)), std::string::npos) << m_far;
+  const double neg_inf = -std::numeric_limits<double>::infinity();
+  EXPECT_NE(message(with(box_at, &neg_inf, 8)).find("box_m"), std::string::npos);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_NE(message(with(end - 102 + 6 + 24, &nan, 8)).find("velocity"), std::string::npos);  // v.x
+  const std::uint8_t bad_species = 200;
+  EXPECT_NE(message(with(end - 102 + 4, &bad_species, 1)).find("species"), std::string::npos);
+}
+
+TEST(DemEngine, SceneValidationRejectsNanWallNormalsAndFarWalls) {
+  Medium m = LoadMedium(MediumPath("plastic-6mm"));
+  Scene sc = OneSpeciesScene(m);
+  std::string err;
+  sc.walls.push_back({{std::nan(""), 0, 1}, 0.0, 0.3, "floor"});
+  EXPECT_FALSE(sc.IsValid(&err));
+  EXPECT_NE(err.find("floor"), std::string::npos);
+  sc.walls.back() = {{0, 0, 1}, -1e300, 0.3, "floor"};
+  EXPECT_FALSE(sc.IsValid(&err));
+  sc.walls.back() = {{0, 0, 1}, 0.0, 0.3, "floor"};
+  EXPECT_TRUE(sc.IsValid(&err)) << err;
 }
 
 // A 4×4 monolayer sliding on a floor with friction μ: every grain

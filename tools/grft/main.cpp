@@ -47,13 +47,13 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::cerr << "grft: error: " << e.what() << " (see --help)\n";
+    std::cerr << "grft: error: " << grft::OneLineMessage(e.what()) << " (see --help)\n";
     return 2;
   } catch (const grft::Error& e) {
-    std::cerr << "grft: error: " << e.what() << "\n";
+    std::cerr << "grft: error: " << grft::OneLineMessage(e.what()) << "\n";
     return 2;
   } catch (const std::exception& e) {
-    std::cerr << "grft: failure: " << e.what() << "\n";
+    std::cerr << "grft: failure: " << grft::OneLineMessage(e.what()) << "\n";
     return 1;
   }
   // Results printed to stdout must have reached it: a full disk or a closed

@@ -1,5 +1,8 @@
 #include "grft/core/error.hpp"
 
+#include <algorithm>
+#include <cstdio>
+
 #include <cmath>
 #include <sstream>
 
@@ -50,6 +53,34 @@ std::string OutsideRange(std::string_view field, double value, std::string_view 
   out += FormatNumber(value);
   out += " is outside ";
   out += range;
+  return out;
+}
+
+std::string OneLineMessage(std::string_view m, std::size_t max_bytes) {
+  std::string out;
+  out.reserve(std::min(m.size(), max_bytes) + 16);
+  std::size_t i = 0;
+  for (; i < m.size() && out.size() < max_bytes; ++i) {
+    const auto c = static_cast<unsigned char>(m[i]);
+    if (c == '\n') {
+      out += "\\n";
+    } else if (c == '\r') {
+      out += "\\r";
+    } else if (c == '\t') {
+      out += "\\t";
+    } else if (c < 0x20 || c == 0x7f) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\x%02x", c);
+      out += buf;
+    } else if (c == 0xE2 && i + 2 < m.size() && static_cast<unsigned char>(m[i + 1]) == 0x80 &&
+               (static_cast<unsigned char>(m[i + 2]) == 0xA8 || static_cast<unsigned char>(m[i + 2]) == 0xA9)) {
+      out += static_cast<unsigned char>(m[i + 2]) == 0xA8 ? "\\u2028" : "\\u2029";
+      i += 2;
+    } else {
+      out += static_cast<char>(c);
+    }
+  }
+  if (i < m.size()) out += " ... (" + std::to_string(m.size() - i) + " more bytes)";
   return out;
 }
 

@@ -5,6 +5,7 @@
 // allowed range. Broken internal invariants use assert(), not Error.
 #pragma once
 
+#include <cstddef>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -15,6 +16,13 @@ class Error : public std::runtime_error {
  public:
   explicit Error(const std::string& message) : std::runtime_error(message) {}
 };
+
+/// A message made safe for one line on a terminal: newlines, carriage
+/// returns, tabs, other control characters and the Unicode line and
+/// paragraph separators (which may come from the input being reported) are
+/// written as escapes (\n, \r, \t, \xNN, \u2028), and the whole is capped
+/// at max_bytes (longer: cut, with how much was left out).
+std::string OneLineMessage(std::string_view message, std::size_t max_bytes = 2000);
 
 /// "file:line: message" (line omitted when <= 0, file omitted when empty).
 std::string Located(std::string_view file, int line, std::string_view message);

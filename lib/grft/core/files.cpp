@@ -8,6 +8,7 @@
 #include <fstream>
 #include <random>
 #include <sstream>
+#include <vector>
 
 #include "grft/core/error.hpp"
 
@@ -28,6 +29,18 @@ void WriteFileAtomic(const fs::path& path, const std::function<void(std::ostream
   if (!fs::is_directory(dir)) {
     throw Error("cannot write " + path.string() + ": directory " + dir.string() +
                 " does not exist");
+  }
+  // Only regular files are replaced: renaming over a symbolic link would
+  // replace the link (not its target), and over a device node (as root,
+  // --out /dev/null) the device itself.
+  std::error_code sec;
+  const fs::file_status st = fs::symlink_status(path, sec);
+  if (!sec && fs::exists(st) && !fs::is_regular_file(st)) {
+    const char* what = fs::is_symlink(st)     ? "a symbolic link"
+                       : fs::is_directory(st) ? "a directory"
+                                              : "a device or other special file";
+    throw Error("cannot write " + path.string() + ": it is " + what +
+                ", and grft only writes or replaces regular files (write to a regular file instead)");
   }
   const fs::path tmp = TemporaryBeside(path);
   try {
@@ -54,12 +67,25 @@ void WriteFileAtomic(const fs::path& path, const std::string& content) {
   WriteFileAtomic(path, [&](std::ostream& os) { os << content; });
 }
 
-std::string ReadFile(const fs::path& path) {
+std::string ReadFile(const fs::path& path, std::size_t max_bytes) {
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) throw Error("cannot read " + path.string() + ": it is a directory");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error("cannot read " + path.string() + ": " + std::strerror(errno));
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  // Read in chunks up to the limit, so that /dev/zero or a wrong multi-GB
+  // file is refused after max_bytes instead of exhausting the memory.
+  std::string out;
+  std::vector<char> buf(1 << 20);
+  while (in) {
+    in.read(buf.data(), static_cast<std::streamsize>(buf.size()));
+    const auto n = static_cast<std::size_t>(in.gcount());
+    if (out.size() + n > max_bytes)
+      throw Error("cannot read " + path.string() + ": larger than " +
+                  std::to_string(max_bytes >> 20) + " MiB, grft's limit for this kind of input (is it the right file?)");
+    out.append(buf.data(), n);
+  }
+  if (in.bad()) throw Error("cannot read " + path.string() + ": read error");
+  return out;
 }
 
 std::string Fnv1a64Hex(const std::string& bytes) {

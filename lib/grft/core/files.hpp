@@ -3,6 +3,7 @@
 // the temporary is removed and the target (if it existed) is untouched.
 #pragma once
 
+#include <cstddef>
 #include <filesystem>
 #include <functional>
 #include <iosfwd>
@@ -10,7 +11,9 @@
 
 namespace grft {
 
-/// Writes `content` to `path` atomically. Throws grft::Error naming the path.
+/// Writes `content` to `path` atomically. Throws grft::Error naming the path;
+/// refuses to replace anything but a regular file (a symbolic link, a device
+/// node such as /dev/null, a directory).
 void WriteFileAtomic(const std::filesystem::path& path, const std::string& content);
 
 /// Calls `writer` with a stream to a temporary; renames it over `path` only if
@@ -19,8 +22,15 @@ void WriteFileAtomic(const std::filesystem::path& path, const std::string& conte
 void WriteFileAtomic(const std::filesystem::path& path,
                      const std::function<void(std::ostream&)>& writer);
 
-/// Reads a whole file; throws grft::Error("cannot read FILE: reason").
-std::string ReadFile(const std::filesystem::path& path);
+/// Limits on what one input file may hold (a wrong file, /dev/zero or a
+/// runaway export is refused with a message instead of filling the memory).
+inline constexpr std::size_t kMaxInputBytes = std::size_t{1} << 30;      ///< beds, checkpoints, LAMMPS output
+inline constexpr std::size_t kMaxTextInputBytes = std::size_t{64} << 20;  ///< CSV tables, TOML files
+
+/// Reads a whole file of at most max_bytes; throws grft::Error("cannot read
+/// FILE: reason") for a missing or unreadable file, a directory, or a file
+/// larger than the limit.
+std::string ReadFile(const std::filesystem::path& path, std::size_t max_bytes = kMaxInputBytes);
 
 /// SHA-256-free content fingerprint (FNV-1a 64-bit, hex) for provenance.
 std::string Fnv1a64Hex(const std::string& bytes);

@@ -165,7 +165,7 @@ Table ParseCsv(const std::string& text_in, const std::string& source) {
   return table;
 }
 
-Table ReadCsv(const std::filesystem::path& path) { return ParseCsv(ReadFile(path), path.string()); }
+Table ReadCsv(const std::filesystem::path& path) { return ParseCsv(ReadFile(path, kMaxTextInputBytes), path.string()); }
 
 void WriteCsv(const Table& table, const std::filesystem::path& path) {
   WriteFileAtomic(path, table.ToCsv());

@@ -21,7 +21,7 @@ TomlDoc TomlDoc::FromString(const std::string& text, const std::string& source) 
 }
 
 TomlDoc TomlDoc::FromFile(const std::filesystem::path& path) {
-  return FromString(ReadFile(path), path.string());
+  return FromString(ReadFile(path, kMaxTextInputBytes), path.string());
 }
 
 bool TomlDoc::Has(std::string_view key) const {

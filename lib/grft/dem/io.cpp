@@ -1,5 +1,6 @@
 #include "grft/dem/io.hpp"
 
+#include <cmath>
 #include <cstring>
 #include <sstream>
 
@@ -195,8 +196,15 @@ LoadedState ParseState(const std::string& b, const std::string& src) {
   o.max_impact_speed_m_s = r.Get<double>();
   o.min_steps_per_contact = r.Get<double>();
   o.reorder_every_builds = r.Get<std::int32_t>();
-  s.step = static_cast<long>(r.Get<std::int64_t>());
-  s.builds = static_cast<long>(r.Get<std::int64_t>());
+  const auto step = r.Get<std::int64_t>(), builds = r.Get<std::int64_t>();
+  // Bounds that keep the counters from overflowing while the run goes on.
+  constexpr std::int64_t kMaxCount = std::int64_t{1} << 60;
+  if (step < 0 || step > kMaxCount)
+    throw Error(src + ": step = " + std::to_string(step) + " is outside [0, 2^60]");
+  if (builds < 0 || builds > kMaxCount)
+    throw Error(src + ": neighbour-list builds = " + std::to_string(builds) + " is outside [0, 2^60]");
+  s.step = static_cast<long>(step);
+  s.builds = static_cast<long>(builds);
   const auto n = r.Get<std::uint64_t>();
   constexpr std::size_t kPer = 4 + 1 + 1 + 4 * 24;
   r.Need(static_cast<std::size_t>(n) * kPer);
@@ -211,6 +219,23 @@ LoadedState ParseState(const std::string& b, const std::string& src) {
     s.x_build.push_back(r.GetVec());
   }
   if (r.pos() != end) throw Error(src + ": trailing bytes after the particle data");
+  // Every particle inside a generous bound (1e6 m; a crafted far particle
+  // would otherwise overflow the cell grid) with finite velocity and force,
+  // of a known species.
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    auto within = [](const Vec3& v, double lim) {
+      return std::fabs(v.x) <= lim && std::fabs(v.y) <= lim && std::fabs(v.z) <= lim;
+    };
+    const std::string at = src + ": particle " + std::to_string(i + 1) + " (id " + std::to_string(p.id[i]) + ")";
+    if (!within(p.x[i], 1e6) || !within(s.x_build[i], 1e6))
+      throw Error(at + " at (" + FormatNumber(p.x[i].x) + ", " + FormatNumber(p.x[i].y) + ", " +
+                  FormatNumber(p.x[i].z) + ") m is not within 1e6 m of the origin");
+    if (!within(p.v[i], 1e6) || !within(p.f[i], 1e12))
+      throw Error(at + " has a velocity or force that is not finite (or absurdly large)");
+    if (p.species[i] >= s.scene.species.size())
+      throw Error(at + " has species " + std::to_string(p.species[i]) + " of " +
+                  std::to_string(s.scene.species.size()));
+  }
   std::string err;
   if (!s.options.IsValid(s.scene, &err)) throw Error(src + ": " + err);
   return s;

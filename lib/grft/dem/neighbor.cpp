@@ -37,14 +37,20 @@ Grid MakeGrid(const std::vector<Vec3>& x, double cell) {
   // Keep the number of cells at most ~2N + 64 (a few particles flying far
   // away must not blow up the grid): enlarge the cell if needed.
   const double max_cells = 2.0 * static_cast<double>(x.size()) + 64.0;
+  // The counts are computed in double and converted only once they are
+  // small: a particle 1e17 m away would otherwise overflow the conversion
+  // to long (undefined behaviour) and the cell product.
   for (;;) {
-    g.nx = static_cast<long>((hi.x - lo.x) / cell) + 1;
-    g.ny = static_cast<long>((hi.y - lo.y) / cell) + 1;
-    g.nz = static_cast<long>((hi.z - lo.z) / cell) + 1;
-    if (static_cast<double>(g.nx) * static_cast<double>(g.ny) * static_cast<double>(g.nz) <=
-        max_cells)
+    const double fx = std::floor((hi.x - lo.x) / cell) + 1, fy = std::floor((hi.y - lo.y) / cell) + 1,
+                 fz = std::floor((hi.z - lo.z) / cell) + 1;
+    const double cells = fx * fy * fz;
+    if (cells <= max_cells) {
+      g.nx = static_cast<long>(fx);
+      g.ny = static_cast<long>(fy);
+      g.nz = static_cast<long>(fz);
       break;
-    cell *= 1.25;
+    }
+    cell *= 1.25;  // as before: the same cells as ever for every sane state
   }
   g.cell = cell;
   return g;

@@ -34,10 +34,15 @@ bool Scene::IsValid(std::string* error) const {
     if (!(s.radius_m > 0 && std::isfinite(s.radius_m) && s.mass_kg > 0 && std::isfinite(s.mass_kg)))
       return fail("scene: a species has radius " + FormatNumber(s.radius_m) + " m and mass " +
                   FormatNumber(s.mass_kg) + " kg (both must be finite and > 0)");
+  // (Written so that NaN fails: every comparison with NaN is false.)
   for (const PlaneWall& w : walls)
-    if (std::fabs(Norm(w.normal) - 1.0) > 1e-12 || !std::isfinite(w.offset_m) || !(w.mu >= 0))
-      return fail("scene: wall '" + w.label + "' needs a unit normal, a finite offset and mu >= 0");
-  if (!IsFinite(gravity)) return fail("scene: gravity is not finite");
+    if (!(std::fabs(Norm(w.normal) - 1.0) <= 1e-12) || !(std::fabs(w.offset_m) <= 1e6) ||
+        !(w.mu >= 0 && w.mu <= 1e3))
+      return fail("scene: wall '" + w.label + "' needs a unit normal, an offset within 1e6 m and mu in [0, 1000]");
+  if (!IsFinite(gravity) || !(Norm(gravity) <= 1e4)) return fail("scene: gravity is not finite (or above 1e4 m/s^2)");
+  if (!(box_m.x >= 0 && box_m.x <= 1e6 && box_m.y >= 0 && box_m.y <= 1e6 && box_m.z >= 0 && box_m.z <= 1e6))
+    return fail("scene: box_m (" + FormatNumber(box_m.x) + ", " + FormatNumber(box_m.y) + ", " +
+                FormatNumber(box_m.z) + ") must be finite, >= 0 and within 1e6 m");
   if (!(prep_tangential_spring_k >= 0 && std::isfinite(prep_tangential_spring_k)))
     return fail("scene: prep_tangential_spring_k = " + FormatNumber(prep_tangential_spring_k) +
                 " must be finite and >= 0");

@@ -128,7 +128,7 @@ ParameterSet ParseParameterSet(const std::string& text, const std::string& sourc
 }
 
 ParameterSet LoadParameterSet(const std::filesystem::path& path) {
-  return ParseParameterSet(ReadFile(path), path.string());
+  return ParseParameterSet(ReadFile(path, kMaxTextInputBytes), path.string());
 }
 
 std::string ToToml(const ParameterSet& p) {

@@ -260,7 +260,7 @@ Rft3dSet ParseRft3dSet(const std::string& text, const std::string& source) {
 }
 
 Rft3dSet LoadRft3dSet(const std::filesystem::path& path) {
-  return ParseRft3dSet(ReadFile(path), path.string());
+  return ParseRft3dSet(ReadFile(path, kMaxTextInputBytes), path.string());
 }
 
 std::string ToToml(const Rft3dSet& s) {
