@@ -388,7 +388,7 @@ void WriteTrajectoryOutputs(const Rft3dFlags& f, const rft3d::Body& body, const 
     if (title.size() > 110) title = title.substr(0, 107) + "...";
     gp << "set title \"" << title << "\" noenhanced font 'Sans,9'\n"
        << "set xlabel '" << x_label << "'\nset ylabel 'force (N)'\nset y2label 'torque T_y (N m)'\n"
-       << "set ytics nomirror\nset y2tics\nset grid\nset key below\n"
+       << "set ytics nomirror\nset y2tics\nset grid\nset key below\nset autoscale xfix\n"
        << "plot $d0 u 1:2 w l lw 2 lc rgb '#1f77b4' t 'F_x', $d0 u 1:3 w l lw 1 lc rgb '#2ca02c' t 'F_y', "
        << "$d0 u 1:4 w l lw 2 lc rgb '#d62728' t 'F_z', $d0 u 1:5 axes x1y2 w l lw 1.5 dt 2 lc rgb '#444444' t 'T_y'\n";
     RunGnuplot(f.out.plot, gp.str(), {d0.str()});
