@@ -1,6 +1,7 @@
 // End-to-end tests of `grft fit`: the binary is run as a user would.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -111,6 +112,54 @@ TEST(FitCli, FitsShippedTableWritesASetPredictAccepts) {
     EXPECT_NE(std::string(e.what()).find("has no [covariance] table"), std::string::npos);
   }
   fs::remove_all(dir);
+}
+
+// Absolute covariance scaling trusts the std columns; when the scatter says
+// otherwise (reduced chi2 far from 1) the user is told, with the factor the
+// residual scaling would apply. The std columns of a shipped table divided by
+// 5 make chi2/dof about 25 (warning); the table as shipped (0.93) does not.
+TEST(FitCli, ReducedChiSquareFarFromOneWarnsWithAbsoluteScaling) {
+  const fs::path d = TempDir();
+  const std::string shipped = kSrc + "/data/synthetic/glass-3mm-lp-sidewall-noise5pct-seed1.csv";
+  const grft::fit::DragTable t = grft::fit::ReadDragTable(shipped);
+  std::ostringstream csv;
+  csv.precision(17);
+  csv << "psi_deg,F_perp_N,F_par_N,F_perp_std_N,F_par_std_N\n";
+  for (std::size_t i = 0; i < t.psi_deg.size(); ++i)
+    csv << t.psi_deg[i] << "," << t.F_perp_N[i] << "," << t.F_par_N[i] << "," << t.F_perp_std_N[i] / 5 << ","
+        << t.F_par_std_N[i] / 5 << "\n";
+  const fs::path small = d / "std-too-small.csv";
+  grft::WriteFileAtomic(small, csv.str());
+  const RunOut bad = Exec("fit --model eq13 --data " + small.string() + " --json");
+  ASSERT_EQ(bad.code, 0) << bad.out;
+  EXPECT_NE(bad.out.find("grft: warning: reduced chi2 = 2"), std::string::npos) << bad.out;
+  EXPECT_NE(bad.out.find("--covariance-scaling residual would give standard errors 4.8"), std::string::npos)
+      << bad.out;
+  const RunOut good = Exec("fit --model eq13 --data " + shipped + " --json");
+  ASSERT_EQ(good.code, 0) << good.out;
+  EXPECT_EQ(good.out.find("grft: warning"), std::string::npos) << good.out;
+  const auto j = nlohmann::json::parse(good.out);
+  EXPECT_TRUE(j["warnings"].empty());
+  // Residual scaling: no warning (the scatter sets the errors).
+  const RunOut res = Exec("fit --model eq13 --data " + small.string() + " --covariance-scaling residual --json");
+  EXPECT_EQ(res.out.find("grft: warning"), std::string::npos) << res.out;
+}
+
+TEST(FitCli, ReportSaysWhichParametersCameFromBase) {
+  const fs::path d = TempDir();
+  const std::string table = kSrc + "/data/synthetic/glass-3mm-lp-sidewall-noise5pct-seed1.csv";
+  const fs::path out = d / "sidewall-with-base.toml";
+  const RunOut r = Exec("fit --model eq13 --part sidewall --data " + table + " --base " + kSrc +
+                        "/fits/glass-3mm-lp.toml --out " + out.string() + " --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  const auto& fb = j["from_base"];
+  EXPECT_NE(std::find(fb.begin(), fb.end(), "endcap.C_S_N"), fb.end()) << r.out;
+  EXPECT_EQ(std::find(fb.begin(), fb.end(), "sidewall.C_S_N"), fb.end()) << r.out;
+  const RunOut text = Exec("fit --model eq13 --part sidewall --data " + table + " --base " + kSrc +
+                           "/fits/glass-3mm-lp.toml --out " + out.string());
+  EXPECT_NE(text.out.find("from --base"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("endcap.gamma"), std::string::npos) << text.out;
 }
 
 TEST(FitCli, SynthesizeThenFitEq11) {

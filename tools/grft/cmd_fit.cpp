@@ -2,6 +2,7 @@
 // a parameter set that grft predict accepts as it is; or, with --synthesize,
 // write a synthetic drag table sampled from a parameter set's law.
 #include <cmath>
+#include <vector>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
@@ -183,6 +184,28 @@ void RunFit(const FitFlags& f) {
                 fit::StatusToString(r.status) + "): " + r.message);
   }
 
+  // Warnings a reader of the numbers must see (stderr, and "warnings" in --json).
+  std::vector<std::string> warnings;
+  if (r.covariance_scaling_used == fit::CovarianceScaling::ABSOLUTE && std::isfinite(r.reduced_chi2) &&
+      (r.reduced_chi2 > 3.0 || r.reduced_chi2 < 1.0 / 3.0)) {
+    std::ostringstream w;
+    w.precision(3);
+    w << "reduced chi2 = " << r.reduced_chi2 << " with absolute covariance scaling: the std columns "
+      << (r.reduced_chi2 > 1 ? "understate" : "overstate") << " the scatter about the fit; "
+      << "--covariance-scaling residual would give standard errors " << std::sqrt(r.reduced_chi2)
+      << "x these";
+    warnings.push_back(w.str());
+  }
+  // Which parameters of the written set came from --base, not from the data.
+  std::vector<std::string> from_base;
+  if (base && !f.out.empty()) {
+    const std::string other = f.part == "endcap" ? "sidewall" : "endcap";
+    for (const char* k : {"C_S_N", "C_F_N", "C_L_N", "gamma"}) from_base.push_back(other + "." + k);
+    if (f.part == "endcap")
+      for (const char* k : {"rod_width_m", "rod_height_m", "rod_length_m"}) from_base.push_back(std::string("geometry.") + k);
+  }
+  for (const auto& w : warnings) std::cerr << "grft: warning: " << w << "\n";
+
   std::string name = f.name;
   if (name.empty()) name = f.out.empty() ? fs::path(f.data).stem().string() : fs::path(f.out).stem().string();
   if (!f.out.empty()) {
@@ -260,6 +283,11 @@ void RunFit(const FitFlags& f) {
     j["seed"] = f.seed;
     if (!f.out.empty()) j["out"] = f.out;
     if (!f.plot.empty()) j["plot"] = f.plot;
+    j["warnings"] = warnings;
+    if (base) {
+      j["base"] = f.base;
+      j["from_base"] = from_base;
+    }
     std::cout << j.dump(2) << "\n";
     return;
   }
@@ -292,6 +320,12 @@ void RunFit(const FitFlags& f) {
      << f.seed << ")\n"
      << "status            " << fit::StatusToString(r.status) << " (" << r.message << ")\n";
   if (!f.out.empty()) os << "wrote             " << f.out << "\n";
+  if (!from_base.empty()) {
+    os << "from --base       " << f.base << " (not fitted):";
+    for (const auto& k : from_base) os << " " << k;
+    os << "\n";
+  }
+  for (const auto& w : warnings) os << "warning           " << w << "\n";
   if (!f.plot.empty()) os << "plot              " << f.plot << "\n";
   std::cout << os.str();
 }
