@@ -145,6 +145,28 @@ TEST(FitCli, ReducedChiSquareFarFromOneWarnsWithAbsoluteScaling) {
   EXPECT_EQ(res.out.find("grft: warning"), std::string::npos) << res.out;
 }
 
+// One absurd cell (a typing or unit error): the message names its line and
+// Ceres's own glog lines (about 110 of them) stay out of the terminal.
+TEST(FitCli, AnExtremeCellIsNamedAndCeresLoggingStaysQuiet) {
+  const fs::path d = TempDir();
+  const grft::fit::DragTable t =
+      grft::fit::ReadDragTable(kSrc + "/data/synthetic/glass-3mm-lp-sidewall-noise5pct-seed1.csv");
+  for (const char* value : {"1e300", "1e150"}) {
+    std::ostringstream csv;
+    csv.precision(17);
+    csv << "psi_deg,F_perp_N,F_par_N,F_perp_std_N,F_par_std_N\n";
+    for (std::size_t i = 0; i < t.psi_deg.size(); ++i)
+      csv << t.psi_deg[i] << "," << (i == 3 ? std::string(value) : std::to_string(t.F_perp_N[i])) << ","
+          << t.F_par_N[i] << "," << t.F_perp_std_N[i] << "," << t.F_par_std_N[i] << "\n";
+    const fs::path p = d / (std::string("extreme-") + value + ".csv");
+    grft::WriteFileAtomic(p, csv.str());
+    const RunOut r = Exec("fit --model eq13 --data " + p.string());
+    EXPECT_NE(r.out.find(p.string() + ":5: F_perp_N = 1e+"), std::string::npos) << r.out;  // header is line 1
+    EXPECT_EQ(r.out.find(".cc:"), std::string::npos) << r.out;  // no glog lines
+    EXPECT_EQ(r.out.find("InitGoogleLogging"), std::string::npos) << r.out;
+  }
+}
+
 TEST(FitCli, ReportSaysWhichParametersCameFromBase) {
   const fs::path d = TempDir();
   const std::string table = kSrc + "/data/synthetic/glass-3mm-lp-sidewall-noise5pct-seed1.csv";

@@ -1,6 +1,7 @@
 // grft fit: fit a force law of Sec. 2.3 (Eq. 10-13) to a drag table and write
 // a parameter set that grft predict accepts as it is; or, with --synthesize,
 // write a synthetic drag table sampled from a parameter set's law.
+#include <algorithm>
 #include <cmath>
 #include <vector>
 #include <filesystem>
@@ -177,15 +178,44 @@ void RunFit(const FitFlags& f) {
   const fit::DragTable table = fit::ParseDragTable(bytes, f.data);
   const std::string hash = "fnv1a64:" + Fnv1a64Hex(bytes);
 
+  // A cell orders of magnitude off the rest of the table (a typing or unit
+  // error) is named: it is the likely cause when the fit fails, and worth a
+  // warning when it does not.
+  std::string extreme;
+  {
+    std::vector<double> mags;
+    for (std::size_t i = 0; i < table.size(); ++i)
+      for (double v : {table.F_perp_N[i], table.F_par_N[i]})
+        if (v != 0) mags.push_back(std::fabs(v));
+    if (mags.size() >= 4) {
+      std::vector<double> sorted = mags;
+      std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+      const double median = sorted[sorted.size() / 2];
+      double worst = 0;
+      for (std::size_t i = 0; i < table.size(); ++i)
+        for (auto [v, col] : {std::pair{table.F_perp_N[i], "F_perp_N"}, {table.F_par_N[i], "F_par_N"}})
+          if (std::fabs(v) / median > std::max(worst, 1e3)) {
+            worst = std::fabs(v) / median;
+            std::ostringstream e;
+            e.precision(3);
+            e << f.data << ":" << (i < table.lines.size() ? table.lines[i] : 0) << ": " << col << " = " << v
+              << " is " << worst << " times the table's median |F| (" << median
+              << " N): a typing or unit error?";
+            extreme = e.str();
+          }
+    }
+  }
   const fit::Result r = fit::Fit(table, o);
   if (!r.IsUsable()) {
     const bool refused = r.status != fit::Status::NOT_CONVERGED;
     throw Error(std::string(refused ? "fit refused (" : "fit failed (") +
-                fit::StatusToString(r.status) + "): " + r.message);
+                fit::StatusToString(r.status) + "): " +
+                (extreme.empty() ? r.message : extreme + " (check that cell first)"));
   }
 
   // Warnings a reader of the numbers must see (stderr, and "warnings" in --json).
   std::vector<std::string> warnings;
+  if (!extreme.empty()) warnings.push_back(extreme);
   if (r.covariance_scaling_used == fit::CovarianceScaling::ABSOLUTE && std::isfinite(r.reduced_chi2) &&
       (r.reduced_chi2 > 3.0 || r.reduced_chi2 < 1.0 / 3.0)) {
     std::ostringstream w;

@@ -2,6 +2,9 @@
 // input (one line on stderr naming what is wrong and where), 1 other
 // failures.
 #include <cstdio>
+#include <cstdlib>
+
+#include <glog/logging.h>
 #include <exception>
 #include <algorithm>
 #include <iostream>
@@ -11,6 +14,10 @@
 #include "grft/core/error.hpp"
 
 int main(int argc, char** argv) {
+  // Ceres logs through glog to stderr (e.g. ~100 lines for a table with one
+  // absurd cell); the command reports what went wrong itself. GRFT_CERES_LOG=1
+  // keeps Ceres's own messages for debugging.
+  if (!std::getenv("GRFT_CERES_LOG")) FLAGS_minloglevel = google::GLOG_FATAL;
   CLI::App app{"grft: resistive forces and sand-swimming in dry granular media"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "grft " GRFT_VERSION);
