@@ -91,6 +91,21 @@ TEST(WriteFileAtomic, RefusesSymbolicLinksDirectoriesAndSpecialFiles) {
   EXPECT_EQ(Slurp(target), "replaced\n");
 }
 
+TEST(WriteFileAtomic, RemovesTemporariesAKilledWriterLeft) {
+  const fs::path d = TempDir();
+  const fs::path target = d / "table.csv";
+  // PID 2^22 + 1 is above Linux's pid_max (2^22): no such process.
+  const fs::path stale = d / ".table.csv.tmp.4194305.1a2b", live = d / (".table.csv.tmp." + std::to_string(::getppid()) + ".3c4d");
+  const fs::path other = d / ".other.csv.tmp.4194305.1a2b";
+  for (const auto& p : {stale, live, other}) WriteFileAtomic(p.string() + "-x", "");  // (regular files)
+  for (const auto& p : {stale, live, other}) fs::rename(p.string() + "-x", p);
+  WriteFileAtomic(target, "a\n");
+  EXPECT_FALSE(fs::exists(stale));
+  EXPECT_TRUE(fs::exists(live));   // its writer may still be running
+  EXPECT_TRUE(fs::exists(other));  // another file's
+  EXPECT_EQ(Slurp(target), "a\n");
+}
+
 TEST(ReadFile, StopsAtTheLimitAndRefusesDirectories) {
   if (fs::exists("/dev/zero")) {
     try {

@@ -58,3 +58,13 @@ TEST(TomlDoc, ByteOrderMarkAndCrlfLineEndsAreRead) {
   EXPECT_EQ(d.Number("body.length_m", 0, 1), 0.3);
 }
 }  // namespace
+
+namespace {
+TEST(TomlQuote, EveryControlCharacterRoundTrips) {
+  std::string all;
+  for (int c = 1; c < 0x20; ++c) all += static_cast<char>(c);
+  all += "\x7f \" \\ caf\xC3\xA9";
+  const grft::TomlDoc d = grft::TomlDoc::FromString("v = " + grft::TomlQuote(all) + "\n", "q.toml");
+  EXPECT_EQ(d.String("v"), all);
+}
+}  // namespace

@@ -167,6 +167,26 @@ TEST(FitCli, AnExtremeCellIsNamedAndCeresLoggingStaysQuiet) {
   }
 }
 
+// A control character in a CSV comment is copied into the written set's
+// provenance escaped, so the set loads back (it used to be refused, naming
+// the file that was then never written).
+TEST(FitCli, ControlCharactersInTableMetadataGiveALoadableSet) {
+  const fs::path d = TempDir();
+  std::string text = grft::ReadFile(kSrc + "/data/synthetic/glass-3mm-lp-sidewall-noise5pct-seed1.csv");
+  text = "# medium: bench 3\x01notes\ttabbed\r\n" + text;  // (medium is copied into the provenance)
+  const fs::path table = d / "ctrl.csv", out = d / "ctrl.toml";
+  grft::WriteFileAtomic(table, text);
+  const RunOut r = Exec("fit --model eq13 --data " + table.string() + " --base " + kSrc +
+                        "/fits/glass-3mm-lp.toml --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  const grft::forcelaw::ParameterSet set = grft::forcelaw::LoadParameterSet(out);
+  bool found = false;
+  for (const auto& [k, v] : set.provenance) found = found || v.find("bench 3\x01notes\ttabbed") != std::string::npos;
+  EXPECT_TRUE(found);
+  const RunOut p = Exec("predict --law " + out.string() + " --amplitude-ratio 0.2 --json");
+  EXPECT_EQ(p.code, 0) << p.out;
+}
+
 TEST(FitCli, ReportSaysWhichParametersCameFromBase) {
   const fs::path d = TempDir();
   const std::string table = kSrc + "/data/synthetic/glass-3mm-lp-sidewall-noise5pct-seed1.csv";

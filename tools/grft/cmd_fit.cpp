@@ -252,7 +252,7 @@ void RunFit(const FitFlags& f) {
     info.base_file = f.base;
     const forcelaw::ParameterSet set = fit::MakeParameterSet(r, table, info);
     const std::string toml = "# Written by grft fit; see [provenance].\n" + forcelaw::ToToml(set);
-    forcelaw::ParseParameterSet(toml, f.out);  // never write a set that would not load
+    forcelaw::ParseParameterSet(toml, f.out + " (not written)");  // never write a set that would not load
     WriteFileAtomic(f.out, toml);
   }
   if (!f.plot.empty())

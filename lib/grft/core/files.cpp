@@ -1,9 +1,11 @@
 #include "grft/core/files.hpp"
 
+#include <signal.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <random>
@@ -24,6 +26,29 @@ fs::path TemporaryBeside(const fs::path& path) {
 }
 }  // namespace
 
+void RemoveStaleTemporaries(const fs::path& path) {
+  // ".NAME.tmp.PID.HEX" beside the target, left by a writer that was killed
+  // (SIGKILL, a crash): removed when that process no longer exists.
+  const fs::path dir = path.parent_path().empty() ? fs::path(".") : path.parent_path();
+  const std::string prefix = "." + path.filename().string() + ".tmp.";
+  std::error_code ec;
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (name.rfind(prefix, 0) != 0) continue;
+    const std::string rest = name.substr(prefix.size());
+    const auto dot = rest.find('.');
+    if (dot == std::string::npos || dot == 0) continue;
+    char* endp = nullptr;
+    const long pid = std::strtol(rest.substr(0, dot).c_str(), &endp, 10);
+    if (!endp || *endp != '\0' || pid <= 0) continue;
+    if (pid == ::getpid()) continue;
+    if (::kill(static_cast<pid_t>(pid), 0) == -1 && errno == ESRCH) {
+      std::error_code rm;
+      fs::remove(it->path(), rm);
+    }
+  }
+}
+
 void WriteFileAtomic(const fs::path& path, const std::function<void(std::ostream&)>& writer) {
   const fs::path dir = path.parent_path().empty() ? fs::path(".") : path.parent_path();
   if (!fs::is_directory(dir)) {
@@ -42,6 +67,7 @@ void WriteFileAtomic(const fs::path& path, const std::function<void(std::ostream
     throw Error("cannot write " + path.string() + ": it is " + what +
                 ", and grft only writes or replaces regular files (write to a regular file instead)");
   }
+  RemoveStaleTemporaries(path);
   const fs::path tmp = TemporaryBeside(path);
   try {
     {

@@ -22,6 +22,10 @@ void WriteFileAtomic(const std::filesystem::path& path, const std::string& conte
 void WriteFileAtomic(const std::filesystem::path& path,
                      const std::function<void(std::ostream&)>& writer);
 
+/// Removes the temporaries ".NAME.tmp.PID.*" that a killed writer of `path`
+/// left beside it (their process no longer exists). WriteFileAtomic calls it.
+void RemoveStaleTemporaries(const std::filesystem::path& path);
+
 /// Limits on what one input file may hold (a wrong file, /dev/zero or a
 /// runaway export is refused with a message instead of filling the memory).
 inline constexpr std::size_t kMaxInputBytes = std::size_t{1} << 30;      ///< beds, checkpoints, LAMMPS output

@@ -1,6 +1,7 @@
 #include "grft/core/toml_util.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 
 #include "grft/core/error.hpp"
@@ -66,14 +67,28 @@ std::string TomlDoc::StringOr(std::string_view key, const std::string& fallback)
 }
 
 std::string TomlQuote(const std::string& s) {
+  // TOML basic strings: '"' and '\\' escaped, and every control character
+  // (U+0000-U+001F, U+007F) as an escape, or the file would not parse back
+  // (a control character in a CSV comment copied into a fit's provenance).
   std::string out = "\"";
   for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    if (c == '\n') {
+    const auto u = static_cast<unsigned char>(c);
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (c == '\n') {
       out += "\\n";
-      continue;
+    } else if (c == '\t') {
+      out += "\\t";
+    } else if (c == '\r') {
+      out += "\\r";
+    } else if (u < 0x20 || u == 0x7f) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\u%04X", u);
+      out += buf;
+    } else {
+      out += c;
     }
-    out += c;
   }
   return out + "\"";
 }
