@@ -38,8 +38,9 @@ void RemoveStaleTemporaries(const fs::path& path) {
     const std::string rest = name.substr(prefix.size());
     const auto dot = rest.find('.');
     if (dot == std::string::npos || dot == 0) continue;
+    const std::string digits = rest.substr(0, dot);  // (named: endp points into it)
     char* endp = nullptr;
-    const long pid = std::strtol(rest.substr(0, dot).c_str(), &endp, 10);
+    const long pid = std::strtol(digits.c_str(), &endp, 10);
     if (!endp || *endp != '\0' || pid <= 0) continue;
     if (pid == ::getpid()) continue;
     if (::kill(static_cast<pid_t>(pid), 0) == -1 && errno == ESRCH) {
