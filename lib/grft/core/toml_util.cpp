@@ -1,5 +1,7 @@
 #include "grft/core/toml_util.hpp"
 
+#include <algorithm>
+#include <iomanip>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -91,6 +93,70 @@ std::string TomlQuote(const std::string& s) {
     }
   }
   return out + "\"";
+}
+
+std::string TomlNumber(double v) {
+  std::ostringstream os;
+  os << std::setprecision(17) << v;
+  std::string s = os.str();
+  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
+  return s;
+}
+
+bool ReadCovarianceTable(const TomlDoc& d, const std::vector<std::string>& known,
+                         std::vector<std::string>* out_names, Eigen::MatrixXd* out) {
+  if (!d.Has("covariance")) return false;
+  const auto* names = d.root().at_path("covariance.parameters").as_array();
+  const auto* rows = d.root().at_path("covariance.matrix").as_array();
+  if (!names || !rows)
+    throw Error(d.Where("covariance") + ": needs 'parameters' (strings) and 'matrix' (rows)");
+  out_names->clear();
+  for (const auto& nv : *names) {
+    auto s = nv.value<std::string>();
+    if (!s) throw Error(d.Where("covariance.parameters") + ": names must be strings");
+    if (std::find(known.begin(), known.end(), *s) == known.end())
+      throw Error(d.Where("covariance.parameters") + ": unknown parameter '" + *s + "'");
+    out_names->push_back(*s);
+  }
+  const auto n = static_cast<Eigen::Index>(out_names->size());
+  if (static_cast<Eigen::Index>(rows->size()) != n)
+    throw Error(d.Where("covariance.matrix") + ": expected " + std::to_string(n) + " rows");
+  Eigen::MatrixXd& m = *out;
+  m.resize(n, n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const auto* row = (*rows)[static_cast<std::size_t>(i)].as_array();
+    if (!row || static_cast<Eigen::Index>(row->size()) != n)
+      throw Error(d.Where("covariance.matrix") + ": row " + std::to_string(i + 1) + " must have " +
+                  std::to_string(n) + " numbers");
+    for (Eigen::Index j = 0; j < n; ++j) {
+      auto v = (*row)[static_cast<std::size_t>(j)].value<double>();
+      if (!v || !std::isfinite(*v))
+        throw Error(d.Where("covariance.matrix") + ": entry (" + std::to_string(i + 1) + ", " +
+                    std::to_string(j + 1) + ") is not a finite number");
+      m(i, j) = *v;
+    }
+  }
+  if (!m.isApprox(m.transpose(), 1e-9))
+    throw Error(d.Where("covariance.matrix") + ": matrix is not symmetric");
+  return true;
+}
+
+std::string CovarianceTableToToml(const std::vector<std::string>& names, const Eigen::MatrixXd& m,
+                                  const std::string& comment) {
+  if (names.empty()) return "";
+  std::ostringstream os;
+  os << "\n";
+  if (!comment.empty()) os << "# " << comment << "\n";
+  os << "[covariance]\nparameters = [";
+  for (std::size_t i = 0; i < names.size(); ++i) os << (i ? ", " : "") << TomlQuote(names[i]);
+  os << "]\nmatrix = [\n";
+  for (Eigen::Index i = 0; i < m.rows(); ++i) {
+    os << "  [";
+    for (Eigen::Index j = 0; j < m.cols(); ++j) os << (j ? ", " : "") << TomlNumber(m(i, j));
+    os << "],\n";
+  }
+  os << "]\n";
+  return os.str();
 }
 
 }  // namespace grft

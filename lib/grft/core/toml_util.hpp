@@ -6,6 +6,9 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
+
+#include <Eigen/Core>
 
 #include <toml++/toml.h>
 
@@ -42,7 +45,22 @@ class TomlDoc {
 };
 
 /// A TOML basic string literal for s: quotes, with `"` and `\` escaped and
-/// newlines written as \n (for writing parameter sets and metadata files).
+/// control characters escaped (for writing parameter sets and metadata files).
 std::string TomlQuote(const std::string& s);
+
+/// A number for a TOML file that reads back bit for bit (17 significant
+/// digits; a ".0" appended to integral values so TOML keeps it a float).
+std::string TomlNumber(double v);
+
+/// The optional [covariance] table of a parameter set:
+///   parameters = ["name", ...]   matrix = [[...], ...]   (symmetric, finite)
+/// Returns false when absent. Every name must be in `known`. Throws
+/// grft::Error naming the file, the key and its line.
+bool ReadCovarianceTable(const TomlDoc& doc, const std::vector<std::string>& known,
+                         std::vector<std::string>* names, Eigen::MatrixXd* matrix);
+/// The same table as TOML text ("" when names is empty), after a leading
+/// comment line when `comment` is not empty.
+std::string CovarianceTableToToml(const std::vector<std::string>& names, const Eigen::MatrixXd& matrix,
+                                  const std::string& comment = "");
 
 }  // namespace grft

@@ -23,13 +23,6 @@ RodParams<double> ReadRod(const TomlDoc& d, const std::string& sec) {
           d.Number(sec + ".C_L_N", -kMaxForceN, kMaxForceN), d.Number(sec + ".gamma", 0.0, 1e4)};
 }
 
-std::string Num(double v) {
-  std::ostringstream os;
-  os << std::setprecision(17) << v;
-  std::string s = os.str();
-  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
-  return s;
-}
 }  // namespace
 
 ParameterSet ParseParameterSet(const std::string& text, const std::string& source) {
@@ -88,41 +81,10 @@ ParameterSet ParseParameterSet(const std::string& text, const std::string& sourc
     }
   }
 
-  if (d.Has("covariance")) {
-    const auto* names = d.root().at_path("covariance.parameters").as_array();
-    const auto* rows = d.root().at_path("covariance.matrix").as_array();
-    if (!names || !rows)
-      throw Error(d.Where("covariance") + ": needs 'parameters' (strings) and 'matrix' (rows)");
+  {
     std::vector<std::string> all;
     for (const auto& nv : p.law.Parameters()) all.push_back(nv.name);
-    for (const auto& n : *names) {
-      auto s = n.value<std::string>();
-      if (!s) throw Error(d.Where("covariance.parameters") + ": names must be strings");
-      bool known = false;
-      for (const auto& a : all) known = known || a == *s;
-      if (!known)
-        throw Error(d.Where("covariance.parameters") + ": unknown parameter '" + *s + "'");
-      p.covariance_parameters.push_back(*s);
-    }
-    const auto n = static_cast<Eigen::Index>(p.covariance_parameters.size());
-    if (static_cast<Eigen::Index>(rows->size()) != n)
-      throw Error(d.Where("covariance.matrix") + ": expected " + std::to_string(n) + " rows");
-    p.covariance.resize(n, n);
-    for (Eigen::Index i = 0; i < n; ++i) {
-      const auto* row = (*rows)[static_cast<std::size_t>(i)].as_array();
-      if (!row || static_cast<Eigen::Index>(row->size()) != n)
-        throw Error(d.Where("covariance.matrix") + ": row " + std::to_string(i + 1) +
-                    " must have " + std::to_string(n) + " numbers");
-      for (Eigen::Index j = 0; j < n; ++j) {
-        auto v = (*row)[static_cast<std::size_t>(j)].value<double>();
-        if (!v || !std::isfinite(*v))
-          throw Error(d.Where("covariance.matrix") + ": entry (" + std::to_string(i + 1) + ", " +
-                      std::to_string(j + 1) + ") is not a finite number");
-        p.covariance(i, j) = *v;
-      }
-    }
-    if (!p.covariance.isApprox(p.covariance.transpose(), 1e-9))
-      throw Error(d.Where("covariance.matrix") + ": matrix is not symmetric");
+    ReadCovarianceTable(d, all, &p.covariance_parameters, &p.covariance);
   }
   return p;
 }
@@ -140,49 +102,37 @@ std::string ToToml(const ParameterSet& p) {
   switch (p.law.model()) {
     case Model::ROD_EQ13: {
       auto rod = [&](const char* sec, const RodParams<double>& r) {
-        os << "[" << sec << "]\nC_S_N = " << Num(r.C_S) << "\nC_F_N = " << Num(r.C_F)
-           << "\nC_L_N = " << Num(r.C_L) << "\ngamma = " << Num(r.gamma) << "\n\n";
+        os << "[" << sec << "]\nC_S_N = " << TomlNumber(r.C_S) << "\nC_F_N = " << TomlNumber(r.C_F)
+           << "\nC_L_N = " << TomlNumber(r.C_L) << "\ngamma = " << TomlNumber(r.gamma) << "\n\n";
       };
       rod("sidewall", p.law.rod_sidewall());
       rod("endcap", p.law.rod_endcap());
-      os << "[geometry]\nrod_width_m = " << Num(g.rod_width_m)
-         << "\nrod_height_m = " << Num(g.rod_height_m)
-         << "\nrod_length_m = " << Num(g.rod_length_m) << "\n\n";
+      os << "[geometry]\nrod_width_m = " << TomlNumber(g.rod_width_m)
+         << "\nrod_height_m = " << TomlNumber(g.rod_height_m)
+         << "\nrod_length_m = " << TomlNumber(g.rod_length_m) << "\n\n";
       break;
     }
     case Model::CYLINDER_EQ12: {
       const auto& c = p.law.cylinder();
-      os << "[parameters]\nC_S_Pa = " << Num(c.C_S) << "\nC_F_Pa = " << Num(c.C_F)
-         << "\ngamma0_deg = " << Num(c.gamma0 * 180.0 / std::numbers::pi) << "\n\n";
-      os << "[geometry]\ncylinder_radius_m = " << Num(g.cylinder_radius_m) << "\n\n";
+      os << "[parameters]\nC_S_Pa = " << TomlNumber(c.C_S) << "\nC_F_Pa = " << TomlNumber(c.C_F)
+         << "\ngamma0_deg = " << TomlNumber(c.gamma0 * 180.0 / std::numbers::pi) << "\n\n";
+      os << "[geometry]\ncylinder_radius_m = " << TomlNumber(g.cylinder_radius_m) << "\n\n";
       break;
     }
     case Model::VISCOUS_EQ10: {
       const auto& v = p.law.viscous();
-      os << "[parameters]\nC_N_Pa_s_per_m = " << Num(v.C_N)
-         << "\nC_L_Pa_s_per_m = " << Num(v.C_L) << "\n\n";
+      os << "[parameters]\nC_N_Pa_s_per_m = " << TomlNumber(v.C_N)
+         << "\nC_L_Pa_s_per_m = " << TomlNumber(v.C_L) << "\n\n";
       break;
     }
   }
-  os << "[body]\nlength_m = " << Num(p.body.length_m) << "\nheight_m = " << Num(p.body.height_m)
+  os << "[body]\nlength_m = " << TomlNumber(p.body.length_m) << "\nheight_m = " << TomlNumber(p.body.height_m)
      << "\n";
   if (!p.provenance.empty()) {
     os << "\n[provenance]\n";
     for (const auto& [k, v] : p.provenance) os << k << " = " << TomlQuote(v) << "\n";
   }
-  if (!p.covariance_parameters.empty()) {
-    os << "\n[covariance]\nparameters = [";
-    for (std::size_t i = 0; i < p.covariance_parameters.size(); ++i)
-      os << (i ? ", " : "") << TomlQuote(p.covariance_parameters[i]);
-    os << "]\nmatrix = [\n";
-    for (Eigen::Index i = 0; i < p.covariance.rows(); ++i) {
-      os << "  [";
-      for (Eigen::Index j = 0; j < p.covariance.cols(); ++j)
-        os << (j ? ", " : "") << Num(p.covariance(i, j));
-      os << "],\n";
-    }
-    os << "]\n";
-  }
+  os << CovarianceTableToToml(p.covariance_parameters, p.covariance);
   return os.str();
 }
 

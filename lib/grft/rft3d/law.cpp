@@ -31,13 +31,6 @@ bool Allowed(char letter, int m, int n) {
   }
 }
 
-std::string Num(double v) {
-  std::ostringstream os;
-  os << std::setprecision(17) << v;
-  std::string s = os.str();
-  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
-  return s;
-}
 
 }  // namespace
 
@@ -221,40 +214,10 @@ Rft3dSet ParseRft3dSet(const std::string& text, const std::string& source) {
       s.provenance.emplace_back(key, *str);
     }
   }
-  if (d.Has("covariance")) {
-    const auto* names = d.root().at_path("covariance.parameters").as_array();
-    const auto* rows = d.root().at_path("covariance.matrix").as_array();
-    if (!names || !rows)
-      throw Error(d.Where("covariance") + ": needs 'parameters' (names) and 'matrix' (rows)");
-    for (const auto& nv : *names) {
-      auto str = nv.value<std::string>();
-      if (!str) throw Error(d.Where("covariance.parameters") + ": names must be strings");
-      bool known = false;
-      for (const auto& t : s.law.terms) known = known || t.Name() == *str;
-      if (!known)
-        throw Error(d.Where("covariance.parameters") + ": '" + *str +
-                    "' is not one of the set's coefficients");
-      s.covariance_parameters.push_back(*str);
-    }
-    const auto n = static_cast<Eigen::Index>(s.covariance_parameters.size());
-    if (static_cast<Eigen::Index>(rows->size()) != n)
-      throw Error(d.Where("covariance.matrix") + ": expected " + std::to_string(n) + " rows");
-    s.covariance.resize(n, n);
-    for (Eigen::Index i = 0; i < n; ++i) {
-      const auto* row = (*rows)[static_cast<std::size_t>(i)].as_array();
-      if (!row || static_cast<Eigen::Index>(row->size()) != n)
-        throw Error(d.Where("covariance.matrix") + ": row " + std::to_string(i + 1) + " must have " +
-                    std::to_string(n) + " numbers");
-      for (Eigen::Index j = 0; j < n; ++j) {
-        auto v = (*row)[static_cast<std::size_t>(j)].value<double>();
-        if (!v || !std::isfinite(*v))
-          throw Error(d.Where("covariance.matrix") + ": entry (" + std::to_string(i + 1) + ", " +
-                      std::to_string(j + 1) + ") is not a finite number");
-        s.covariance(i, j) = *v;
-      }
-    }
-    if (!s.covariance.isApprox(s.covariance.transpose(), 1e-9))
-      throw Error(d.Where("covariance.matrix") + ": matrix is not symmetric");
+  {
+    std::vector<std::string> all;
+    for (const auto& t : s.law.terms) all.push_back(t.Name());
+    ReadCovarianceTable(d, all, &s.covariance_parameters, &s.covariance);
   }
   return s;
 }
@@ -269,26 +232,14 @@ std::string ToToml(const Rft3dSet& s) {
   if (!s.description.empty()) os << "description = " << TomlQuote(s.description) << "\n";
   os << "model = \"li2013\"\n";
   os << "# alpha = zeta * (dimensionless series); zeta = alpha_z(beta = 0, gamma = 90 deg)\n";
-  os << "zeta_N_m3 = " << Num(s.law.zeta_N_m3) << "\n\n[coefficients]\n";
-  for (const auto& t : s.law.terms) os << t.Name() << " = " << Num(t.value) << "\n";
+  os << "zeta_N_m3 = " << TomlNumber(s.law.zeta_N_m3) << "\n\n[coefficients]\n";
+  for (const auto& t : s.law.terms) os << t.Name() << " = " << TomlNumber(t.value) << "\n";
   if (!s.provenance.empty()) {
     os << "\n[provenance]\n";
     for (const auto& [k, v] : s.provenance) os << k << " = " << TomlQuote(v) << "\n";
   }
-  if (!s.covariance_parameters.empty()) {
-    os << "\n# covariance of the dimensional coefficients zeta * c [(N/m^3)^2]\n[covariance]\n"
-       << "parameters = [";
-    for (std::size_t i = 0; i < s.covariance_parameters.size(); ++i)
-      os << (i ? ", " : "") << TomlQuote(s.covariance_parameters[i]);
-    os << "]\nmatrix = [\n";
-    for (Eigen::Index i = 0; i < s.covariance.rows(); ++i) {
-      os << "  [";
-      for (Eigen::Index j = 0; j < s.covariance.cols(); ++j)
-        os << (j ? ", " : "") << Num(s.covariance(i, j));
-      os << "],\n";
-    }
-    os << "]\n";
-  }
+  os << CovarianceTableToToml(s.covariance_parameters, s.covariance,
+                              "covariance of the dimensional coefficients zeta * c [(N/m^3)^2]");
   return os.str();
 }
 
