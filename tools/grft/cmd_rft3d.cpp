@@ -25,6 +25,7 @@
 
 #include "cli_common.hpp"
 #include "commands.hpp"
+#include "dem_cli_util.hpp"
 #include "grft/core/error.hpp"
 #include "grft/core/files.hpp"
 #include "grft/core/table.hpp"
@@ -115,14 +116,6 @@ Vec3 ParseVec3(const std::string& spec, const std::string& flag) {
   return v;
 }
 
-void CheckOutPath(const std::string& path, const std::string& flag) {
-  if (path.empty()) return;
-  const std::filesystem::path p(path);
-  const auto dir = p.has_parent_path() ? p.parent_path() : std::filesystem::path(".");
-  if (!std::filesystem::is_directory(dir))
-    throw Error(flag + " " + path + ": the folder " + dir.string() + " does not exist");
-  if (std::filesystem::is_directory(p)) throw Error(flag + " " + path + ": is a folder");
-}
 
 void AddBodyFlags(CLI::App* c, BodyFlags& b) {
   c->add_option("--body", b.kind, "primitive: plate | box | cylinder | sphere | c-leg | wheel");
@@ -416,7 +409,7 @@ void WriteTrajectoryOutputs(const Rft3dFlags& f, const rft3d::Body& body, const 
 // ---- subcommands ---------------------------------------------------------
 
 void RunForce(const Rft3dFlags& f) {
-  CheckOutPath(f.out.vtk, "--vtk");
+  if (!f.out.vtk.empty()) CheckOutPath(f.out.vtk, "--vtk");
   if (f.velocity.empty()) throw Error("--velocity-m-s VX,VY,VZ is required");
   rft3d::Pose pose;
   pose.position_m = ParseVec3(f.position, "--position-m");
@@ -450,8 +443,8 @@ void RunForce(const Rft3dFlags& f) {
 }
 
 void CheckTrajectoryOutputs(const Rft3dFlags& f) {
-  CheckOutPath(f.out.csv, "--csv");
-  CheckOutPath(f.out.vtk, "--vtk");
+  if (!f.out.csv.empty()) CheckOutPath(f.out.csv, "--csv");
+  if (!f.out.vtk.empty()) CheckOutPath(f.out.vtk, "--vtk");
   if (!f.out.plot.empty()) CheckPlotPath(f.out.plot);
 }
 
@@ -542,7 +535,7 @@ void RunIntrude(const Rft3dFlags& f) {
 }
 
 void RunSink(const Rft3dFlags& f) {
-  CheckOutPath(f.out.vtk, "--vtk");
+  if (!f.out.vtk.empty()) CheckOutPath(f.out.vtk, "--vtk");
   if (std::isnan(f.load_N)) throw Error("--load-N is required");
   nlohmann::json binfo;
   const rft3d::Body body = MakeBodyFromFlags(f.body, &binfo);
@@ -654,7 +647,7 @@ void PlotMaps(const std::string& path, const rft3d::LiSeries& law, const std::st
 
 void RunFit(const FitFlags& f) {
   if (f.table.empty()) throw Error("--table MAP.csv is required (beta_deg, gamma_deg, alpha_x_N_m3, alpha_z_N_m3)");
-  CheckOutPath(f.out, "--out");
+  if (!f.out.empty()) CheckOutPath(f.out, "--out");
   if (!f.plot.empty()) CheckPlotPath(f.plot);
   rft3d::AlphaFitOptions o;
   o.form = rft3d::StringToAlphaFitForm(f.form, "--form");

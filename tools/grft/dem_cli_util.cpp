@@ -25,6 +25,7 @@ void CheckOutPath(const std::string& path, const std::string& flag) {
   const auto dir = std::filesystem::absolute(path).parent_path();
   if (!std::filesystem::is_directory(dir))
     throw Error(flag + " = '" + path + "': directory " + dir.string() + " does not exist");
+  if (std::filesystem::is_directory(path)) throw Error(flag + " = '" + path + "': is a directory");
 }
 
 }  // namespace grft::cli

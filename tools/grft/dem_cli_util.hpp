@@ -9,7 +9,8 @@ namespace grft::cli {
 /// grft::Error naming the flag otherwise.
 void ParseBox(const std::string& s, double* lx, double* ly, double* lz);
 
-/// Throws grft::Error unless `path` is set and its directory exists.
+/// Throws grft::Error unless `path` is set, its directory exists and it is
+/// not itself a directory.
 void CheckOutPath(const std::string& path, const std::string& flag);
 
 }  // namespace grft::cli

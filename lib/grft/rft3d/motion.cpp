@@ -21,6 +21,33 @@ void Require(bool ok, const std::string& what) {
 
 constexpr int kMaxSteps = 10'000'000;
 
+// The three prescribed motions share one shape: a constant twist, the body
+// turning at ω about lab y while its reference point moves at V from p0.
+// time_at(k) is the time of step k, rotation_at(angle) the orientation
+// after turning by angle = ω t.
+template <class TimeAt, class RotationAt>
+Trajectory SampleConstantTwist(const Body& body, const ElementLaw& law, const EvaluateOptions& options,
+                               std::string description, int steps, TimeAt time_at,
+                               RotationAt rotation_at, const Vec3& p0, const Vec3& V, double omega) {
+  Trajectory t;
+  t.description = std::move(description);
+  EvaluateOptions o = options;
+  o.keep_elements = false;
+  t.samples.reserve(static_cast<std::size_t>(steps));
+  for (int k = 0; k < steps; ++k) {
+    TrajectorySample s;
+    s.time_s = time_at(k);
+    s.angle_rad = omega * s.time_s;
+    s.pose.rotation = rotation_at(s.angle_rad);
+    s.pose.position_m = p0 + V * s.time_s;
+    s.twist.velocity_m_s = V;
+    s.twist.angular_velocity_rad_s = Vec3(0.0, omega, 0.0);
+    s.forces = EvaluateForces(body, law, s.pose, s.twist, o);
+    t.samples.push_back(std::move(s));
+  }
+  return t;
+}
+
 }  // namespace
 
 bool WheelRolling::IsValid(std::string* error) const {
@@ -66,80 +93,44 @@ bool LinearIntrusion::IsValid(std::string* error) const {
 }
 
 Trajectory RunTrajectory(const Body& body, const ElementLaw& law, const WheelRolling& m,
-               const EvaluateOptions& options) {
+                         const EvaluateOptions& options) {
   std::string err;
   Require(m.IsValid(&err), err);
-  Trajectory t;
   const double V = (1.0 - m.slip) * m.angular_speed_rad_s * m.radius_m;
   std::ostringstream d;
   d << "wheel rolling: R = " << m.radius_m << " m, Omega = " << m.angular_speed_rad_s
     << " rad/s, slip " << m.slip << " (V = " << V << " m/s), axle at z = " << m.axle_z_m << " m";
-  t.description = d.str();
-  EvaluateOptions o = options;
-  o.keep_elements = false;
-  t.samples.reserve(static_cast<std::size_t>(m.steps));
-  for (int k = 0; k < m.steps; ++k) {
-    TrajectorySample s;
-    s.time_s = m.duration_s * k / m.steps;
-    s.angle_rad = m.angular_speed_rad_s * s.time_s;
-    s.pose.rotation = RotY(m.start_angle_rad + s.angle_rad);
-    s.pose.position_m = Vec3(V * s.time_s, 0.0, m.axle_z_m);
-    s.twist.velocity_m_s = Vec3(V, 0.0, 0.0);
-    s.twist.angular_velocity_rad_s = Vec3(0.0, m.angular_speed_rad_s, 0.0);
-    s.forces = EvaluateForces(body, law, s.pose, s.twist, o);
-    t.samples.push_back(std::move(s));
-  }
-  return t;
+  return SampleConstantTwist(
+      body, law, options, d.str(), m.steps, [&](int k) { return m.duration_s * k / m.steps; },
+      [&](double a) { return RotY(m.start_angle_rad + a); }, Vec3(0.0, 0.0, m.axle_z_m), Vec3(V, 0.0, 0.0),
+      m.angular_speed_rad_s);
 }
 
 Trajectory RunTrajectory(const Body& body, const ElementLaw& law, const LegRotation& m,
-               const EvaluateOptions& options) {
+                         const EvaluateOptions& options) {
   std::string err;
   Require(m.IsValid(&err), err);
-  Trajectory t;
   std::ostringstream d;
   d << "leg rotating about the hip (" << m.hip_m.x() << ", " << m.hip_m.y() << ", " << m.hip_m.z()
     << ") m at " << m.angular_speed_rad_s << " rad/s through " << m.sweep_rad * 180.0 / M_PI << " deg";
-  t.description = d.str();
-  EvaluateOptions o = options;
-  o.keep_elements = false;
   const double T = m.sweep_rad / m.angular_speed_rad_s;
-  for (int k = 0; k < m.steps; ++k) {
-    TrajectorySample s;
-    s.time_s = T * k / (m.steps - 1);
-    s.angle_rad = m.angular_speed_rad_s * s.time_s;
-    s.pose.rotation = RotY(m.start_angle_rad + s.angle_rad);
-    s.pose.position_m = m.hip_m + m.hip_velocity_m_s * s.time_s;
-    s.twist.velocity_m_s = m.hip_velocity_m_s;
-    s.twist.angular_velocity_rad_s = Vec3(0.0, m.angular_speed_rad_s, 0.0);
-    s.forces = EvaluateForces(body, law, s.pose, s.twist, o);
-    t.samples.push_back(std::move(s));
-  }
-  return t;
+  return SampleConstantTwist(
+      body, law, options, d.str(), m.steps, [&](int k) { return T * k / (m.steps - 1); },
+      [&](double a) { return RotY(m.start_angle_rad + a); }, m.hip_m, m.hip_velocity_m_s,
+      m.angular_speed_rad_s);
 }
 
 Trajectory RunTrajectory(const Body& body, const ElementLaw& law, const LinearIntrusion& m,
-               const EvaluateOptions& options) {
+                         const EvaluateOptions& options) {
   std::string err;
   Require(m.IsValid(&err), err);
-  Trajectory t;
   std::ostringstream d;
   d << "linear intrusion along (" << m.direction.x() << ", " << m.direction.y() << ", "
     << m.direction.z() << ") over " << m.distance_m << " m";
-  t.description = d.str();
-  EvaluateOptions o = options;
-  o.keep_elements = false;
   const double T = m.distance_m / m.speed_m_s;
-  for (int k = 0; k < m.steps; ++k) {
-    TrajectorySample s;
-    s.time_s = T * k / (m.steps - 1);
-    s.pose.rotation = m.start.rotation;
-    s.pose.position_m = m.start.position_m + m.direction * (m.speed_m_s * s.time_s);
-    s.twist.velocity_m_s = m.direction * m.speed_m_s;
-    s.forces = EvaluateForces(body, law, s.pose, s.twist, o);
-    t.samples.push_back(std::move(s));
-  }
-  return t;
+  return SampleConstantTwist(
+      body, law, options, d.str(), m.steps, [&](int k) { return T * k / (m.steps - 1); },
+      [&](double) { return m.start.rotation; }, m.start.position_m, m.direction * m.speed_m_s, 0.0);
 }
 
 ForceResult MeanForces(const Trajectory& t) {
