@@ -2,3 +2,5 @@ add_grft_test(test_cli SOURCES cli_test.cpp DEPENDS grft::core nlohmann_json::nl
 target_compile_definitions(test_cli PRIVATE GRFT_EXE="$<TARGET_FILE:grft_exe>")
 target_include_directories(test_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 add_dependencies(test_cli grft_exe)
+# The command's flag binding from declared schemas (unit test of grft_cli).
+add_grft_test(test_schema_cli SOURCES schema_cli_test.cpp DEPENDS grft_cli)

@@ -64,6 +64,11 @@ PY
   rm -rf "$scratch"
 }
 
+# One capture at a time on a machine: the scratch folder's path appears in
+# the outputs, so concurrent captures cannot each have their own.
+exec 9>/tmp/grft-json-regression.lock
+flock 9
+
 case "${1:-}" in
   capture) capture "$2" "$3" ;;
   compare)

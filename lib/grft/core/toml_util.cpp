@@ -3,7 +3,10 @@
 #include <algorithm>
 #include <iomanip>
 #include <cmath>
+#include <cctype>
 #include <cstdio>
+#include <functional>
+#include <limits>
 #include <sstream>
 
 #include "grft/core/error.hpp"
@@ -28,7 +31,128 @@ TomlDoc TomlDoc::FromFile(const std::filesystem::path& path) {
 }
 
 bool TomlDoc::Has(std::string_view key) const {
+  Declare(key);
   return static_cast<bool>(root_.at_path(key));
+}
+
+void TomlDoc::Declare(std::string_view key) const { declared_.emplace(key); }
+
+namespace {
+
+std::string ParentOf(std::string_view key) {
+  const auto dot = key.rfind('.');
+  return dot == std::string_view::npos ? std::string() : std::string(key.substr(0, dot));
+}
+std::string LeafOf(std::string_view key) {
+  const auto dot = key.rfind('.');
+  return std::string(dot == std::string_view::npos ? key : key.substr(dot + 1));
+}
+
+}  // namespace
+
+std::size_t EditDistance(std::string_view a, std::string_view b) {
+  // Optimal string alignment (Damerau-Levenshtein without repeated edits of
+  // one substring): a swap of neighbours ("lenght" for "length") is one edit.
+  auto same = [](char x, char y) {
+    return std::tolower(static_cast<unsigned char>(x)) == std::tolower(static_cast<unsigned char>(y));
+  };
+  const std::size_t n = a.size(), m = b.size();
+  std::vector<std::vector<std::size_t>> d(n + 1, std::vector<std::size_t>(m + 1));
+  for (std::size_t i = 0; i <= n; ++i) d[i][0] = i;
+  for (std::size_t j = 0; j <= m; ++j) d[0][j] = j;
+  for (std::size_t i = 1; i <= n; ++i)
+    for (std::size_t j = 1; j <= m; ++j) {
+      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + (same(a[i - 1], b[j - 1]) ? 0 : 1)});
+      if (i > 1 && j > 1 && same(a[i - 1], b[j - 2]) && same(a[i - 2], b[j - 1]))
+        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+    }
+  return d[n][m];
+}
+
+std::string ClosestName(std::string_view name, const std::vector<std::string>& candidates) {
+  std::string best;
+  std::size_t best_d = std::numeric_limits<std::size_t>::max();
+  for (const auto& c : candidates) {
+    const std::size_t d = EditDistance(name, c);
+    if (d < best_d) {
+      best_d = d;
+      best = c;
+    }
+  }
+  if (best.empty()) return "";
+  // Short names need a closer match: "z" is not a misspelling of "b".
+  const std::size_t limit = name.size() <= 3 ? 1 : std::max<std::size_t>(2, name.size() / 3);
+  if (best_d >= name.size()) return "";
+  const bool prefix = name.size() >= 3 && best.size() >= 3 &&
+                      (best.rfind(name, 0) == 0 || std::string_view(name).rfind(best, 0) == 0);
+  return best_d <= limit || prefix ? best : "";
+}
+
+void TomlDoc::RefuseUnknownKeys() const {
+  // A key is known when it, or a table above it, was declared.
+  auto known = [&](const std::string& key) {
+    for (std::string k = key; !k.empty(); k = ParentOf(k))
+      if (declared_.count(k)) return true;
+    return false;
+  };
+  // Keys declared directly in table `parent` (for the suggestion).
+  auto siblings = [&](const std::string& parent) {
+    // Declared keys of that table, and tables below it that hold declared keys.
+    std::set<std::string> out;
+    const std::string lead = parent.empty() ? "" : parent + ".";
+    for (const auto& d : declared_) {
+      if (d.rfind(lead, 0) != 0 || d.size() == lead.size()) continue;
+      const std::string rest = d.substr(lead.size());
+      out.insert(rest.substr(0, rest.find('.')));
+    }
+    return std::vector<std::string>(out.begin(), out.end());
+  };
+  std::function<void(const toml::table&, const std::string&)> walk =
+      [&](const toml::table& t, const std::string& prefix) {
+        for (const auto& [k, node] : t) {
+          const std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
+          if (known(key)) continue;
+          if (const auto* sub = node.as_table(); sub && declared_.lower_bound(key + ".") !=
+                                                        declared_.end() &&
+                                                    declared_.lower_bound(key + ".")->rfind(key + ".", 0) == 0) {
+            walk(*sub, key);  // a table some of whose keys are declared
+            continue;
+          }
+          const std::string parent = prefix;
+          const std::vector<std::string> near = siblings(parent);
+          std::string msg = Located(source_, static_cast<int>(node.source().begin.line),
+                                    "unknown key '" + key + "'");
+          const std::string best = ClosestName(std::string(k.str()), near);
+          if (!best.empty()) msg += "; did you mean '" + best + "'?";
+          if (!near.empty()) {
+            std::string list;
+            for (const auto& n : near) list += (list.empty() ? "" : ", ") + n;
+            msg += " (known " + (parent.empty() ? std::string("at the top level") : "in [" + parent + "]") +
+                   ": " + list + ")";
+          } else {
+            msg += " (nothing is read from " +
+                   (parent.empty() ? std::string("the top level") : "[" + parent + "]") + ")";
+          }
+          throw Error(msg);
+        }
+      };
+  walk(root_, "");
+}
+
+std::string TomlDoc::MisspellingHint(std::string_view key) const {
+  const std::string parent = ParentOf(key);
+  const toml::table* t = parent.empty() ? &root_ : root_.at_path(parent).as_table();
+  if (!t) return "";
+  std::vector<std::string> undeclared;
+  for (const auto& [k, node] : *t) {
+    const std::string full = parent.empty() ? std::string(k.str()) : parent + "." + std::string(k.str());
+    if (!declared_.count(full)) undeclared.emplace_back(k.str());
+  }
+  const std::string best = ClosestName(LeafOf(key), undeclared);
+  if (best.empty()) return "";
+  const auto node = t->get(best);
+  return "; is '" + best + "' (line " + std::to_string(node->source().begin.line) +
+         ") a misspelling of it?";
 }
 
 std::string TomlDoc::Where(std::string_view key) const {
@@ -38,9 +162,10 @@ std::string TomlDoc::Where(std::string_view key) const {
 }
 
 double TomlDoc::Number(std::string_view key, double lo, double hi) const {
+  Declare(key);
   auto node = root_.at_path(key);
   if (!node) throw Error(Where(key) + ": missing (a number in [" + FormatNumber(lo) + ", " +
-                         FormatNumber(hi) + "] is required)");
+                         FormatNumber(hi) + "] is required)" + MisspellingHint(key));
   std::optional<double> v = node.value<double>();  // accepts integers too
   if (!v || !(node.is_number())) throw Error(Where(key) + ": must be a number");
   if (!std::isfinite(*v)) throw Error(Where(key) + ": " + FormatNumber(*v) + " is not finite");
@@ -56,8 +181,9 @@ double TomlDoc::NumberOr(std::string_view key, double fallback, double lo, doubl
 }
 
 std::string TomlDoc::String(std::string_view key) const {
+  Declare(key);
   auto node = root_.at_path(key);
-  if (!node) throw Error(Where(key) + ": missing (a string is required)");
+  if (!node) throw Error(Where(key) + ": missing (a string is required)" + MisspellingHint(key));
   auto v = node.value<std::string>();
   if (!v || !node.is_string()) throw Error(Where(key) + ": must be a string");
   return *v;

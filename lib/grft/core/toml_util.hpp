@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <optional>
+#include <set>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -39,10 +40,33 @@ class TomlDoc {
   /// "FILE:LINE: key 'k': msg" for a key (line of the node when present).
   std::string Where(std::string_view dotted_key) const;
 
+  /// Declares a dotted key as one this file kind knows, whether or not it is
+  /// present. Every accessor above declares the key it is asked for; code
+  /// that reads a node through root() declares it here. A declared table
+  /// accepts everything below it (e.g. a free-form [provenance]).
+  void Declare(std::string_view dotted_key) const;
+  /// Throws grft::Error for the first key present in the file that no
+  /// reader declared: "FILE:LINE: unknown key 'body.lenght_m'; did you mean
+  /// 'length_m'? (known in [body]: height_m, length_m)". Call it after the
+  /// file has been read (the declarations are the schema).
+  void RefuseUnknownKeys() const;
+  /// For a key that is required but absent: "; is 'lenght_m' (line 5) a
+  /// misspelling of it?" when an undeclared key in the same table is close
+  /// to it, else "".
+  std::string MisspellingHint(std::string_view dotted_key) const;
+
  private:
   std::string source_;
   toml::table root_;
+  mutable std::set<std::string, std::less<>> declared_;
 };
+
+/// Levenshtein distance between two names (for "did you mean").
+std::size_t EditDistance(std::string_view a, std::string_view b);
+/// The candidate closest to `name` when it is close enough to be a likely
+/// misspelling (distance <= max(2, |name| / 3), or one is a prefix of the
+/// other); "" otherwise.
+std::string ClosestName(std::string_view name, const std::vector<std::string>& candidates);
 
 /// A TOML basic string literal for s: quotes, with `"` and `\` escaped and
 /// control characters escaped (for writing parameter sets and metadata files).
