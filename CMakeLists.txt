@@ -76,6 +76,26 @@ if(GRFT_BUILD_TOOLS)
   add_subdirectory(tools/grft)
 endif()
 
+# The Python module (docs/python.md): on when Python 3's development files,
+# NumPy and pybind11 are found. Debian's packages serve /usr/bin/python3,
+# which is preferred over another python3 earlier on PATH (pyenv, conda).
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python3 COMPONENTS Interpreter Development.Module NumPy)
+find_package(pybind11 2.6 CONFIG QUIET)
+set(GRFT_PYTHON_DEFAULT OFF)
+if(Python3_FOUND AND Python3_NumPy_FOUND AND pybind11_FOUND)
+  set(GRFT_PYTHON_DEFAULT ON)
+endif()
+option(GRFT_PYTHON "Build the grft Python module (pybind11)" ${GRFT_PYTHON_DEFAULT})
+if(GRFT_PYTHON)
+  if(NOT (Python3_FOUND AND Python3_NumPy_FOUND AND pybind11_FOUND))
+    message(FATAL_ERROR "GRFT_PYTHON needs python3-dev, python3-numpy and pybind11-dev")
+  endif()
+  add_subdirectory(tools/python)
+endif()
+
 if(BUILD_TESTING)
   enable_testing()
   find_package(GTest REQUIRED)

@@ -1,0 +1,29 @@
+# The grft Python module (docs/python.md): _grft (pybind11) inside the pure-
+# Python package grft/. In the build tree it lands in ${PROJECT_BINARY_DIR}/python,
+# so `PYTHONPATH=build/release/python python3 -c "import grft"` works;
+# `cmake --install` puts the package into the prefix's site-packages.
+set(GRFT_PY_DIR ${PROJECT_BINARY_DIR}/python/grft)
+file(GLOB GRFT_PY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+# NO_EXTRAS: no link-time optimisation (minutes of linking on 2 cores for
+# little gain: the time is spent in the library, not in the glue).
+pybind11_add_module(grft_python MODULE NO_EXTRAS ${GRFT_PY_SOURCES})
+set_target_properties(grft_python PROPERTIES OUTPUT_NAME _grft
+                      LIBRARY_OUTPUT_DIRECTORY ${GRFT_PY_DIR})
+target_include_directories(grft_python PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(grft_python PRIVATE grft::grft grft_warnings)
+# The pure-Python part, copied next to the extension at build time.
+file(GLOB GRFT_PY_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/grft/*.py)
+foreach(f ${GRFT_PY_FILES})
+  get_filename_component(name ${f} NAME)
+  add_custom_command(TARGET grft_python POST_BUILD
+    COMMAND ${CMAKE_COMMAND} -E copy_if_different ${f} ${GRFT_PY_DIR}/${name})
+endforeach()
+# Install: <prefix>/lib/python3/dist-packages on Debian (the interpreter's
+# platlib relative to its prefix), or GRFT_PYTHON_INSTALL_DIR.
+if(NOT GRFT_PYTHON_INSTALL_DIR)
+  execute_process(COMMAND ${Python3_EXECUTABLE} -c
+    "import sysconfig; print(sysconfig.get_path('platlib', vars={'platbase': '.', 'base': '.'}))"
+    OUTPUT_VARIABLE GRFT_PYTHON_INSTALL_DIR OUTPUT_STRIP_TRAILING_WHITESPACE)
+endif()
+install(TARGETS grft_python LIBRARY DESTINATION ${GRFT_PYTHON_INSTALL_DIR}/grft)
+install(FILES ${GRFT_PY_FILES} DESTINATION ${GRFT_PYTHON_INSTALL_DIR}/grft)

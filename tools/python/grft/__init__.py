@@ -1,0 +1,27 @@
+"""grft: resistive forces and sand-swimming in dry granular media.
+
+The C++ library from Python (docs/python.md): parameter sets, predictions,
+fits, gaits, plate lift and the DEM, NumPy arrays in and out. Every function
+takes the library's options as keyword arguments with its defaults (the same
+names as the command's flags, with underscores: --body-length-m is
+body_length_m), and raises grft.Error (a ValueError) with the command's
+one-line message on bad input.
+"""
+import numpy as _np
+
+from ._grft import Error, ParameterSet  # noqa: F401
+from . import _grft
+
+__all__ = ["Error", "ParameterSet", "li2013_alpha"]
+
+
+def li2013_alpha(beta_rad, gamma_rad):
+    """Li et al. (2013)'s generic alpha_x, alpha_z (dimensionless, times zeta
+    for a stress per depth) at attack angle beta and intrusion angle gamma
+    [rad], both in [-pi/2, pi/2]; NumPy arrays broadcast. Returns
+    (alpha_x, alpha_z) arrays of the broadcast shape."""
+    b, g = _np.broadcast_arrays(_np.asarray(beta_rad, dtype=float), _np.asarray(gamma_rad, dtype=float))
+    if not (_np.all(_np.isfinite(b)) and _np.all(_np.isfinite(g))):
+        raise Error("li2013_alpha: beta_rad and gamma_rad must be finite")
+    ax, az = _grft._li2013_alpha(_np.ascontiguousarray(b).ravel(), _np.ascontiguousarray(g).ravel())
+    return ax.reshape(b.shape), az.reshape(b.shape)
