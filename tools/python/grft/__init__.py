@@ -12,6 +12,9 @@ import numpy as _np
 from ._grft import Error, ParameterSet  # noqa: F401
 from . import _grft
 
+Error.__module__ = "grft"
+ParameterSet.__module__ = "grft"
+
 __all__ = ["Error", "ParameterSet", "li2013_alpha"]
 
 
