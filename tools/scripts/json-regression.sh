@@ -8,7 +8,7 @@
 #   json-regression.sh compare OLD NEW       capture both, report differences
 #
 # Normalisation drops what legitimately differs between two runs or two
-# builds: wall-clock figures (keys ending in wall_s, seconds_per_*, *_per_s,
+# builds: wall-clock figures (keys ending in wall_s, *_per_s, *_per_second,
 # elapsed_s), the "version" string, and the "options" record of options used
 # (added by the schema work). Every other value must match to the last digit.
 # Both builds run in the same scratch folder, so paths printed in the output
@@ -38,7 +38,7 @@ capture() {
       python3 - "$file.raw" "$file" "$line" <<'PY'
 import json, sys
 raw, out, line = sys.argv[1], sys.argv[2], sys.argv[3]
-VOLATILE_SUFFIX = ("wall_s", "_per_s", "elapsed_s")
+VOLATILE_SUFFIX = ("wall_s", "_per_s", "_per_second", "elapsed_s", "wall_seconds")
 VOLATILE = {"version", "options", "wall_seconds", "steps_per_s", "seconds_per_step"}
 def clean(v):
     if isinstance(v, dict):
