@@ -33,3 +33,8 @@ if(TARGET grft_exe)
     GRFT_TEST_CACHE_DIR="${CMAKE_CURRENT_BINARY_DIR}/dem-test-cache")
   add_dependencies(test_dem_lammps_cli grft_exe)
 endif()
+# The drag table in the library (issue 16): layout, resumable sweep, import
+# in the same layout; the content-keyed bed cache; the time-step rule.
+add_grft_test(test_dem_drag_table SOURCES drag_table_test.cpp DEPENDS grft::dem)
+target_compile_definitions(test_dem_drag_table PRIVATE
+  GRFT_TEST_CACHE_DIR="${CMAKE_CURRENT_BINARY_DIR}/dem-test-cache")

@@ -70,3 +70,65 @@ TEST(DemLammpsCli, ExportRunImportGivesTheFitTable) {
   EXPECT_EQ(t.Meta("medium"), "plastic-6mm");
   EXPECT_EQ(t.Meta("engine"), "lammps");
 }
+
+// grft dem validate reads --box with the parser of grft dem bed and repose
+// (dem_cli_util.hpp: LXxLYxLZ, each side in [1e-4, 100] m), and --set with
+// the one NAME=VALUE parser of grft dem run and table.
+TEST(DemLammpsCli, OneBoxParserAndOneSetParser) {
+  const fs::path d = fs::temp_directory_path() / "grft_lammps_cli_box";
+  fs::remove_all(d);
+  fs::create_directories(d);
+  const std::string out =
+      " --medium " + grft::dem::testing::MediumPath("plastic-6mm") + " --out " + (d / "s.csv").string();
+  Out o = Sh("dem validate impact --box 0.1x0.1" + out);
+  EXPECT_EQ(o.rc, 2);
+  EXPECT_EQ(o.text, "grft: error: --box = '0.1x0.1' must be LXxLYxLZ in metres, e.g. 0.30x0.15x0.12\n");
+  o = Sh("dem validate osc-rod --box 0.1x0.1x0.1m" + out);  // trailing text: refused too
+  EXPECT_EQ(o.rc, 2);
+  EXPECT_NE(o.text.find("must be LXxLYxLZ in metres"), std::string::npos) << o.text;
+  o = Sh("dem validate impact --box 0.1x0.1x200" + out);
+  EXPECT_EQ(o.rc, 2);
+  EXPECT_EQ(o.text, "grft: error: --box side (m) = 200 is outside [0.0001, 100]\n");
+  o = Sh("dem bed --medium " + grft::dem::testing::MediumPath("plastic-6mm") +
+         " --box 0.1x0.1x200 --out " + (d / "b.grftbed").string());
+  EXPECT_EQ(o.text, "grft: error: --box side (m) = 200 is outside [0.0001, 100]\n");
+  o = Sh("dem export-lammps " + Scene() + " --out " + d.string() + " --set depth=0.02");
+  EXPECT_EQ(o.rc, 2);
+  EXPECT_NE(o.text.find("--set 'depth=0.02': 'depth' is not one of psi_deg, alpha_deg, depth_m"),
+            std::string::npos)
+      << o.text;
+  EXPECT_FALSE(fs::exists(d / "s.csv"));
+  fs::remove_all(d);
+}
+
+// --bed-cache of grft dem validate is the content-keyed folder of the other
+// dem commands: another bed option (here the seed) makes another bed file,
+// and the same options reuse theirs (the same result, bit for bit).
+TEST(DemLammpsCli, ValidateCachesBedsByContent) {
+  const fs::path d = fs::temp_directory_path() / "grft_lammps_cli_cache";
+  fs::remove_all(d);
+  fs::create_directories(d);
+  const std::string common = "dem validate impact --medium " +
+                             grft::dem::testing::MediumPath("plastic-6mm") +
+                             " --box 0.07x0.07x0.03 --duration-s 0.004 --sample-every 5 --quiet "
+                             "--bed-cache " + (d / "beds").string();
+  auto run = [&](int seed, const std::string& name) {
+    const Out o = Sh(common + " --seed " + std::to_string(seed) + " --out " + (d / name).string());
+    EXPECT_EQ(o.rc, 0) << o.text;
+    return grft::ReadFile(d / name);
+  };
+  auto beds = [&] {
+    std::size_t n = 0;
+    for (const auto& e : fs::directory_iterator(d / "beds")) n += e.path().extension() == ".grftbed";
+    return n;
+  };
+  const std::string a = run(1, "a.csv");
+  EXPECT_EQ(beds(), 1u);
+  const std::string b = run(2, "b.csv");
+  EXPECT_EQ(beds(), 2u);
+  EXPECT_NE(a, b);
+  const std::string a2 = run(1, "a2.csv");
+  EXPECT_EQ(beds(), 2u);
+  EXPECT_EQ(a2, a);
+  fs::remove_all(d);
+}

@@ -339,7 +339,7 @@ TEST(DemLammps, FreeSphereImpactAgrees) {
   o.bed.steps_per_contact = 10;
   o.bed.ke_threshold = 1e-3;
   o.bed.max_settle_time_s = 0.6;
-  o.bed_cache = std::string(GRFT_TEST_CACHE_DIR) + "/lammps-impact-bed.grftbed";
+  o.bed_cache = GRFT_TEST_CACHE_DIR;  // keyed by the bed's options (bed_cache.hpp)
   o.speed_m_s = 1.4;
   o.duration_s = 0.015;
   PreparedRun run = SetUpSphereImpact(o);

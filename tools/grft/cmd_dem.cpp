@@ -24,6 +24,7 @@
 #include "grft/core/table.hpp"
 #include "grft/core/error.hpp"
 #include "grft/dem/bed.hpp"
+#include "grft/dem/drag_table.hpp"
 #include "grft/dem/experiment.hpp"
 #include "grft/dem/io.hpp"
 #include "grft/dem/run.hpp"
@@ -114,10 +115,10 @@ void RunBed(const BedFlags& f) {
   if (dem::InterruptRequested()) {
     const std::string ck = f.out + ".ckpt";
     dem::SaveState(sim, dem::StateKind::CHECKPOINT, ck);
-    std::cerr << "grft: interrupted; the unfinished bed was written to " << ck
-              << " (continue it with: grft dem run " << ck << " --steps N --out " << f.out
-              << ")\n";
-    std::exit(130);
+    throw ExitRequest(kInterruptedExitStatus,
+                      "interrupted; the unfinished bed was written to " + ck +
+                          " (continue it with: grft dem run " + ck + " --steps N --out " + f.out +
+                          ")");
   }
   dem::SaveState(sim, dem::StateKind::BED, f.out);
   if (!f.vtk.empty()) dem::WriteVtk(sim, f.vtk);
@@ -179,9 +180,10 @@ void RunRun(const RunFlags& f) {
   dem::InstallInterruptHandlers();
   const dem::RunResult r = dem::Run(sim, ro);
   if (r.status == dem::RunStatus::INTERRUPTED) {
-    std::cerr << "grft: " << r.message << " (resume with: grft dem run " << ro.checkpoint_path
-              << " --steps " << (f.steps - r.steps_done) << " --out " << f.out << ")\n";
-    std::exit(130);
+    throw ExitRequest(kInterruptedExitStatus,
+                      r.message + " (resume with: grft dem run " + ro.checkpoint_path +
+                          " --steps " + std::to_string(f.steps - r.steps_done) + " --out " +
+                          f.out + ")");
   }
   dem::SaveState(sim, st.kind, f.out);
   const dem::BedInfo info = dem::MeasureBed(sim);
@@ -199,24 +201,6 @@ void RunRun(const RunFlags& f) {
 // Experiments (issue 8): grft dem run SCENE.toml, grft dem table.
 
 constexpr const char* kGrftVersion = "grft " GRFT_VERSION;
-
-// "NAME=VALUE" → (name, value).
-std::pair<std::string, double> ParseSet(const std::string& s, const std::string& flag) {
-  const auto eq = s.find('=');
-  if (eq == std::string::npos || eq == 0)
-    throw Error(flag + " '" + s + "': expected NAME=VALUE, e.g. psi_deg=30");
-  const std::string name = s.substr(0, eq), val = s.substr(eq + 1);
-  char* end = nullptr;
-  const double v = std::strtod(val.c_str(), &end);
-  if (val.empty() || end != val.c_str() + val.size() || !std::isfinite(v))
-    throw Error(flag + " '" + s + "': '" + val + "' is not a number");
-  bool known = false;
-  for (const auto& k : dem::SweepableParameters()) known = known || k == name;
-  if (!known)
-    throw Error(flag + " '" + s + "': '" + name +
-                "' is not one of psi_deg, alpha_deg, depth_m, speed_m_s, beta_deg, gamma_deg");
-  return {name, v};
-}
 
 nlohmann::json ExperimentJson(const dem::ExperimentScene& sc, const dem::PreparedExperiment& prep,
                               const dem::ExperimentResult& r) {
@@ -276,7 +260,7 @@ void RunExperimentScene(const RunFlags& f) {
                 "scene runs its own motion (use --series to keep the force time series)");
   dem::ExperimentScene sc = dem::LoadExperimentScene(f.state);
   for (const auto& s : f.set) {
-    const auto [name, v] = ParseSet(s, "--set");
+    const auto [name, v] = dem::ParseParameterSetting(s, "--set");
     dem::SetSweptParameter(&sc, name, v);
   }
   if (f.threads_set) RequireInRange(f.threads, 1, 256, "--threads");
@@ -290,10 +274,8 @@ void RunExperimentScene(const RunFlags& f) {
   try {
     prepared.emplace(dem::SetUpExperiment(sc, so));
   } catch (const Error&) {
-    if (dem::InterruptRequested()) {
-      std::cerr << "grft: interrupted during the set-up (nothing written)\n";
-      std::exit(130);
-    }
+    if (dem::InterruptRequested())
+      throw ExitRequest(kInterruptedExitStatus, "interrupted during the set-up (nothing written)");
     throw;
   }
   dem::PreparedExperiment& prep = *prepared;
@@ -302,8 +284,7 @@ void RunExperimentScene(const RunFlags& f) {
   ro.label = sc.name;
   const dem::ExperimentResult r = dem::RunExperiment(prep, ro);
   if (r.status == dem::ExperimentStatus::INTERRUPTED) {
-    std::cerr << "grft: " << r.message << " (nothing written)\n";
-    std::exit(130);
+    throw ExitRequest(kInterruptedExitStatus, r.message + " (nothing written)");
   }
   if (!f.series.empty()) WriteSeries(r, prep.body->shape(), f.series);
   if (f.json) {
@@ -315,86 +296,6 @@ void RunExperimentScene(const RunFlags& f) {
               << " %, " << r.particles << " grains (" << r.removed_particles << " removed), bed "
               << prep.bed_path << ", phi " << FormatNumber(prep.volume_fraction) << "\n";
   }
-}
-
-// Columns of a table row: (column, quantity, is_std).
-struct ColumnSpec {
-  std::string column, quantity;
-  bool is_std;
-};
-
-std::vector<ColumnSpec> KindColumns(dem::ExperimentKind k) {
-  auto pair = [](std::vector<ColumnSpec>* v, const std::string& c1, const std::string& q1,
-                 const std::string& c2, const std::string& q2, const std::string& s1,
-                 const std::string& s2) {
-    v->push_back({c1, q1, false});
-    v->push_back({c2, q2, false});
-    v->push_back({s1, q1, true});
-    v->push_back({s2, q2, true});
-  };
-  std::vector<ColumnSpec> v;
-  if (k == dem::ExperimentKind::ROD_DRAG) {
-    pair(&v, "F_perp_N", "F_perp_side_N", "F_par_N", "F_par_side_N", "F_perp_std_N", "F_par_std_N");
-    pair(&v, "F_perp_cap_N", "F_perp_cap_N", "F_par_cap_N", "F_par_cap_N", "F_perp_cap_std_N",
-         "F_par_cap_std_N");
-    pair(&v, "F_perp_total_N", "F_perp_total_N", "F_par_total_N", "F_par_total_N",
-         "F_perp_total_std_N", "F_par_total_std_N");
-    v.push_back({"F_z_N", "F_z_total_N", false});
-    v.push_back({"F_z_std_N", "F_z_total_N", true});
-  } else if (k == dem::ExperimentKind::PLATE_DRAG) {
-    pair(&v, "sigma_Pa", "sigma_Pa", "tau_Pa", "tau_Pa", "sigma_std_Pa", "tau_std_Pa");
-    v.push_back({"mu_peff", "mu_peff", false});
-    v.push_back({"mu_peff_std", "mu_peff", true});
-    pair(&v, "f_x_Pa", "f_x_Pa", "f_z_Pa", "f_z_Pa", "f_x_std_Pa", "f_z_std_Pa");
-    pair(&v, "F_x_N", "F_x_total_N", "F_z_N", "F_z_total_N", "F_x_std_N", "F_z_std_N");
-  } else if (k == dem::ExperimentKind::PLATE_INTRUSION) {
-    pair(&v, "alpha_x_N_m3", "alpha_x_N_m3", "alpha_z_N_m3", "alpha_z_N_m3", "alpha_x_std_N_m3",
-         "alpha_z_std_N_m3");
-    pair(&v, "F_x_N", "F_x_N", "F_z_N", "F_z_N", "F_x_std_N", "F_z_std_N");
-    // The mean centre depth in the window ("depth_m" is the target, a key).
-    v.push_back({"depth_mean_m", "depth_m", false});
-  } else {
-    pair(&v, "F_x_N", "F_x_N", "F_z_N", "F_z_N", "F_x_std_N", "F_z_std_N");
-  }
-  return v;
-}
-
-// The key columns of a row: the swept parameters in --sweep order, then the
-// kind's angles that are not swept (rod psi_deg, plate alpha_deg,
-// plate_intrusion beta_deg and gamma_deg). For one sweep of the older kinds
-// this is the layout they always had.
-std::vector<std::string> KeyColumns(const dem::ExperimentScene& sc,
-                                    const std::vector<std::string>& swept) {
-  std::vector<std::string> c = swept;
-  for (const auto& a : dem::KindAngleParameters(sc.kind))
-    if (std::find(c.begin(), c.end(), a) == c.end()) c.push_back(a);
-  return c;
-}
-
-std::vector<std::string> TableColumns(const dem::ExperimentScene& sc,
-                                      const std::vector<std::string>& swept) {
-  std::vector<std::string> c = KeyColumns(sc, swept);
-  for (const auto& s : KindColumns(sc.kind)) c.push_back(s.column);
-  for (const char* d : {"drift_rel", "particles", "removed_particles", "window_start_s",
-                        "window_end_s", "wall_s"})
-    c.push_back(d);
-  return c;
-}
-
-std::vector<double> TableRow(const dem::ExperimentScene& sc, const std::vector<std::string>& swept,
-                             const dem::ExperimentResult& r) {
-  std::vector<double> row;
-  for (const auto& k : KeyColumns(sc, swept)) row.push_back(dem::GetSweptParameter(sc, k));
-  for (const auto& s : KindColumns(sc.kind)) {
-    const dem::BlockAverage& b = r.Get(s.quantity);
-    // grft fit needs std > 0; a block SE of exactly zero (a force that is
-    // identically zero) is floored at 1e-9 of the unit.
-    row.push_back(s.is_std ? std::max(b.standard_error, 1e-9) : b.mean);
-  }
-  row.insert(row.end(), {r.drift_rel, static_cast<double>(r.particles),
-                         static_cast<double>(r.removed_particles), r.window_start_s,
-                         r.window_end_s, r.wall_seconds});
-  return row;
 }
 
 // "FROM:TO:STEP" or a list "V1,V2,..." (strictly increasing).
@@ -433,320 +334,81 @@ std::string FmtList(const std::vector<double>& v) {
   return s;
 }
 
-struct Sweep {
-  std::string name, spec;       ///< spec: the whole NAME=... argument
-  std::vector<double> values;
-};
-
-// The rows of a table: the Cartesian product of the sweeps, the first sweep
-// varying slowest (row-major over the --sweep order).
-std::vector<std::vector<double>> SweepProduct(const std::vector<Sweep>& sweeps) {
-  std::vector<std::vector<double>> rows{{}};
-  for (const Sweep& s : sweeps) {
-    std::vector<std::vector<double>> next;
-    for (const auto& r : rows)
-      for (double v : s.values) {
-        next.push_back(r);
-        next.back().push_back(v);
-      }
-    rows = std::move(next);
-  }
-  return rows;
-}
-
-// "psi_deg=30" or "beta_deg=-60, gamma_deg=90".
-std::string RowLabel(const std::vector<Sweep>& sweeps, const std::vector<double>& vals) {
-  std::string s;
-  for (std::size_t i = 0; i < sweeps.size(); ++i)
-    s += (i ? ", " : "") + sweeps[i].name + "=" + FormatNumber(vals[i]);
-  return s;
-}
-
+// grft dem table: flags to a plan and options, dem::RunDragTable
+// (lib/grft/dem/drag_table.hpp) computes and writes, progress and summary here.
 void RunTable(const TableFlags& f) {
   // Validate everything before computing.
   dem::ExperimentScene base = dem::LoadExperimentScene(f.scene);
   for (const auto& s : f.set) {
-    const auto [name, v] = ParseSet(s, "--set");
+    const auto [name, v] = dem::ParseParameterSetting(s, "--set");
     dem::SetSweptParameter(&base, name, v);
   }
-  std::vector<Sweep> sweeps;
+  std::vector<dem::DragTableSweep> sweeps;
   for (const std::string& arg : f.sweep) {
     const auto eq = arg.find('=');
     if (eq == std::string::npos)
       throw Error("--sweep '" + arg + "': expected NAME=FROM:TO:STEP, e.g. psi_deg=0:90:10");
-    Sweep s;
+    dem::DragTableSweep s;
     s.name = arg.substr(0, eq);
     s.spec = arg;
-    for (const Sweep& o : sweeps)
+    for (const auto& o : sweeps)
       if (o.name == s.name) throw Error("--sweep " + s.name + " is given twice");
     s.values = ParseSweepValues(arg.substr(eq + 1), "--sweep " + s.name);
     sweeps.push_back(std::move(s));
   }
-  if (sweeps.empty()) throw Error("--sweep is required");
-  std::vector<std::string> swept;
-  for (const Sweep& s : sweeps) swept.push_back(s.name);
-  const std::vector<std::vector<double>> combos = SweepProduct(sweeps);
-  auto scene_at = [&](const std::vector<double>& vals) {
-    dem::ExperimentScene t = base;
-    for (std::size_t i = 0; i < sweeps.size(); ++i)
-      dem::SetSweptParameter(&t, sweeps[i].name, vals[i]);  // throws for a bad name or value
-    return t;
-  };
-  for (const auto& vals : combos) {
-    const dem::ExperimentScene t = scene_at(vals);
-    std::string err;
-    if (!t.IsValid(&err)) throw Error("--sweep " + RowLabel(sweeps, vals) + ": " + err);
-  }
+  const dem::DragTablePlan plan = dem::PlanDragTable(base, std::move(sweeps), "--sweep");
   if (std::filesystem::path(f.out).extension() != ".csv")
     throw Error("--out " + f.out + ": the table must end in .csv");
   CheckOutPath(f.out, "--out");
   if (f.threads_set) RequireInRange(f.threads, 1, 256, "--threads");
-  const std::vector<std::string> cols = TableColumns(base, swept);
-  const std::string sidecar = f.out + ".partial.csv";
-  const std::string set_str = [&] {
-    std::string s;
-    for (const auto& x : f.set) s += (s.empty() ? "" : " ") + x;
-    return s;
-  }();
-  const std::string sweep_str = [&] {
-    std::string s;
-    for (const auto& x : f.sweep) s += (s.empty() ? "" : " ") + x;
-    return s;
-  }();
 
-  // Resume: rows completed earlier with the same scene file, swept parameters
-  // and overrides are reused by value (so a sweep may also be refined or
-  // coarsened: only its missing rows are computed).
-  Table done(cols);
-  if (std::filesystem::exists(sidecar)) {
-    Table old = ReadCsv(sidecar);
-    if (old.Meta("scene_hash") != base.text_hash || old.Meta("set") != set_str ||
-        old.columns() != cols)
-      throw Error(sidecar + ": a partial table from a different scene, swept parameter or --set "
-                  "(scene_hash " + old.Meta("scene_hash") + " vs " + base.text_hash + ", set '" +
-                  old.Meta("set") + "' vs '" + set_str + "'); delete it to start over");
-    done = old;
-  }
-  // A row is identified by its swept values (the first columns).
-  auto same = [](double a, double b) { return std::fabs(a - b) <= 1e-9 * std::max(1.0, std::fabs(b)); };
-  auto find_row = [&](const std::vector<double>& vals) -> long {
-    for (std::size_t r = 0; r < done.rows(); ++r) {
-      bool match = true;
-      for (std::size_t c = 0; c < vals.size() && match; ++c) match = same(done.At(r, c), vals[c]);
-      if (match) return static_cast<long>(r);
-    }
-    return -1;
-  };
-  dem::SetUpOptions so;
-  so.cache_dir = f.bed_cache;
-  so.threads = f.threads_set ? f.threads : -1;
-  so.progress = !f.quiet;
+  dem::DragTableOptions o;
+  o.out = f.out;
+  o.set = f.set;
+  o.set_up.cache_dir = f.bed_cache;
+  o.set_up.threads = f.threads_set ? f.threads : -1;
+  o.set_up.progress = !f.quiet;
+  o.progress = !f.quiet;
+  o.grft_version = kGrftVersion;
+  o.command_line = f.command_line;
+  if (!f.quiet)
+    o.on_row = [&plan](const dem::DragTableRowDone& d) {
+      const std::string row = plan.sweeps.size() == 1
+                                  ? plan.swept[0] + " = " + FormatNumber(plan.rows[d.row][0])
+                                  : plan.RowLabel(d.row);
+      std::cerr << "[" << plan.base.name << "] row " << row << " done ("
+                << FormatNumber(d.wall_seconds) << " s)\n";
+    };
   dem::InstallInterruptHandlers();
-  auto interrupted = [&]() {
-    std::cerr << "grft: interrupted; " << done.rows() << " completed rows are kept in "
-              << sidecar << " (rerun the same command to resume)\n";
-    std::exit(130);
-  };
-  // Metadata (from the first row's set-up, or kept in the sidecar).
-  const dem::IntruderSpec& in = base.intruder;
-  long computed = 0, skipped = 0;
-  double dt = 0.0, phi = -1.0;
-  long bed_n = 0;
-  std::string bed_path;
-  bool any_missing = false;
-  for (const auto& vals : combos) any_missing = any_missing || find_row(vals) < 0;
-  if (base.kind == dem::ExperimentKind::PLATE_INTRUSION && any_missing) {
-    // The path of every row against the measured surface of the bed (the
-    // validation above used the fill height), so that no row fails midway.
-    std::string path;
-    dem::Simulation bed = [&] {
-      try {
-        return dem::LoadOrPrepareBed(base, so, &path);
-      } catch (const Error&) {
-        if (dem::InterruptRequested()) interrupted();
-        throw;
-      }
-    }();
-    const double surface = dem::MeasureBed(bed).height_m;
-    for (const auto& vals : combos) {
-      std::string err;
-      if (!dem::CheckPlateIntrusionPath(scene_at(vals), surface, bed.scene().box_m.x,
-                                        bed.scene().box_m.y, 2.0 * bed.scene().MaxRadius(), &err))
-        throw Error("--sweep " + RowLabel(sweeps, vals) + ": " + err + " (bed surface measured at " +
-                    FormatNumber(surface) + " m in " + path + ")");
-    }
-  }
-  for (std::size_t i = 0; i < combos.size(); ++i) {
-    const std::vector<double>& vals = combos[i];
-    if (find_row(vals) >= 0) {
-      ++skipped;
-      continue;
-    }
-    dem::ExperimentScene sc = scene_at(vals);
-    std::optional<dem::PreparedExperiment> prepared;
-    try {
-      prepared.emplace(dem::SetUpExperiment(sc, so));
-    } catch (const Error&) {
-      if (dem::InterruptRequested()) interrupted();
-      throw;
-    }
-    dem::PreparedExperiment& prep = *prepared;
-    dt = prep.sim.dt();
-    phi = prep.volume_fraction;
-    bed_n = prep.bed_particles;
-    bed_path = prep.bed_path;
-    dem::RunExperimentOptions ro;
-    ro.progress = !f.quiet;
-    ro.label = sc.name + " " + RowLabel(sweeps, vals) + " (" + std::to_string(i + 1) + "/" +
-               std::to_string(combos.size()) + ")";
-    const dem::ExperimentResult r = dem::RunExperiment(prep, ro);
-    if (r.status == dem::ExperimentStatus::INTERRUPTED) interrupted();
-    done.AddRow(TableRow(sc, swept, r));
-    done.SetMeta("scene_hash", base.text_hash);
-    done.SetMeta("sweep", sweep_str);
-    done.SetMeta("set", set_str);
-    done.SetMeta("volume_fraction", FormatNumber(phi));
-    // Kept so that a table finished from the sidecar alone has them too.
-    done.SetMeta("dt_s", FormatNumber(dt));
-    done.SetMeta("bed_particles", std::to_string(bed_n));
-    WriteCsv(done, sidecar);  // atomic: a row is either complete or absent
-    ++computed;
-    if (!f.quiet)
-      std::cerr << "[" << sc.name << "] row " << (sweeps.size() == 1 ? swept[0] + " = " + FormatNumber(vals[0])
-                                                                  : RowLabel(sweeps, vals))
-                << " done (" << FormatNumber(r.wall_seconds) << " s)\n";
-  }
-  if (phi < 0 && done.HasMeta("volume_fraction")) phi = std::stod(done.Meta("volume_fraction"));
-  if (dt <= 0 && done.HasMeta("dt_s")) dt = std::stod(done.Meta("dt_s"));
-  if (bed_n <= 0 && done.HasMeta("bed_particles")) bed_n = std::stol(done.Meta("bed_particles"));
-  auto is_swept = [&](const std::string& n) {
-    return std::find(swept.begin(), swept.end(), n) != swept.end();
-  };
-
-  // The final table: rows in sweep order, metadata first.
-  Table out(cols);
-  auto add_meta = [&](Table* t) {
-    t->SetMeta("source", "DEM: grft dem table (lib/grft/dem/experiment.cpp, thesis Sec. 3.2, Eq. 29)");
-    t->SetMeta("synthetic", "false");
-    t->SetMeta("kind", dem::ExperimentKindToString(base.kind));
-    t->SetMeta("scene", base.source);
-    t->SetMeta("scene_hash", base.text_hash);
-    t->SetMeta("sweep", sweep_str);
-    if (!set_str.empty()) t->SetMeta("set", set_str);
-    t->SetMeta("grft_version", kGrftVersion);
-    t->SetMeta("medium", base.bed.prepared() ? base.bed.medium.name : "(saved bed " + base.bed.file + ")");
-    if (base.bed.prepared()) {
-      t->SetMeta("packing", dem::PackingToString(base.bed.packing));
-      t->SetMeta("bed_seed", std::to_string(base.bed.seed));
-      t->SetMeta("box_m", FormatNumber(base.bed.lx_m) + " x " + FormatNumber(base.bed.ly_m) +
-                              " x " + FormatNumber(base.bed.height_m));
-    } else {
-      t->SetMeta("bed_file", base.bed.file);
-    }
-    if (phi >= 0) t->SetMeta("volume_fraction", FormatNumber(phi));
-    if (bed_n > 0) t->SetMeta("bed_particles", std::to_string(bed_n));
-    if (!is_swept("depth_m")) t->SetMeta("depth_m", FormatNumber(in.depth_m));
-    if (!is_swept("speed_m_s")) t->SetMeta("speed_m_s", FormatNumber(base.motion.speed_m_s));
-    t->SetMeta("travel_m", FormatNumber(base.motion.travel_m));
-    t->SetMeta("average_from_m", FormatNumber(base.motion.AverageFrom()));
-    t->SetMeta("shape", in.shape);
-    if (in.shape == "box") {
-      t->SetMeta("rod_width_m", FormatNumber(in.width_m));
-      t->SetMeta("rod_height_m", FormatNumber(in.height_m > 0 ? in.height_m : in.width_m));
-      t->SetMeta("rod_length_m", FormatNumber(in.length_m));
-    } else if (in.shape == "plate") {
-      t->SetMeta("plate_width_m", FormatNumber(in.width_m));
-      t->SetMeta("plate_length_m", FormatNumber(in.length_m));
-      t->SetMeta("plate_thickness_m", FormatNumber(in.thickness_m));
-    } else {
-      t->SetMeta("radius_m", FormatNumber(in.radius_m));
-      t->SetMeta("length_m", FormatNumber(in.length_m));
-    }
-    if (base.kind == dem::ExperimentKind::ROD_DRAG && !is_swept("psi_deg"))
-      t->SetMeta("psi_deg", FormatNumber(in.psi_deg));
-    if (base.kind == dem::ExperimentKind::PLATE_DRAG && !is_swept("alpha_deg"))
-      t->SetMeta("alpha_deg", FormatNumber(in.alpha_deg));
-    if (base.kind == dem::ExperimentKind::PLATE_INTRUSION) {
-      if (!is_swept("beta_deg")) t->SetMeta("beta_deg", FormatNumber(in.beta_deg));
-      if (!is_swept("gamma_deg")) t->SetMeta("gamma_deg", FormatNumber(base.motion.gamma_deg));
-      t->SetMeta("plate_area_m2", FormatNumber(in.length_m * in.width_m));
-      t->SetMeta("conventions",
-                 "Li et al. 2013: plate tangent t = (cos beta, 0, sin beta) along its length, "
-                 "width along lab y; velocity v = speed (cos gamma, 0, -sin gamma); z up");
-      t->SetMeta("columns",
-                 "alpha_z_N_m3 = F_z / (A z_c) (up), alpha_x_N_m3 = -F_x / (A z_c) (> 0 opposing "
-                 "+x), per sample, F the total force of the grains on the plate (all faces), "
-                 "A = plate_length_m x plate_width_m (one face), z_c the instantaneous depth of "
-                 "the plate centre; depth_mean_m its mean in the window (centre at depth_m at "
-                 "the middle of the window)");
-    }
-    t->SetMeta("mu_body", in.mu_body >= 0 ? FormatNumber(in.mu_body)
-                                          : (base.bed.prepared() ? FormatNumber(base.bed.medium.mu_body)
-                                                                 : std::string("medium's")));
-    if (dt > 0) t->SetMeta("dt_s", FormatNumber(dt));
-    t->SetMeta("averaging", "block average over the steady window (travel >= average_from_m), " +
-                                std::to_string(base.run.blocks) + " blocks; *_std_* = standard error");
-    t->SetMeta("command", f.command_line);
-  };
-  add_meta(&out);
-  if (base.kind == dem::ExperimentKind::ROD_DRAG) {
-    out.SetMeta("part", "sidewall");
-    out.SetMeta("columns", "F_perp_N, F_par_N: sidewalls (Eq. 13); *_cap_*: the leading end cap in "
-                           "the rod frame (par along the axis); *_total_*: the whole rod");
-  }
-  for (const auto& vals : combos) {
-    const long r = find_row(vals);
-    if (r < 0) continue;
-    std::vector<double> row(cols.size());
-    for (std::size_t c = 0; c < cols.size(); ++c) row[c] = done.At(static_cast<std::size_t>(r), c);
-    out.AddRow(row);
-  }
-  WriteCsv(out, f.out);
-  std::string endcap;
-  if (base.kind == dem::ExperimentKind::ROD_DRAG && swept.size() == 1 && swept[0] == "psi_deg") {
-    // The end-cap part as its own drag table (grft fit --model eq13 --part endcap).
-    Table cap({"psi_deg", "F_perp_N", "F_par_N", "F_perp_std_N", "F_par_std_N"});
-    add_meta(&cap);
-    cap.SetMeta("part", "endcap");
-    cap.SetMeta("columns", "the leading end cap in the rod frame: F_par_N along the rod axis, "
-                           "F_perp_N across it (docs/fit.md, eq13 --part endcap)");
-    for (std::size_t r = 0; r < out.rows(); ++r)
-      cap.AddRow({out.At(r, out.ColumnIndex("psi_deg")), out.At(r, out.ColumnIndex("F_perp_cap_N")),
-                  out.At(r, out.ColumnIndex("F_par_cap_N")),
-                  out.At(r, out.ColumnIndex("F_perp_cap_std_N")),
-                  out.At(r, out.ColumnIndex("F_par_cap_std_N"))});
-    std::string stem = f.out.substr(0, f.out.size() - 4);
-    endcap = stem + "-endcap.csv";
-    WriteCsv(cap, endcap);
-  }
-  // The sidecar goes once every row it holds is in the output; rows of
-  // values outside this sweep keep it (they are reused by a later sweep).
-  const bool extra_rows = done.rows() > out.rows();
-  if (!extra_rows) std::filesystem::remove(sidecar);
+  const dem::DragTableResult r = dem::RunDragTable(plan, o);
+  if (r.status == dem::DragTableStatus::INTERRUPTED)
+    throw ExitRequest(kInterruptedExitStatus,
+                      r.message + " (rerun the same command to resume)");
   if (f.json) {
     nlohmann::json j;
-    j["out"] = f.out;
-    if (!endcap.empty()) j["endcap_out"] = endcap;
-    j["rows"] = out.rows();
-    j["computed_rows"] = computed;
-    j["resumed_rows"] = skipped;
-    if (sweeps.size() == 1) {
+    j["out"] = r.out;
+    if (!r.endcap_out.empty()) j["endcap_out"] = r.endcap_out;
+    j["rows"] = r.rows;
+    j["computed_rows"] = r.computed_rows;
+    j["resumed_rows"] = r.resumed_rows;
+    if (plan.sweeps.size() == 1) {
       j["sweep"] = f.sweep[0];
     } else {
       j["sweep"] = f.sweep;
     }
-    j["bed"] = bed_path;
-    j["volume_fraction"] = JsonNumber(phi);
-    j["columns"] = cols;
+    j["bed"] = r.bed_path;
+    j["volume_fraction"] = JsonNumber(r.volume_fraction);
+    j["columns"] = r.columns;
     std::cout << j.dump(2) << "\n";
   } else {
     std::string what;
-    for (const Sweep& s : sweeps) what += (what.empty() ? "" : " x ") + s.name + " = " + FmtList(s.values);
-    std::cout << "wrote " << f.out << " (" << out.rows() << " rows: " << computed << " computed, "
-              << skipped << " resumed; " << what << ")\n";
-    if (!endcap.empty()) std::cout << "wrote " << endcap << " (end-cap part)\n";
-    if (extra_rows)
-      std::cout << "kept " << sidecar << ": it holds " << (done.rows() - out.rows())
+    for (const auto& s : plan.sweeps)
+      what += (what.empty() ? "" : " x ") + s.name + " = " + FmtList(s.values);
+    std::cout << "wrote " << r.out << " (" << r.rows << " rows: " << r.computed_rows
+              << " computed, " << r.resumed_rows << " resumed; " << what << ")\n";
+    if (!r.endcap_out.empty()) std::cout << "wrote " << r.endcap_out << " (end-cap part)\n";
+    if (r.sidecar_kept)
+      std::cout << "kept " << r.sidecar << ": it holds " << (r.kept_rows - r.rows)
                 << " rows outside this sweep\n";
   }
 }

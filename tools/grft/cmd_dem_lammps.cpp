@@ -14,9 +14,11 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_common.hpp"
+#include "dem_cli_util.hpp"
 #include "commands.hpp"
 #include "grft/core/error.hpp"
 #include "grft/core/table.hpp"
+#include "grft/dem/drag_table.hpp"
 #include "grft/dem/experiment.hpp"
 #include "grft/dem/lammps.hpp"
 #include "grft/dem/lammps_validate.hpp"
@@ -37,15 +39,8 @@ struct SceneFlags {
 dem::ExperimentScene LoadScene(const SceneFlags& f) {
   dem::ExperimentScene sc = dem::LoadExperimentScene(f.scene);
   for (const auto& s : f.set) {
-    const auto eq = s.find('=');
-    if (eq == std::string::npos || eq == 0)
-      throw Error("--set '" + s + "': expected NAME=VALUE, e.g. psi_deg=30");
-    char* end = nullptr;
-    const std::string val = s.substr(eq + 1);
-    const double v = std::strtod(val.c_str(), &end);
-    if (val.empty() || end != val.c_str() + val.size() || !std::isfinite(v))
-      throw Error("--set '" + s + "': '" + val + "' is not a number");
-    dem::SetSweptParameter(&sc, s.substr(0, eq), v);
+    const auto [name, v] = dem::ParseParameterSetting(s, "--set");
+    dem::SetSweptParameter(&sc, name, v);
   }
   if (sc.kind == dem::ExperimentKind::PLATE_INTRUSION)  // refused before any bed is made
     throw Error(f.scene + ": the LAMMPS export does not support plate_intrusion scenes");
@@ -98,9 +93,7 @@ void ExportCmd(const SceneFlags& f) {
 
 void ImportCmd(const std::string& dir, const std::string& out, bool json) {
   if (out.empty()) throw Error("--out FILE.csv is required");
-  const auto parent = fs::absolute(out).parent_path();
-  if (!fs::is_directory(parent))
-    throw Error("--out = '" + out + "': directory " + parent.string() + " does not exist");
+  CheckOutPath(out, "--out");
   const Table t = dem::ImportLammpsTable(dir);
   WriteCsv(t, out);
   if (json) {
@@ -161,16 +154,7 @@ struct ValidateFlags {
 dem::BedOptions BedFrom(const ValidateFlags& f) {
   dem::BedOptions b;
   b.medium = dem::LoadMedium(f.medium);
-  double v[3];
-  char x1 = 0, x2 = 0;
-  std::istringstream is(f.box);
-  is >> v[0] >> x1 >> v[1] >> x2 >> v[2];
-  if (!is || x1 != 'x' || x2 != 'x')
-    throw Error("--box = '" + f.box + "' must be LXxLYxLZ in metres, e.g. 0.12x0.14x0.06");
-  for (double d : v) RequireInRange(d, 1e-3, 10.0, "--box side (m)");
-  b.lx_m = v[0];
-  b.ly_m = v[1];
-  b.height_m = v[2];
+  ParseBox(f.box, &b.lx_m, &b.ly_m, &b.height_m);
   b.seed = f.seed;
   b.threads = f.threads;
   b.steps_per_contact = 10;
@@ -227,9 +211,7 @@ void AnalyzeCmd(const ValidateFlags& f) {
 void ValidateCmd(const std::string& which, const ValidateFlags& f) {
   if (!f.analyze.empty()) return AnalyzeCmd(f);
   if (f.out.empty()) throw Error("--out FILE.csv is required");
-  const auto parent = fs::absolute(f.out).parent_path();
-  if (!fs::is_directory(parent))
-    throw Error("--out = '" + f.out + "': directory " + parent.string() + " does not exist");
+  CheckOutPath(f.out, "--out");
   RequireInRange(static_cast<double>(f.sample_every), 1, 1e6, "--sample-every");
   const std::string lmp = f.lammps ? dem::FindLmp(f.lmp) : "";
   dem::PreparedRun run = [&] {
@@ -381,9 +363,12 @@ void AddDemLammpsCommands(CLI::App& app) {
                    ? "10 cm x 1.6 cm square rod oscillating normal to its axis, x = A sin(2 pi f t)"
                    : "6.35 cm, 385 g sphere dropped into the bed (FREE motion)");
     s->add_option("--medium", vf->medium, "medium TOML")->capture_default_str();
-    s->add_option("--box", vf->box, "bed LXxLYxLZ [m]")->capture_default_str();
+    s->add_option("--box", vf->box, "bed LXxLYxLZ [m], " + std::string(kBoxRangeText))
+        ->capture_default_str();
     s->add_option("--seed", vf->seed, "bed seed")->capture_default_str();
-    s->add_option("--bed-cache", vf->bed_cache, "file to cache the prepared bed in");
+    s->add_option("--bed-cache", vf->bed_cache,
+                  "folder of cached beds, keyed by the bed's options (as for grft dem run; "
+                  "default: not cached)");
     s->add_option("--sample-every", vf->sample_every, "steps per force sample (their mean)")
         ->capture_default_str();
     if (which == "osc-rod") {

@@ -151,8 +151,8 @@ void RunRepose(const ReposeFlags& f) {
     ProgressLine line;  // in place on a terminal, whole lines every 10 s in a log
     auto progress = [&](const dem::ReposeSample& q) {
       if (dem::InterruptRequested()) {  // nothing to keep: no file is written before the end
-        std::fprintf(stderr, "\ngrft: interrupted; nothing was written\n");
-        std::exit(130);
+        std::fprintf(stderr, "\n");  // end the progress line; main() prints the message
+        throw ExitRequest(kInterruptedExitStatus, "interrupted; nothing was written");
       }
       if (f.quiet || !line.Due()) return;
       char buf[256];

@@ -10,12 +10,31 @@
 
 #include <CLI/CLI.hpp>
 
+#include <stdexcept>
+#include <string>
 #include <utility>
 #include <vector>
 
 namespace grft::cli {
 
 using CommandAdder = void (*)(CLI::App&);
+
+/// Thrown by a command that stops on purpose with an exit status of its own
+/// (130 after SIGINT/SIGTERM, what(): what was kept); main() prints
+/// "grft: <what()>" on stderr and returns the status. Commands never call
+/// std::exit: stack objects are unwound and main() stays the one exit.
+class ExitRequest : public std::runtime_error {
+ public:
+  ExitRequest(int status, const std::string& message)
+      : std::runtime_error(message), status_(status) {}
+  int status() const { return status_; }
+
+ private:
+  int status_;
+};
+
+/// The exit status after SIGINT/SIGTERM (128 + SIGINT, as shells report it).
+inline constexpr int kInterruptedExitStatus = 130;
 
 inline std::vector<std::pair<int, CommandAdder>>& CommandRegistry() {
   static std::vector<std::pair<int, CommandAdder>> registry;

@@ -53,6 +53,9 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
+  } catch (const grft::cli::ExitRequest& e) {
+    std::cerr << "grft: " << e.what() << "\n";
+    return e.status();
   } catch (const CLI::ParseError& e) {
     std::cerr << "grft: error: " << grft::OneLineMessage(e.what()) << " (see --help)\n";
     return 2;

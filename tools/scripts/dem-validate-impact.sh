@@ -31,7 +31,7 @@ peaks="$outdir/impact-peaks.csv"
 echo "speed_m_s,peak_grft_g,peak_lammps_g,penetration_grft_m,penetration_lammps_m" > "$peaks.tmp"
 for v in $speeds; do
   name=impact-v$v
-  nice -n 10 "$grft" dem validate impact --bed-cache "$outdir/impact-bed.grftbed" \
+  nice -n 10 "$grft" dem validate impact --bed-cache "$outdir/beds" \
     --speed-m-s "$v" $lammps --out "$outdir/$name.csv" --json --quiet > "$outdir/$name.json"
   python3 - "$outdir/$name.json" "$v" >> "$peaks.tmp" <<'PY'
 import json, sys

@@ -30,7 +30,7 @@ mkdir -p "$outdir"
 for c in "4 0.0159" "1 0.0159" "4 0.0020"; do
   set -- $c
   name=osc-f$1-A$2
-  [[ $run == 1 ]] && nice -n 10 "$grft" dem validate osc-rod --bed-cache "$outdir/osc-bed.grftbed" \
+  [[ $run == 1 ]] && nice -n 10 "$grft" dem validate osc-rod --bed-cache "$outdir/beds" \
     --frequency-hz "$1" --amplitude-m "$2" --cycles 2 $lammps \
     --out "$outdir/$name.csv" --json --quiet > "$outdir/$name.json"
   for e in "" "-lammps"; do

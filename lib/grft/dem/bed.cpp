@@ -8,6 +8,7 @@
 #include "grft/core/error.hpp"
 #include "grft/core/quadrature.hpp"
 #include "grft/dem/run.hpp"
+#include "grft/dem/time_step.hpp"
 
 namespace grft::dem {
 
@@ -179,8 +180,7 @@ Simulation PrepareBed(const BedOptions& o, BedResult* result) {
   const double g = 9.81;
   const double v_max = std::sqrt(2.0 * g * h_place) + 0.1;
   EngineOptions eo;
-  eo.max_impact_speed_m_s = v_max;
-  eo.dt_s = ChooseTimeStep(sc, v_max, o.steps_per_contact);
+  SetTimeStep(sc, v_max, o.steps_per_contact, &eo);
   eo.threads = o.threads;
   eo.min_rows_per_thread = o.min_rows_per_thread;
   sc.mu_pp_override = o.packing == Packing::LOOSE ? o.mu_settle_loose : o.mu_settle_close;

@@ -12,8 +12,10 @@
 #include "grft/core/progress.hpp"
 #include "grft/core/files.hpp"
 #include "grft/core/toml_util.hpp"
+#include "grft/dem/bed_cache.hpp"
 #include "grft/dem/io.hpp"
 #include "grft/dem/run.hpp"
+#include "grft/dem/time_step.hpp"
 
 namespace grft::dem {
 
@@ -216,21 +218,9 @@ BedOptions BedSpec::ToBedOptions(int threads, bool progress) const {
 }
 
 std::string BedSpec::CacheKey() const {
-  // Everything that determines the bed: the medium's values (not its file
-  // name), the box, packing, seed and settling options, the state format
-  // version, the version of the preparation procedure, and the options
+  // Everything that determines the bed (bed_cache.hpp), with the options
   // ToBedOptions fixes for every experiment bed (taken from it, not repeated).
-  std::ostringstream os;
-  os.precision(17);
-  const Medium& m = medium;
-  os << "v" << kStateFormatVersion << ";p" << kBedPreparationVersion << ";" << m.name << ";" << m.hardness_k << ";" << m.damping_gn
-     << ";" << m.mu_pp << ";" << m.mu_body << ";" << m.mu_wall << ";" << m.tangential_damping_ratio
-     << ";" << m.density_kg_m3 << ";" << m.diameter_small_m << ";" << m.diameter_large_m << ";"
-     << m.fraction_large << ";" << lx_m << ";" << ly_m << ";" << height_m << ";"
-     << PackingToString(packing) << ";" << seed << ";" << ke_threshold << ";" << max_settle_time_s
-     << ";" << steps_per_contact << ";relax"
-     << (ToBedOptions(1, false).relax_with_medium_law ? 1 : 0);
-  return m.name + "-" + PackingToString(packing) + "-" + Fnv1a64Hex(os.str());
+  return BedCacheKey(ToBedOptions(1, false));
 }
 
 // ---------------------------------------------------------------------------
@@ -558,22 +548,8 @@ Simulation LoadOrPrepareBed(const ExperimentScene& scene, const SetUpOptions& o,
     if (path) *path = scene.bed.file;
     return RestoreSimulation(LoadState(scene.bed.file), threads);
   }
-  const fs::path dir = CacheDir(o);
-  const fs::path file = dir / (scene.bed.CacheKey() + ".grftbed");
-  if (path) *path = file.string();
-  if (fs::exists(file)) return RestoreSimulation(LoadState(file), threads);
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (!fs::is_directory(dir))
-    throw Error("bed cache: cannot create the folder " + dir.string() + " (" + ec.message() + ")");
-  BedResult br;
-  Simulation sim = PrepareBed(scene.bed.ToBedOptions(threads, o.progress), &br);
-  if (InterruptRequested())
-    throw Error("bed preparation for " + scene.name + " was interrupted; nothing was cached");
-  SaveState(sim, StateKind::BED, file);  // atomic
-  if (o.progress) std::fprintf(stderr, "[%s] bed: %s; cached as %s\n", scene.name.c_str(),
-                               BedStatusToString(br.status).c_str(), file.string().c_str());
-  return sim;
+  return LoadOrPrepareCachedBed(scene.bed.ToBedOptions(threads, o.progress), CacheDir(o),
+                                scene.name, path);
 }
 
 PreparedExperiment SetUpExperiment(const ExperimentScene& scene, const SetUpOptions& o) {
@@ -635,8 +611,8 @@ PreparedExperiment SetUpExperiment(const ExperimentScene& scene, const SetUpOpti
   }
 
   EngineOptions eo;
-  eo.max_impact_speed_m_s = std::max(scene.run.max_impact_speed_m_s, 2.0 * scene.motion.speed_m_s);
-  eo.dt_s = ChooseTimeStep(sc, eo.max_impact_speed_m_s, scene.run.steps_per_contact);
+  SetTimeStep(sc, std::max(scene.run.max_impact_speed_m_s, 2.0 * scene.motion.speed_m_s),
+              scene.run.steps_per_contact, &eo);
   eo.min_steps_per_contact = 10.0;
   eo.threads = threads;
   const long relax_steps = std::lround(scene.motion.relax_s / eo.dt_s);

@@ -1,6 +1,14 @@
 // The same DEM experiment on LAMMPS (issue 9): export a grft scene as a
 // LAMMPS input deck + data file, run `lmp` as a subprocess, read its output
-// back, and compare the two engines.
+// back, and compare the two engines. One file per part:
+//   lammps_deck.cpp        ExportLammps: data file, deck (one function per
+//                          section), grft-export.toml
+//   lammps_import.cpp      the force file, grft-export.toml, import-lammps
+//   lammps_process.cpp     finding and running lmp, its log
+//   lammps_compare.cpp     grft's series, averages, the two-sphere check,
+//                          CompareEngines
+//   lammps_experiment.cpp  experiment scenes: their export and import in
+//                          the layout of grft dem table (drag_table.hpp)
 //
 // Mapping (docs/dem.md, "Mapping onto LAMMPS"; docs/dem-lammps.md). LAMMPS's
 // `pair_style granular` with `hertz k_N η_n0 damping viscoelastic tangential
@@ -76,10 +84,11 @@ struct LammpsRunSpec {
   int blocks = 10;
   std::string name = "grft";  ///< scene name (deck title, table metadata)
   /// Extra `# key: value` metadata for the imported table (medium, depth_m,
-  /// psi_deg, seed, ...), in order.
+  /// psi_deg, seed, ...), in order (experiments: drag_table.hpp's
+  /// ExperimentTableMetadata).
   std::vector<std::pair<std::string, std::string>> metadata;
   /// Further TOML appended to grft-export.toml (the experiment's own keys,
-  /// for the import's reduction; see cmd_dem_lammps.cpp).
+  /// for the import's reduction; see lammps_experiment.cpp).
   std::string extra_toml;
   bool IsValid(std::string* error) const;
 };

@@ -1,7 +1,8 @@
 // The glue between experiment scenes (experiment.hpp) and LAMMPS: export a
 // prepared experiment, and import LAMMPS runs of experiments into the same
-// table `grft dem table` writes, reduced by the same ReduceSeries (same
-// steady window, same block averaging).
+// table `grft dem table` writes (drag_table.hpp: the same columns, rows and
+// scene metadata), reduced by the same ReduceSeries (same steady window,
+// same block averaging).
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -9,56 +10,20 @@
 #include "grft/core/error.hpp"
 #include "grft/core/files.hpp"
 #include "grft/core/toml_util.hpp"
+#include "grft/dem/drag_table.hpp"
 #include "grft/dem/lammps.hpp"
+#include "grft/dem/lammps_detail.hpp"
 
 namespace fs = std::filesystem;
 
 namespace grft::dem {
 
+using lammps_detail::Num;
+
 namespace {
 
-std::string Num(double v) {
-  std::ostringstream os;
-  os.precision(17);
-  os << v;
-  return os.str();
-}
-
-// (column, quantity, is_std) of a table row per kind: the layout of `grft dem
-// table` (tools/grft/cmd_dem.cpp), so that `grft fit` reads both alike.
-struct Col {
-  std::string column, quantity;
-  bool is_std;
-};
-std::vector<Col> KindCols(ExperimentKind k) {
-  std::vector<Col> v;
-  auto pair = [&](const std::string& c1, const std::string& q1, const std::string& c2,
-                  const std::string& q2, const std::string& s1, const std::string& s2) {
-    v.push_back({c1, q1, false});
-    v.push_back({c2, q2, false});
-    v.push_back({s1, q1, true});
-    v.push_back({s2, q2, true});
-  };
-  if (k == ExperimentKind::ROD_DRAG) {
-    pair("F_perp_N", "F_perp_side_N", "F_par_N", "F_par_side_N", "F_perp_std_N", "F_par_std_N");
-    pair("F_perp_cap_N", "F_perp_cap_N", "F_par_cap_N", "F_par_cap_N", "F_perp_cap_std_N",
-         "F_par_cap_std_N");
-    pair("F_perp_total_N", "F_perp_total_N", "F_par_total_N", "F_par_total_N",
-         "F_perp_total_std_N", "F_par_total_std_N");
-    v.push_back({"F_z_N", "F_z_total_N", false});
-    v.push_back({"F_z_std_N", "F_z_total_N", true});
-  } else if (k == ExperimentKind::PLATE_DRAG) {
-    pair("sigma_Pa", "sigma_Pa", "tau_Pa", "tau_Pa", "sigma_std_Pa", "tau_std_Pa");
-    v.push_back({"mu_peff", "mu_peff", false});
-    v.push_back({"mu_peff_std", "mu_peff", true});
-    pair("f_x_Pa", "f_x_Pa", "f_z_Pa", "f_z_Pa", "f_x_std_Pa", "f_z_std_Pa");
-    pair("F_x_N", "F_x_total_N", "F_z_N", "F_z_total_N", "F_x_std_N", "F_z_std_N");
-  } else {
-    pair("F_x_N", "F_x_N", "F_z_N", "F_z_N", "F_x_std_N", "F_z_std_N");
-  }
-  return v;
-}
-
+// The key column of an imported table (one row per run): the kind's angle,
+// broadside runs by depth.
 std::string KeyColumn(ExperimentKind k) {
   return k == ExperimentKind::ROD_DRAG ? "psi_deg" : k == ExperimentKind::PLATE_DRAG ? "alpha_deg" : "depth_m";
 }
@@ -77,43 +42,15 @@ LammpsRunSpec ExperimentLammpsSpec(const PreparedExperiment& prep) {
   spec.window_start_s = prep.start_time_s + sc.motion.AverageFrom() / sc.motion.speed_m_s;
   spec.window_end_s = prep.end_time_s;
   spec.name = sc.name;
-  auto meta = [&](const std::string& k, const std::string& v) { spec.metadata.emplace_back(k, v); };
-  meta("kind", ExperimentKindToString(sc.kind));
-  meta("scene", sc.source);
-  meta("scene_hash", sc.text_hash);
+  // The metadata of grft's own tables (drag_table.hpp), so that an
+  // imported table describes its scene alike.
+  SetUpRecord rec;
+  rec.volume_fraction = prep.volume_fraction;
+  rec.bed_particles = prep.bed_particles;
+  rec.dt_s = prep.sim.dt();
+  rec.mu_body = prep.body->Params().mu;
+  spec.metadata = ExperimentTableMetadata(sc, {}, rec);
   const IntruderSpec& in = sc.intruder;
-  if (sc.bed.prepared()) {
-    meta("medium", sc.bed.medium.name);
-    meta("packing", PackingToString(sc.bed.packing));
-    meta("bed_seed", std::to_string(sc.bed.seed));
-    meta("box_m", FormatNumber(sc.bed.lx_m) + " x " + FormatNumber(sc.bed.ly_m) + " x " +
-                      FormatNumber(sc.bed.height_m));
-  } else {
-    meta("bed_file", sc.bed.file);
-  }
-  if (prep.volume_fraction >= 0) meta("volume_fraction", FormatNumber(prep.volume_fraction));
-  meta("bed_particles", std::to_string(prep.bed_particles));
-  meta("depth_m", FormatNumber(in.depth_m));
-  meta("speed_m_s", FormatNumber(sc.motion.speed_m_s));
-  meta("travel_m", FormatNumber(sc.motion.travel_m));
-  meta("average_from_m", FormatNumber(sc.motion.AverageFrom()));
-  meta("shape", in.shape);
-  if (in.shape == "box") {
-    meta("rod_width_m", FormatNumber(in.width_m));
-    meta("rod_height_m", FormatNumber(in.height_m > 0 ? in.height_m : in.width_m));
-    meta("rod_length_m", FormatNumber(in.length_m));
-  } else if (in.shape == "plate") {
-    meta("plate_width_m", FormatNumber(in.width_m));
-    meta("plate_length_m", FormatNumber(in.length_m));
-    meta("plate_thickness_m", FormatNumber(in.thickness_m));
-  } else {
-    meta("radius_m", FormatNumber(in.radius_m));
-    meta("length_m", FormatNumber(in.length_m));
-  }
-  if (sc.kind == ExperimentKind::ROD_DRAG) meta("psi_deg", FormatNumber(in.psi_deg));
-  if (sc.kind == ExperimentKind::PLATE_DRAG) meta("alpha_deg", FormatNumber(in.alpha_deg));
-  meta("mu_body", FormatNumber(prep.body->Params().mu));
-  meta("dt_s", FormatNumber(prep.sim.dt()));
   std::ostringstream x;
   x << "[experiment]\n"
     << "kind = " << TomlQuote(ExperimentKindToString(sc.kind)) << "\nname = " << TomlQuote(sc.name)
@@ -220,18 +157,10 @@ Table ImportLammpsExperimentTable(const std::vector<fs::path>& runs, const fs::p
           keep.push_back(kv);
       common = keep;
     }
+    // The row grft dem table writes for this scene swept over the key.
     Row row;
-    row.key = kind == ExperimentKind::ROD_DRAG     ? sc.intruder.psi_deg
-              : kind == ExperimentKind::PLATE_DRAG ? sc.intruder.alpha_deg
-                                                   : sc.intruder.depth_m;
-    row.v.push_back(row.key);
-    for (const Col& c : KindCols(kind)) {
-      const BlockAverage& b = r.Get(c.quantity);
-      row.v.push_back(c.is_std ? std::max(b.standard_error, 1e-9) : b.mean);
-    }
-    row.v.insert(row.v.end(), {r.drift_rel, static_cast<double>(r.particles),
-                               static_cast<double>(r.removed_particles), r.window_start_s,
-                               r.window_end_s, r.wall_seconds});
+    row.key = GetSweptParameter(sc, KeyColumn(kind));
+    row.v = DragTableRow(sc, {KeyColumn(kind)}, r);
     rows.push_back(std::move(row));
   }
   std::sort(rows.begin(), rows.end(), [](const Row& a, const Row& b) { return a.key < b.key; });
@@ -239,11 +168,7 @@ Table ImportLammpsExperimentTable(const std::vector<fs::path>& runs, const fs::p
     if (rows[i].key == rows[i - 1].key)
       throw Error(dir.string() + ": two runs at " + KeyColumn(kind) + " = " +
                   FormatNumber(rows[i].key));
-  std::vector<std::string> cols{KeyColumn(kind)};
-  for (const Col& c : KindCols(kind)) cols.push_back(c.column);
-  for (const char* d : {"drift_rel", "particles", "removed_particles", "window_start_s",
-                        "window_end_s", "wall_s"})
-    cols.push_back(d);
+  const std::vector<std::string> cols = DragTableColumns(kind, {KeyColumn(kind)});
   Table t(cols);
   t.SetMeta("source", "DEM: LAMMPS (pair_style granular, Eq. 29 mapped as in docs/dem-lammps.md), "
                       "imported by grft dem import-lammps from " + dir.string());
@@ -254,11 +179,7 @@ Table ImportLammpsExperimentTable(const std::vector<fs::path>& runs, const fs::p
   t.SetMeta("averaging",
             "block average over the steady window (travel >= average_from_m), ReduceSeries of "
             "lib/grft/dem/experiment.hpp as for grft's own tables; *_std_* = standard error");
-  if (kind == ExperimentKind::ROD_DRAG) {
-    t.SetMeta("part", "sidewall");
-    t.SetMeta("columns", "F_perp_N, F_par_N: sidewalls (Eq. 13); *_cap_*: the leading end cap in "
-                         "the rod frame (par along the axis); *_total_*: the whole rod");
-  }
+  SetPartMetadata(kind, &t);
   t.SetMeta("wall_s", "LAMMPS loop time of each run");
   for (const Row& r : rows) t.AddRow(r.v);
   return t;

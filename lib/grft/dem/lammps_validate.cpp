@@ -6,16 +6,16 @@
 #include <cmath>
 
 #include "grft/core/error.hpp"
+#include "grft/core/units.hpp"
+#include "grft/dem/bed_cache.hpp"
 #include "grft/dem/io.hpp"
+#include "grft/dem/time_step.hpp"
 
 namespace fs = std::filesystem;
 
 namespace grft::dem {
 
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kG = 9.81;
 
 // A fresh simulation of the bed with the body inserted (overlapping grains
 // removed) and registered, with a time step for v_max.
@@ -26,8 +26,7 @@ PreparedRun Insert(const Simulation& bed, std::shared_ptr<RigidIntruder> body, d
   PreparedRun r{Simulation(sc, p, bed.options()), nullptr, 0, 0, 0, 0};
   r.removed_particles = RemoveOverlappingParticles(*body, 0.0, &p, sc.species);
   EngineOptions eo = bed.options();
-  eo.dt_s = ChooseTimeStep(sc, v_max, steps_per_contact);
-  eo.max_impact_speed_m_s = v_max;
+  SetTimeStep(sc, v_max, steps_per_contact, &eo);
   eo.threads = threads;
   eo.max_overlap_fraction = max_overlap_fraction;
   r.sim = Simulation(sc, p, eo);
@@ -48,21 +47,15 @@ PreparedRun Insert(const Simulation& bed, std::shared_ptr<RigidIntruder> body, d
 
 double SurfaceHeight(const Simulation& sim) { return MeasureBed(sim).height_m; }
 
-}  // namespace
-
-Simulation LoadOrPrepareCachedBed(const BedOptions& options, const fs::path& cache,
-                                  bool progress) {
-  if (!cache.empty() && fs::exists(cache)) return RestoreSimulation(LoadState(cache), options.threads);
+// The bed from the one content-keyed cache (bed_cache.hpp; dir empty: not cached).
+Simulation CachedBed(const BedOptions& options, const std::string& dir, bool progress,
+                     const std::string& label) {
   BedOptions o = options;
   o.progress = progress;
-  BedResult res;
-  Simulation s = PrepareBed(o, &res);
-  if (!cache.empty()) {
-    if (cache.has_parent_path()) fs::create_directories(cache.parent_path());
-    SaveState(s, StateKind::BED, cache);
-  }
-  return s;
+  return LoadOrPrepareCachedBed(o, dir, label);
 }
+
+}  // namespace
 
 bool OscRodOptions::IsValid(std::string* error) const {
   if (!InRange(width_m, 1e-3, 0.2)) return ValidationFail(error, OutsideRange("width_m", width_m, "[0.001, 0.2] m"));
@@ -87,7 +80,7 @@ bool OscRodOptions::IsValid(std::string* error) const {
 PreparedRun SetUpOscillatingRod(const OscRodOptions& o) {
   std::string err;
   if (!o.IsValid(&err)) throw Error("oscillating rod: " + err);
-  const Simulation bed = LoadOrPrepareCachedBed(o.bed, o.bed_cache, o.progress);
+  const Simulation bed = CachedBed(o.bed, o.bed_cache, o.progress, "oscillating rod");
   const double surface = SurfaceHeight(bed);
   if (o.depth_m + 0.5 * o.width_m >= surface)
     throw Error("oscillating rod: depth_m = " + FormatNumber(o.depth_m) +
@@ -131,7 +124,7 @@ bool ImpactOptions::IsValid(std::string* error) const {
 PreparedRun SetUpSphereImpact(const ImpactOptions& o) {
   std::string err;
   if (!o.IsValid(&err)) throw Error("sphere impact: " + err);
-  const Simulation bed = LoadOrPrepareCachedBed(o.bed, o.bed_cache, o.progress);
+  const Simulation bed = CachedBed(o.bed, o.bed_cache, o.progress, "sphere impact");
   const double lx = bed.scene().box_m.x, ly = bed.scene().box_m.y;
   // Start just above the highest grain under the sphere's footprint.
   const Particles& p = bed.particles();
@@ -234,7 +227,7 @@ OscillationMetrics AnalyzeOscillation(const IntruderSeries& s, double A, double 
 
 double PeakDecelerationG(const IntruderSeries& s, double mass_kg) {
   double peak = -1e300;
-  for (const Vec3& f : s.force_N) peak = std::max(peak, f.z / (mass_kg * kG));
+  for (const Vec3& f : s.force_N) peak = std::max(peak, f.z / (mass_kg * kStandardGravity));
   return peak;
 }
 

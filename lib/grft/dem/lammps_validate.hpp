@@ -19,15 +19,12 @@
 #include <string>
 
 #include "grft/dem/bed.hpp"
+#include "grft/dem/bed_cache.hpp"
 #include "grft/dem/intruder.hpp"
 #include "grft/dem/lammps.hpp"
 #include "grft/dem/system.hpp"
 
 namespace grft::dem {
-
-/// A bed made once and cached in a file (PrepareBed, then SaveState).
-Simulation LoadOrPrepareCachedBed(const BedOptions& options, const std::filesystem::path& cache,
-                                  bool progress);
 
 /// State right before the motion starts, and how long to run.
 struct PreparedRun {
@@ -41,7 +38,9 @@ struct PreparedRun {
 
 struct OscRodOptions {
   BedOptions bed;               ///< the medium and container
-  std::string bed_cache;        ///< cache file for the prepared bed
+  /// Folder of cached beds (bed_cache.hpp: keyed by the bed's content, the
+  /// experiments' cache); empty: the bed is prepared and not cached.
+  std::string bed_cache;
   double width_m = 0.016;       ///< square section side (Sec. 3.5.2: 1.6 cm)
   double length_m = 0.10;       ///< rod length (10 cm)
   double depth_m = 0.03;        ///< depth of the rod's mid-point below the surface
@@ -59,7 +58,7 @@ PreparedRun SetUpOscillatingRod(const OscRodOptions& o);
 
 struct ImpactOptions {
   BedOptions bed;
-  std::string bed_cache;
+  std::string bed_cache;       ///< as OscRodOptions::bed_cache
   double radius_m = 0.03175;   ///< 6.35 cm diameter
   double mass_kg = 0.385;
   double speed_m_s = 1.4;      ///< impact speed (downward)
