@@ -55,7 +55,7 @@ TEST(Fit, Eq13NoiselessCurvesReturnTable2) {
     Options o;
     o.part = row.part;
     const Result r = Fit(t, o);
-    const std::string what = std::string(row.file) + " " + RodPartToString(row.part);
+    const std::string what = std::string(row.file) + " " + std::string(EnumName(row.part));
     ASSERT_TRUE(r.IsUsable()) << what << ": " << r.message;
     ExpectRelNear(r.Values(), row.table2, 1e-8, what);
     EXPECT_LT(r.rms_residual_N, 1e-10) << what;
@@ -83,7 +83,8 @@ TEST(Fit, Eq11NoiselessTotalsReturnTable1) {
     const Result r = Fit(t, o);  // geometry from the table's metadata
     ASSERT_TRUE(r.IsUsable()) << row.file << ": " << r.message;
     ExpectRelNear(r.Values(), row.table1, 1e-8, row.file);
-    EXPECT_DOUBLE_EQ(r.options.cylinder_length_m, 0.04);
+    ASSERT_TRUE(r.options.cylinder_length_m.has_value());
+    EXPECT_DOUBLE_EQ(*r.options.cylinder_length_m, 0.04);
   }
 }
 
@@ -189,7 +190,7 @@ TEST(Fit, AgreesWithGslMultifitNlinear) {
     double dmax = 0;
     for (std::size_t k = 0; k < g.parameters.size(); ++k)
       dmax = std::max(dmax, std::fabs(r.Values()[k] - g.parameters[k]) / std::fabs(g.parameters[k]));
-    std::cout << "gsl " << c.file << " " << RodPartToString(c.part) << " " << FitModelToString(c.model)
+    std::cout << "gsl " << c.file << " " << EnumName(c.part) << " " << EnumName(c.model)
               << ": max relative parameter difference " << dmax << "\n";
     for (Eigen::Index i = 0; i < g.covariance.rows(); ++i)
       for (Eigen::Index j = 0; j < g.covariance.cols(); ++j)
@@ -233,9 +234,9 @@ TEST(Fit, RobustLossIgnoresAGrossOutlier) {
     o.loss = loss;
     o.loss_scale = 2.0;  // 2σ
     const Result r = Fit(t, o);
-    ASSERT_TRUE(r.IsUsable()) << LossToString(loss) << ": " << r.message;
-    EXPECT_LT(worst_rel(r), 0.03) << LossToString(loss);
-    EXPECT_LT(worst_sigma(r), 3.0) << LossToString(loss);
+    ASSERT_TRUE(r.IsUsable()) << EnumName(loss) << ": " << r.message;
+    EXPECT_LT(worst_rel(r), 0.03) << EnumName(loss);
+    EXPECT_LT(worst_sigma(r), 3.0) << EnumName(loss);
   }
 }
 

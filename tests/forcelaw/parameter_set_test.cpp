@@ -84,7 +84,7 @@ TEST(ParameterSet, MissingKeyIsNamed) {
 
 TEST(ParameterSet, UnknownModelListsAllowedValues) {
   EXPECT_EQ(ErrorOf("model = \"eq99\"\n"),
-            "my.toml:1: key 'model': unknown force-law model 'eq99' (allowed: eq13, eq12, eq10)");
+            "my.toml:1: key 'model': 'eq99': allowed: eq13 | eq12 | eq10");
 }
 
 TEST(ParameterSet, NanAndWrongTypesAreRejected) {

@@ -95,7 +95,7 @@ TEST(ShapeIntegral, CylinderUnderAConstantStressMatchesTheClosedForm) {
   EXPECT_NEAR(f.alpha_max_rad, kPi, 1e-12);
   // Same with the fixed rule.
   IntegrationOptions o = Opts(D);
-  o.method = QuadratureMethod::GAUSS_LEGENDRE;
+  o.quadrature = QuadratureMethod::GAUSS_LEGENDRE;
   o.points_per_panel = 12;
   const ShapeForces g = IntegrateShape(Shape::Cylinder(2 * r), law, o);
   EXPECT_NEAR(g.force_z_N, f.force_z_N, 1e-10);
@@ -139,7 +139,7 @@ TEST(ShapeIntegral, GaussLegendreConvergesFastWhenSplitAtTableKnots) {
   // exponentially (lift error 0.44, 3e-3, 2e-6, 5e-10, 1e-14 N/m for 1, 2,
   // 3, 4, 6 points per piece).
   IntegrationOptions o = Opts(0.04);
-  o.method = QuadratureMethod::GAUSS_LEGENDRE;
+  o.quadrature = QuadratureMethod::GAUSS_LEGENDRE;
   std::vector<double> err;
   for (int p : {1, 2, 3, 4, 6}) {
     o.points_per_panel = p;

@@ -62,7 +62,7 @@ TEST(AlphaFit, CeresAgreesWithADirectQrSolveAndItsCovariance) {
   const double sigma = 3000.0;
   const auto data = Grid(truth, sigma, 7);
   AlphaFitOptions o;
-  o.covariance = CovarianceScaling::ABSOLUTE;
+  o.covariance_scaling = CovarianceScaling::ABSOLUTE;
   const AlphaFitResult f = FitAlpha(data, o);
   // Independent: weighted design matrix, Householder QR, (AᵀA)⁻¹.
   const auto basis = SeriesBasis(1, 1);

@@ -29,7 +29,7 @@ AlphaFitResult Fit(int order_gamma, AlphaFitForm form = AlphaFitForm::SERIES) {
   AlphaFitOptions o;
   o.form = form;
   o.order_gamma = order_gamma;
-  o.covariance = CovarianceScaling::RESIDUAL;
+  o.covariance_scaling = CovarianceScaling::RESIDUAL;
   return FitAlpha(Map(), o);
 }
 

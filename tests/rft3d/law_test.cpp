@@ -152,7 +152,12 @@ TEST(Rft3dSet, BadFilesAreRefusedWithFileLineAndKey) {
   EXPECT_NE(msg("model = \"li2013\"\n").find("zeta_N_m3"), std::string::npos);
   EXPECT_NE(msg("model = \"eq13\"\nzeta_N_m3 = 1\n").find("li2013"), std::string::npos);
   EXPECT_NE(msg("model = \"li2013\"\nzeta_N_m3 = -1\n").find("set.toml:2"), std::string::npos);
-  EXPECT_NE(msg("model = \"li2013\"\nzeta = 1\n").find("unknown key"), std::string::npos);
+  // A misspelled required key: the missing key and the likely misspelling.
+  EXPECT_NE(msg("model = \"li2013\"\nzeta = 1\n").find("key 'zeta_N_m3': missing"), std::string::npos);
+  EXPECT_NE(msg("model = \"li2013\"\nzeta = 1\n").find("is 'zeta' (line 2) a misspelling of it?"),
+            std::string::npos);
+  EXPECT_NE(msg("model = \"li2013\"\nzeta_N_m3 = 1\nnmae = \"x\"\n").find("unknown key 'nmae'"),
+            std::string::npos);
   EXPECT_NE(msg("model = \"li2013\"\nzeta_N_m3 = 1\n[coefficients]\nA01 = 0.2\n").find("set.toml:4"),
             std::string::npos);
   EXPECT_NE(msg("model = \"li2013\"\nzeta_N_m3 = 1\n[coefficients]\nA00 = nan\n").find("A00"),

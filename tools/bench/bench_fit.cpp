@@ -7,9 +7,9 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
-#include <numbers>
 #include <string>
 
+#include "grft/core/units.hpp"
 #include "grft/fit/fit.hpp"
 #include "grft/fit/propagate.hpp"
 #include "grft/fit/synthesize.hpp"
@@ -46,7 +46,7 @@ void BM_ResidualEvaluation20(benchmark::State& state) {
   for (auto _ : state) {
     double sum = 0;
     for (std::size_t i = 0; i < t.size(); ++i) {
-      const auto f = fit::ModelForces(s, p.data(), t.psi_deg[i] * std::numbers::pi / 180.0);
+      const auto f = fit::ModelForces(s, p.data(), t.psi_deg[i] * grft::kPi / 180.0);
       sum += (f.perp - t.F_perp_N[i]) / t.F_perp_std_N[i] + (f.par - t.F_par_N[i]) / t.F_par_std_N[i];
     }
     benchmark::DoNotOptimize(sum);

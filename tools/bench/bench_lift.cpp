@@ -5,15 +5,14 @@
 // Compare ratios between rows of one run, not absolute times.
 #include <benchmark/benchmark.h>
 
-#include <numbers>
-
+#include "grft/core/units.hpp"
 #include "grft/lift/li2013.hpp"
 #include "grft/lift/shape_integral.hpp"
 #include "grft/lift/wedge_model.hpp"
 
 namespace {
 using namespace grft::lift;
-constexpr double kDeg = std::numbers::pi / 180.0;
+using grft::kDeg;
 
 TablePlateLaw WedgeTable() {
   const WedgeModel m;
@@ -42,7 +41,7 @@ void BM_CylinderIntegral(benchmark::State& st) {
   const Shape cyl = Shape::Cylinder(0.0254);
   IntegrationOptions o;
   o.depth_m = 0.04;
-  o.method = st.range(0) == 0 ? QuadratureMethod::ADAPTIVE : QuadratureMethod::GAUSS_LEGENDRE;
+  o.quadrature = st.range(0) == 0 ? QuadratureMethod::ADAPTIVE : QuadratureMethod::GAUSS_LEGENDRE;
   int evals = 0;
   for (auto _ : st) {
     const ShapeForces f = IntegrateShape(cyl, law, o);
@@ -59,7 +58,7 @@ void BM_CylinderIntegralWedgeModel(benchmark::State& st) {
   const Shape cyl = Shape::Cylinder(0.0254);
   IntegrationOptions o;
   o.depth_m = 0.04;
-  o.method = QuadratureMethod::GAUSS_LEGENDRE;
+  o.quadrature = QuadratureMethod::GAUSS_LEGENDRE;
   for (auto _ : st) benchmark::DoNotOptimize(IntegrateShape(cyl, law, o).lift_N);
 }
 BENCHMARK(BM_CylinderIntegralWedgeModel);

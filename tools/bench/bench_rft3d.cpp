@@ -7,6 +7,7 @@
 
 #include <cmath>
 
+#include "grft/core/units.hpp"
 #include "grft/rft3d/body.hpp"
 #include "grft/rft3d/motion.hpp"
 #include "grft/rft3d/rft3d.hpp"
@@ -82,7 +83,7 @@ void BM_WheelTrajectory1000Steps(benchmark::State& st) {
   m.axle_z_m = 0.08;
   m.slip = 0.3;
   m.angular_speed_rad_s = 2.0;
-  m.duration_s = M_PI;
+  m.duration_s = grft::kPi;
   m.steps = 1000;
   for (auto _ : st) benchmark::DoNotOptimize(RunTrajectory(w, law, m, {}));
   st.counters["elements"] = static_cast<double>(w.elements.size());

@@ -8,40 +8,34 @@
 #include <iomanip>
 #include <iostream>
 #include <memory>
-#include <numbers>
 #include <sstream>
 
 #include "cli_common.hpp"
 #include "commands.hpp"
 #include "grft/core/error.hpp"
 #include "grft/core/files.hpp"
+#include "grft/core/schema_json.hpp"
+#include "grft/core/units.hpp"
 #include "grft/fit/fit.hpp"
 #include "grft/fit/synthesize.hpp"
 #include "plot.hpp"
+#include "schema_cli.hpp"
 
 namespace grft::cli {
 
 namespace {
 namespace fs = std::filesystem;
 
+// The fit's own options (model, part, loss, starts, seed, geometry, ...)
+// are fit::Options, whose flags come from its declared schema; the rest are
+// the command's files and the --synthesize mode.
 struct FitFlags {
-  std::string model;
-  std::string part = "sidewall";
+  fit::Options options;
   std::string data;
   std::string out;
   std::string base;
   std::string name;
   std::string description;
-  std::string loss = "none";
-  double loss_scale = 1.0;
-  int starts = 4;
-  std::uint64_t seed = 1;
-  double cylinder_length_m = std::numeric_limits<double>::quiet_NaN();
-  double cylinder_radius_m = std::numeric_limits<double>::quiet_NaN();
-  double speed_m_s = std::numeric_limits<double>::quiet_NaN();
-  double area_m2 = std::numeric_limits<double>::quiet_NaN();
-  std::string covariance_scaling = "auto";
-  double min_angle_span_deg = 20.0;
   bool json = false;
   std::string plot;
   // --synthesize
@@ -51,13 +45,6 @@ struct FitFlags {
   bool no_std = false;
   std::string command_line;
 };
-
-fit::CovarianceScaling ParseScaling(const std::string& s) {
-  if (s == "auto") return fit::CovarianceScaling::AUTO;
-  if (s == "absolute") return fit::CovarianceScaling::ABSOLUTE;
-  if (s == "residual") return fit::CovarianceScaling::RESIDUAL;
-  throw Error("--covariance-scaling " + s + ": allowed: auto, absolute, residual");
-}
 
 void CheckOutPath(const std::string& out, const std::string& ext) {
   if (out.empty()) return;
@@ -73,30 +60,33 @@ void CheckOutPath(const std::string& out, const std::string& ext) {
 void RunSynthesize(const FitFlags& f) {
   if (f.out.empty()) throw Error("--synthesize: --out FILE.csv is required");
   CheckOutPath(f.out, ".csv");
+  const fit::Options& o = f.options;
   fit::SynthesisOptions so;
-  so.model = fit::StringToFitModel(f.model);
-  so.part = fit::StringToRodPart(f.part);
+  so.model = o.model;
+  so.part = o.part;
   so.angles_deg = ParseRange(f.angles, "--angles");
   so.noise_rel = f.noise;
-  so.seed = f.seed;
+  so.seed = o.seed;
   so.write_std = !f.no_std;
-  if (!std::isnan(f.cylinder_length_m)) so.cylinder_length_m = f.cylinder_length_m;
-  if (!std::isnan(f.speed_m_s)) so.speed_m_s = f.speed_m_s;
-  if (!std::isnan(f.area_m2)) so.area_m2 = f.area_m2;
+  if (o.cylinder_length_m) so.cylinder_length_m = *o.cylinder_length_m;
+  if (o.speed_m_s) so.speed_m_s = *o.speed_m_s;
+  if (o.area_m2) so.area_m2 = *o.area_m2;
   std::string err;
   if (!so.IsValid(&err)) throw Error("--synthesize: " + err);
   const forcelaw::ParameterSet set = forcelaw::LoadParameterSet(f.synthesize);
   fit::DragTable t = fit::Synthesize(set, f.synthesize, so);
   fit::WriteDragTable(t, f.out);
+  const std::string model(EnumName(so.model)), part(EnumName(so.part));
   if (f.json) {
-    nlohmann::json j{{"out", f.out},         {"law", f.synthesize}, {"model", f.model},
-                     {"points", t.size()},   {"noise", f.noise},    {"seed", f.seed}};
-    if (so.model == fit::FitModel::EQ13) j["part"] = f.part;
+    nlohmann::json j{{"out", f.out},       {"law", f.synthesize}, {"model", model},
+                     {"points", t.size()}, {"noise", f.noise},    {"seed", so.seed}};
+    if (so.model == fit::FitModel::EQ13) j["part"] = part;
+    j["options"] = schema::ToJson(so);
     std::cout << j.dump(2) << "\n";
   } else {
-    std::cout << "wrote " << f.out << ": " << t.size() << " synthetic points of " << f.model
-              << (so.model == fit::FitModel::EQ13 ? " " + f.part : "") << " from " << f.synthesize
-              << " (noise " << f.noise << ", seed " << f.seed << ")\n";
+    std::cout << "wrote " << f.out << ": " << t.size() << " synthetic points of " << model
+              << (so.model == fit::FitModel::EQ13 ? " " + part : "") << " from " << f.synthesize
+              << " (noise " << f.noise << ", seed " << so.seed << ")\n";
   }
 }
 
@@ -117,7 +107,7 @@ void Plot(const std::string& path, const fit::Result& r, const fit::DragTable& t
   }
   for (int k = 0; k <= 180; ++k) {
     const double a = 0.5 * k;
-    const auto F = fit::ModelForces(s, p.data(), a * std::numbers::pi / 180.0);
+    const auto F = fit::ModelForces(s, p.data(), a * kPi / 180.0);
     d1 << a << " " << F.perp << " " << F.par << "\n";
   }
   const char* style = t.has_std() ? "with yerrorbars" : "with points";
@@ -144,19 +134,8 @@ void RunFit(const FitFlags& f) {
   // Validate every input before computing.
   if (!f.synthesize.empty()) return RunSynthesize(f);
   if (f.data.empty()) throw Error("--data FILE.csv is required (or --synthesize LAW.toml)");
-  fit::Options o;
-  o.model = fit::StringToFitModel(f.model);
-  o.part = fit::StringToRodPart(f.part);
-  o.loss = fit::StringToLoss(f.loss);
-  o.loss_scale = f.loss_scale;
-  o.starts = f.starts;
-  o.seed = f.seed;
-  o.cylinder_length_m = f.cylinder_length_m;
-  o.cylinder_radius_m = f.cylinder_radius_m;
-  o.speed_m_s = f.speed_m_s;
-  o.area_m2 = f.area_m2;
-  o.covariance_scaling = ParseScaling(f.covariance_scaling);
-  o.min_angle_span_deg = f.min_angle_span_deg;
+  const fit::Options& o = f.options;
+  const std::string model(EnumName(o.model)), part(EnumName(o.part));
   std::string err;
   if (!o.IsValid(&err)) throw Error(err);
   CheckOutPath(f.out, ".toml");
@@ -170,7 +149,7 @@ void RunFit(const FitFlags& f) {
       throw Error("--base " + f.base + ": model " + forcelaw::ModelToString(base->law.model()) +
                   ", an eq13 set is needed");
   } else if (o.model == fit::FitModel::EQ13 && !f.out.empty()) {
-    throw Error("--model eq13: fitting one part (" + f.part +
+    throw Error("--model eq13: fitting one part (" + part +
                 ") needs --base SET.toml to supply the other part of the written parameter "
                 "set, e.g. --base fits/glass-3mm-lp.toml");
   }
@@ -209,7 +188,7 @@ void RunFit(const FitFlags& f) {
   if (!r.IsUsable()) {
     const bool refused = r.status != fit::Status::NOT_CONVERGED;
     throw Error(std::string(refused ? "fit refused (" : "fit failed (") +
-                fit::StatusToString(r.status) + "): " +
+                std::string(EnumName(r.status)) + "): " +
                 (extreme.empty() ? r.message : extreme + " (check that cell first)"));
   }
 
@@ -229,9 +208,10 @@ void RunFit(const FitFlags& f) {
   // Which parameters of the written set came from --base, not from the data.
   std::vector<std::string> from_base;
   if (base && !f.out.empty()) {
-    const std::string other = f.part == "endcap" ? "sidewall" : "endcap";
+    const bool endcap = o.part == fit::RodPart::ENDCAP;
+    const std::string other = endcap ? "sidewall" : "endcap";
     for (const char* k : {"C_S_N", "C_F_N", "C_L_N", "gamma"}) from_base.push_back(other + "." + k);
-    if (f.part == "endcap")
+    if (endcap)
       for (const char* k : {"rod_width_m", "rod_height_m", "rod_length_m"}) from_base.push_back(std::string("geometry.") + k);
   }
   for (const auto& w : warnings) std::cerr << "grft: warning: " << w << "\n";
@@ -242,7 +222,7 @@ void RunFit(const FitFlags& f) {
     fit::SetInfo info;
     info.name = name;
     info.description = f.description.empty()
-                           ? "fit of " + f.model + (o.model == fit::FitModel::EQ13 ? " " + f.part : "") +
+                           ? "fit of " + model + (o.model == fit::FitModel::EQ13 ? " " + part : "") +
                                  " to " + f.data
                            : f.description;
     info.data_file = f.data;
@@ -257,16 +237,16 @@ void RunFit(const FitFlags& f) {
   }
   if (!f.plot.empty())
     Plot(f.plot, r, table,
-         "grft fit " + f.model + (o.model == fit::FitModel::EQ13 ? " " + f.part : "") + ": " +
+         "grft fit " + model + (o.model == fit::FitModel::EQ13 ? " " + part : "") + ": " +
              fs::path(f.data).filename().string());
 
   const std::size_t n = r.parameters.size();
   if (f.json) {
     nlohmann::json j;
-    j["status"] = fit::StatusToString(r.status);
+    j["status"] = EnumName(r.status);
     j["message"] = r.message;
-    j["model"] = f.model;
-    if (o.model == fit::FitModel::EQ13) j["part"] = f.part;
+    j["model"] = model;
+    if (o.model == fit::FitModel::EQ13) j["part"] = part;
     j["data"] = f.data;
     j["data_hash"] = hash;
     nlohmann::json params = nlohmann::json::array();
@@ -290,7 +270,7 @@ void RunFit(const FitFlags& f) {
     }
     j["covariance"] = cov;
     j["correlation"] = cor;
-    j["covariance_scaling"] = fit::CovarianceScalingToString(r.covariance_scaling_used);
+    j["covariance_scaling"] = EnumName(r.covariance_scaling_used);
     j["points"] = r.points;
     j["dof"] = r.dof;
     j["weighted"] = table.has_std();
@@ -298,8 +278,8 @@ void RunFit(const FitFlags& f) {
     j["reduced_chi2"] = JsonNumber(r.reduced_chi2);
     j["r_squared"] = JsonNumber(r.r_squared);
     j["cost"] = JsonNumber(r.cost);
-    j["loss"] = f.loss;
-    j["loss_scale"] = f.loss_scale;
+    j["loss"] = EnumName(o.loss);
+    j["loss_scale"] = o.loss_scale;
     j["starts"] = r.starts.size();
     j["starts_converged"] = r.starts_converged;
     j["starts_agreeing"] = r.starts_agreeing;
@@ -310,7 +290,7 @@ void RunFit(const FitFlags& f) {
                     {"converged", st.converged}, {"agrees_with_best", st.agrees_with_best},
                     {"iterations", st.iterations}});
     j["start_results"] = sj;
-    j["seed"] = f.seed;
+    j["seed"] = o.seed;
     if (!f.out.empty()) j["out"] = f.out;
     if (!f.plot.empty()) j["plot"] = f.plot;
     j["warnings"] = warnings;
@@ -318,13 +298,14 @@ void RunFit(const FitFlags& f) {
       j["base"] = f.base;
       j["from_base"] = from_base;
     }
+    j["options"] = schema::ToJson(r.options);  // as used: geometry resolved from the table
     std::cout << j.dump(2) << "\n";
     return;
   }
   std::ostringstream os;
-  os << "grft fit " << f.model << (o.model == fit::FitModel::EQ13 ? " " + f.part : "") << " to "
+  os << "grft fit " << model << (o.model == fit::FitModel::EQ13 ? " " + part : "") << " to "
      << f.data << " (" << r.points << " angles, "
-     << (table.has_std() ? "weighted by the std columns" : "unweighted") << ", loss " << f.loss
+     << (table.has_std() ? "weighted by the std columns" : "unweighted") << ", loss " << EnumName(o.loss)
      << ")\n\n";
   os << std::left << std::setw(18) << "parameter" << std::right << std::setw(16) << "value"
      << std::setw(16) << "stderr" << "\n";
@@ -345,10 +326,10 @@ void RunFit(const FitFlags& f) {
      << (std::isfinite(r.reduced_chi2) ? std::to_string(r.reduced_chi2) : std::string("n/a (no std columns)"))
      << " (dof " << r.dof << ")\n"
      << "R^2               " << r.r_squared << "\n"
-     << "covariance        " << fit::CovarianceScalingToString(r.covariance_scaling_used) << "\n"
+     << "covariance        " << EnumName(r.covariance_scaling_used) << "\n"
      << "starts            " << r.starts_agreeing << " of " << r.starts.size() << " agree (seed "
-     << f.seed << ")\n"
-     << "status            " << fit::StatusToString(r.status) << " (" << r.message << ")\n";
+     << o.seed << ")\n"
+     << "status            " << EnumName(r.status) << " (" << r.message << ")\n";
   if (!f.out.empty()) os << "wrote             " << f.out << "\n";
   if (!from_base.empty()) {
     os << "from --base       " << f.base << " (not fitted):";
@@ -367,8 +348,6 @@ void AddFitCommand(CLI::App& app) {
       "fit",
       "fit a force law (Eq. 10-13) to a drag table and write a parameter set; or write a "
       "synthetic table (--synthesize)");
-  cmd->add_option("--model", f->model, "eq10 | eq11 | eq12 | eq13 (see docs/fit.md)")->required();
-  cmd->add_option("--part", f->part, "eq13: sidewall | endcap (default sidewall)");
   cmd->add_option("--data", f->data, "drag table CSV: psi_deg,F_perp_N,F_par_N[,F_perp_std_N,F_par_std_N]");
   cmd->add_option("--out", f->out, "write the parameter set (FILE.toml), or with --synthesize the table (FILE.csv)");
   cmd->add_option("--base", f->base,
@@ -376,21 +355,14 @@ void AddFitCommand(CLI::App& app) {
                   "for an end-cap fit)");
   cmd->add_option("--name", f->name, "name of the written set (default: the --out file's stem)");
   cmd->add_option("--description", f->description, "description of the written set");
-  cmd->add_option("--loss", f->loss, "none | huber | cauchy | soft_l1 (default none)");
-  cmd->add_option("--loss-scale", f->loss_scale,
-                  "robust loss scale, in std units (or N without std columns); default 1");
-  cmd->add_option("--starts", f->starts, "number of starts (default 4)");
-  cmd->add_option("--seed", f->seed, "seed of the starts (and of --synthesize noise); default 1");
-  cmd->add_option("--cylinder-length-m", f->cylinder_length_m,
-                  "eq11/eq12: cylinder length l (default: metadata cylinder_length_m)");
-  cmd->add_option("--cylinder-radius-m", f->cylinder_radius_m,
-                  "eq11/eq12: cylinder radius r (default: metadata cylinder_radius_m)");
-  cmd->add_option("--speed-m-s", f->speed_m_s, "eq10: drag speed (default: metadata speed_m_s)");
-  cmd->add_option("--area-m2", f->area_m2, "eq10: area the stresses act on (default: metadata area_m2, else 1)");
-  cmd->add_option("--covariance-scaling", f->covariance_scaling,
-                  "auto | absolute | residual (default auto: absolute with std columns)");
-  cmd->add_option("--min-angle-span-deg", f->min_angle_span_deg,
-                  "refuse tables whose angles span less (default 20)");
+  // --model, --part, --loss, --loss-scale, --starts, --seed (also the noise
+  // seed of --synthesize), --cylinder-length-m, --cylinder-radius-m,
+  // --speed-m-s, --area-m2, --covariance-scaling, --min-angle-span-deg: the
+  // declared fit::Options. Its solver controls stay library-only.
+  BindFlags(cmd, f->options,
+            {.skip = {"initial", "agreement_rel_tol", "agreement_stderr_fraction", "min_reciprocal_condition",
+                      "max_iterations", "function_tolerance", "parameter_tolerance", "gradient_tolerance"},
+             .group = ""});
   cmd->add_flag("--json", f->json, "print JSON instead of a table");
   cmd->add_option("--plot", f->plot, "plot data, fit and residuals (FILE.png or FILE.svg)");
   cmd->add_option("--synthesize", f->synthesize,

@@ -7,38 +7,49 @@
 #include <iostream>
 #include <limits>
 #include <memory>
-#include <numbers>
+#include <optional>
 #include <sstream>
 
 #include "cli_common.hpp"
 #include "commands.hpp"
 #include "grft/core/error.hpp"
+#include "grft/core/schema_json.hpp"
 #include "grft/core/table.hpp"
+#include "grft/core/units.hpp"
 #include "grft/lift/li2013.hpp"
 #include "grft/lift/shape_integral.hpp"
 #include "grft/lift/wedge_fit.hpp"
 #include "grft/lift/wedge_model.hpp"
 #include "plot.hpp"
+#include "schema_cli.hpp"
 
 namespace grft::cli {
 
 namespace {
-constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// The model plate laws' options, declared by the library: flags
+// --wedge-c-N, --wedge-psi-deg, ... and --li-zeta-N-m3.
+struct PlateModelOptions {
+  lift::WedgeModelOptions wedge;
+  lift::Li2013Options li;
+  template <class A>
+  void Describe(A& a) {
+    a.Section("wedge", wedge);
+    a.Section("li", li);
+  }
+};
 
 struct LiftFlags {
   std::string stress, model, shape;
-  double size_m = kNaN, depth_m = kNaN, length_m = 1.0, table_depth_m = kNaN;
+  double size_m = kNaN, table_depth_m = kNaN;
   double wedge_length_m = kNaN;
-  // Wedge model (Sec. 4.5), thesis defaults.
-  double c_N = 5.7, psi_deg = 44, gamma_deg = 13, alpha_vp_deg = 97, mu_pi = 0.27;
-  double plate_length_m = 31.3 * 0.0032, plate_width_m = 7.94 * 0.0032, wedge_depth_m = 0.04;
+  /// --depth-m, --length-m, --quadrature, --rel-tol (declared by the library).
+  lift::IntegrationOptions integration;
+  PlateModelOptions models;
   std::string wedge_friction, fit_wedge;
   bool fit_gamma = false;
-  double zeta_N_m3 = 1e6;
   std::string sweep_wedge, output, write_table, table_alpha = "0:180:1";
-  std::string quadrature = "adaptive";
-  double rel_tol = 1e-10;
   bool no_depth_correction = false;
   bool json = false;
   std::string plot;
@@ -62,7 +73,8 @@ struct LawSetup {
   std::string fit_report;
 };
 
-LawSetup MakeLaw(const LiftFlags& f) {
+LawSetup MakeLaw(const LiftFlags& f, std::optional<lift::PlateModel> model) {
+  const double depth_m = f.integration.depth_m;
   LawSetup s;
   if (!f.stress.empty()) {
     const lift::PlateTable t = lift::ReadPlateTable(f.stress);
@@ -73,11 +85,11 @@ LawSetup MakeLaw(const LiftFlags& f) {
       d = f.table_depth_m;
       s.reference_depth_source = "--table-depth-m";
     } else if (!(d > 0)) {
-      if (!std::isfinite(f.depth_m))
+      if (!std::isfinite(depth_m))
         throw Error("--stress " + f.stress +
                     ": the table has no '# depth_m:' metadata; give --table-depth-m (the depth of "
                     "the plate centre where it was measured) or --depth-m");
-      d = f.depth_m;
+      d = depth_m;
       s.reference_depth_source = "--depth-m (the table has no depth_m; measured at the intruder's depth, as in Sec. 4.4)";
     }
     auto law = std::make_unique<lift::TablePlateLaw>(t.alpha_rad, t.sigma_Pa, t.tau_Pa, d, f.stress);
@@ -87,24 +99,17 @@ LawSetup MakeLaw(const LiftFlags& f) {
     s.law = std::move(law);
     return s;
   }
-  if (f.model == "li2013") {
-    s.law = std::make_unique<lift::Li2013PlateLaw>(f.zeta_N_m3);
-    s.info = {{"kind", "li2013"}, {"zeta_N_m3", f.zeta_N_m3}};
+  if (model == lift::PlateModel::LI2013) {
+    const double zeta = f.models.li.zeta_N_m3;
+    s.law = std::make_unique<lift::Li2013PlateLaw>(zeta);
+    s.info = {{"kind", "li2013"}, {"zeta_N_m3", zeta}};
     return s;
   }
   // The wedge model.
-  lift::WedgeParameters p;
-  p.c_N = f.c_N;
-  p.psi_bar_rad = f.psi_deg * kDeg;
-  p.gamma_rad = f.gamma_deg * kDeg;
-  p.alpha_vp_rad = f.alpha_vp_deg * kDeg;
-  p.plate_length_m = f.plate_length_m;
-  p.plate_width_m = f.plate_width_m;
-  p.reference_depth_m = f.wedge_depth_m;
+  lift::WedgeParameters p = f.models.wedge.Parameters();
   std::string err;
   if (!p.IsValid(&err)) throw Error(err);
-  RequireInRange(f.mu_pi, 0.0, 2.0, "--wedge-mu-pi");
-  lift::FrictionProfile mu = lift::FrictionProfile::Default(f.mu_pi);
+  lift::FrictionProfile mu = lift::FrictionProfile::Default(f.models.wedge.mu_pi);
   if (!f.wedge_friction.empty())
     mu = lift::FrictionProfile::FromTable(lift::ReadPlateTable(f.wedge_friction));
   nlohmann::json fit_json;
@@ -119,7 +124,7 @@ LawSetup MakeLaw(const LiftFlags& f) {
     if (!r.IsUsable()) throw Error("--fit-wedge " + f.fit_wedge + ": " + r.BriefReport());
     p = r.parameters;
     s.fit_report = r.BriefReport();
-    fit_json = {{"file", f.fit_wedge}, {"status", lift::FitStatusToString(r.status)},
+    fit_json = {{"file", f.fit_wedge}, {"status", EnumName(r.status)},
                 {"rms_residual_Pa", r.rms_residual_Pa}, {"rows", r.rows},
                 {"iterations", r.iterations}, {"fit_gamma", f.fit_gamma}};
   }
@@ -139,14 +144,8 @@ LawSetup MakeLaw(const LiftFlags& f) {
 }
 
 lift::IntegrationOptions MakeOptions(const LiftFlags& f) {
-  lift::IntegrationOptions o;
-  o.depth_m = f.depth_m;
-  o.length_m = f.length_m;
-  o.rel_tol = f.rel_tol;
+  lift::IntegrationOptions o = f.integration;
   o.depth_correction = !f.no_depth_correction;
-  if (f.quadrature == "adaptive") o.method = lift::QuadratureMethod::ADAPTIVE;
-  else if (f.quadrature == "gauss-legendre") o.method = lift::QuadratureMethod::GAUSS_LEGENDRE;
-  else throw Error("--quadrature " + f.quadrature + ": expected adaptive | gauss-legendre");
   std::string err;
   if (!o.IsValid(&err)) throw Error(err);
   return o;
@@ -189,19 +188,17 @@ void RunLift(const LiftFlags& f) {
   // ---- validate everything before computing ----
   const int sources = (!f.stress.empty()) + (!f.model.empty());
   if (sources != 1)
-    throw Error("give exactly one plate law: --stress FILE.csv or --model wedge|li2013");
-  if (!f.model.empty() && f.model != "wedge" && f.model != "li2013")
-    throw Error("--model " + f.model + ": unknown model (allowed: wedge | li2013)");
-  if (!f.fit_wedge.empty() && f.model != "wedge") throw Error("--fit-wedge needs --model wedge");
+    throw Error("give exactly one plate law: --stress FILE.csv or --model " + EnumAllowed<lift::PlateModel>());
+  std::optional<lift::PlateModel> model;
+  if (!f.model.empty()) model = ParseEnum<lift::PlateModel>(f.model, "--model");
+  if (!f.fit_wedge.empty() && model != lift::PlateModel::WEDGE) throw Error("--fit-wedge needs --model wedge");
   const bool sweep = !f.sweep_wedge.empty(), table = !f.write_table.empty();
   if (sweep + table + (!f.shape.empty()) != 1)
     throw Error("give exactly one of --shape SPEC, --sweep-wedge FROM:TO:STEP or --write-table FILE");
   if (!f.plot.empty()) CheckPlotPath(f.plot);
-  RequireInRange(f.zeta_N_m3, 1e-9, 1e12, "--li-zeta-N-m3");
-  if (!table && std::isnan(f.depth_m))
+  const double depth_m = f.integration.depth_m, length_m = f.integration.length_m;
+  if (!table && std::isnan(depth_m))
     throw Error("--depth-m is required: the depth below the free surface of the shape's vertical mid-point");
-  if (std::isfinite(f.depth_m) || !table) RequireInRange(f.depth_m, 1e-9, 1000, "--depth-m");
-  RequireInRange(f.length_m, 1e-9, 1000, "--length-m");
   std::vector<double> sweep_deg, table_deg;
   if (sweep) {
     sweep_deg = ParseRange(f.sweep_wedge, "--sweep-wedge");
@@ -217,11 +214,16 @@ void RunLift(const LiftFlags& f) {
     for (double a : table_deg) RequireInRange(a, 0, 180, "--table-alpha");
   }
   const lift::IntegrationOptions options = table ? lift::IntegrationOptions{} : MakeOptions(f);
-  LawSetup law = MakeLaw(f);
+  LawSetup law = MakeLaw(f, model);
+  // The record of the options used (schema::ToJson of each declared struct).
+  nlohmann::json used = nlohmann::json::object();
+  if (!table) used["integration"] = schema::ToJson(options);
+  if (model == lift::PlateModel::WEDGE) used["wedge"] = schema::ToJson(f.models.wedge);
+  if (model == lift::PlateModel::LI2013) used["li"] = schema::ToJson(f.models.li);
 
   // ---- tabulate a law ----
   if (table) {
-    double d = std::isfinite(f.depth_m) ? f.depth_m : law.reference_depth_m;
+    double d = std::isfinite(depth_m) ? depth_m : law.reference_depth_m;
     if (!std::isfinite(d)) throw Error("--write-table with --model li2013 needs --depth-m");
     Table t = lift::MakePlateTable(
         *law.law, table_deg, d,
@@ -250,7 +252,7 @@ void RunLift(const LiftFlags& f) {
     }
     if (f.json) {
       std::cout << nlohmann::json{{"law", law.info}, {"table", f.write_table}, {"rows", t.rows()},
-                                  {"depth_m", d}}.dump(2)
+                                  {"depth_m", d}, {"options", used}}.dump(2)
                 << "\n";
     } else {
       std::cout << "wrote " << t.rows() << " rows to " << f.write_table << " (" << law.law->Describe()
@@ -273,8 +275,8 @@ void RunLift(const LiftFlags& f) {
     t.SetMeta("law", law.law->Describe());
     t.SetMeta("shape", "wedge (flat top and bottom, vertical back), height " + FormatNumber(f.size_m) +
                            " m, mean length " + FormatNumber(len) + " m");
-    t.SetMeta("depth_m", FormatNumber(f.depth_m));
-    t.SetMeta("length_m", FormatNumber(f.length_m));
+    t.SetMeta("depth_m", FormatNumber(depth_m));
+    t.SetMeta("length_m", FormatNumber(length_m));
     nlohmann::json pts = nlohmann::json::array();
     for (double a : sweep_deg) {
       const lift::Shape sh = lift::Shape::Wedge(a * kDeg, f.size_m, len);
@@ -288,7 +290,7 @@ void RunLift(const LiftFlags& f) {
       d0.precision(10);
       for (std::size_t i = 0; i < t.rows(); ++i) d0 << t.At(i, 0) << " " << t.At(i, 1) << " " << t.At(i, 2) << "\n";
       std::ostringstream gp;
-      gp << "set title \"wedges of height " << f.size_m * 100 << " cm at depth " << f.depth_m * 100
+      gp << "set title \"wedges of height " << f.size_m * 100 << " cm at depth " << depth_m * 100
          << " cm, " << LawTitle(law.info["kind"].get<std::string>()) << "\" noenhanced\n"
          << "set xlabel 'wedge angle {/Symbol a} (deg)'\nset ylabel 'force (N)'\nset grid\n"
          << "set key top right\nset xtics 15\n"
@@ -298,8 +300,8 @@ void RunLift(const LiftFlags& f) {
     }
     if (!f.output.empty()) WriteCsv(t, f.output);
     if (f.json) {
-      std::cout << nlohmann::json{{"law", law.info}, {"points", pts}, {"depth_m", f.depth_m},
-                                  {"size_m", f.size_m}, {"length_m", f.length_m}}.dump(2)
+      std::cout << nlohmann::json{{"law", law.info}, {"points", pts},         {"depth_m", depth_m},
+                                  {"size_m", f.size_m}, {"length_m", length_m}, {"options", used}}.dump(2)
                 << "\n";
     } else if (f.output.empty()) {
       std::cout << t.ToCsv();
@@ -311,17 +313,17 @@ void RunLift(const LiftFlags& f) {
   const lift::Shape shape = lift::Shape::FromSpec(f.shape, f.size_m, f.wedge_length_m);
   const lift::ShapeForces r = lift::IntegrateShape(shape, *law.law, options);
   if (!r.IsUsable()) throw Error(f.shape + ": " + r.message);
-  if (!f.plot.empty()) PlotShape(f.plot, shape, *law.law, f.depth_m, r);
+  if (!f.plot.empty()) PlotShape(f.plot, shape, *law.law, depth_m, r);
   if (f.json) {
     nlohmann::json j{{"law", law.info},
                      {"law_description", law.law->Describe()},
                      {"shape", shape.name()},
                      {"size_m", Num(f.size_m)},
-                     {"depth_m", f.depth_m},
-                     {"length_m", f.length_m},
+                     {"depth_m", depth_m},
+                     {"length_m", length_m},
                      {"depth_correction", options.depth_correction},
-                     {"quadrature", lift::QuadratureMethodToString(options.method)},
-                     {"status", lift::IntegralStatusToString(r.status)},
+                     {"quadrature", EnumName(options.quadrature)},
+                     {"status", EnumName(r.status)},
                      {"drag_N", r.drag_N},
                      {"lift_N", r.lift_N},
                      {"force_x_N", r.force_x_N},
@@ -332,6 +334,7 @@ void RunLift(const LiftFlags& f) {
                      {"alpha_max_deg", Num(Tidy(r.alpha_max_rad / kDeg))},
                      {"evaluations", r.evaluations}};
     if (!f.plot.empty()) j["plot"] = f.plot;
+    j["options"] = used;
     std::cout << j.dump(2) << "\n";
     return;
   }
@@ -341,7 +344,7 @@ void RunLift(const LiftFlags& f) {
   if (!law.fit_report.empty()) os << "wedge fit         " << law.fit_report << "\n";
   os << "shape             " << shape.name();
   if (std::isfinite(f.size_m)) os << ", size " << f.size_m << " m";
-  os << ", depth " << f.depth_m << " m, length " << f.length_m << " m\n"
+  os << ", depth " << depth_m << " m, length " << length_m << " m\n"
      << "leading surface   " << r.leading_length_m << " m of outline, alpha " << Tidy(r.alpha_min_rad / kDeg)
      << " .. " << Tidy(r.alpha_max_rad / kDeg) << " deg"
      << (options.depth_correction ? ", depth-corrected (z/d)" : ", no depth correction") << "\n"
@@ -358,36 +361,34 @@ void AddLiftCommand(CLI::App& app) {
       "lift", "drag and lift on an intruder's cross-section from plate elements (Sec. 4.4-4.6)");
   cmd->add_option("--stress", f->stress,
                   "plate table CSV (alpha_deg, sigma_Pa, tau_Pa; '# depth_m:' metadata)");
-  cmd->add_option("--model", f->model, "plate law from a model: wedge (Sec. 4.5) | li2013 (Li et al. 2013)");
-  cmd->add_option("--shape", f->shape,
-                  "cylinder | square | half-cylinder-flat-down | half-cylinder-flat-up | "
-                  "wedge:ANGLE_deg | polygon:FILE (x_m,z_m)");
+  static const std::string model_help = "plate law from a model: " + EnumAllowed<lift::PlateModel>() +
+                                        " (Sec. 4.5 | Li et al. 2013)";
+  cmd->add_option("--model", f->model, model_help);
+  static const std::string shape_help = lift::ShapeSpecAllowed() + " (x_m,z_m)";
+  cmd->add_option("--shape", f->shape, shape_help);
   cmd->add_option("--size-m", f->size_m, "diameter / side / wedge height H [m]");
-  cmd->add_option("--depth-m", f->depth_m, "depth of the shape's vertical mid-point (z = 0) [m]");
-  cmd->add_option("--length-m", f->length_m, "intruder length along its axis [m] (default 1: forces per metre)");
+  // --depth-m, --length-m, --quadrature, --rel-tol from lift::IntegrationOptions.
+  BindFlags(cmd, f->integration,
+            {.skip = {"abs_tol_N_m", "points_per_panel", "panels_per_piece", "depth_correction",
+                      "split_at_breakpoints"},
+             .group = ""});
   cmd->add_option("--table-depth-m", f->table_depth_m,
                   "depth at which the --stress table was measured (overrides its depth_m)");
   cmd->add_option("--wedge-length-m", f->wedge_length_m,
                   "mean length (side area / H) of wedge shapes (default 1.1 H; forces do not depend on it)");
-  cmd->add_option("--wedge-c-N", f->c_N, "wedge model: W = c sin(alpha) (default 5.7 N)");
-  cmd->add_option("--wedge-psi-deg", f->psi_deg, "wedge model: slip-plane angle psi_bar (default 44)");
-  cmd->add_option("--wedge-gamma-deg", f->gamma_deg, "wedge model: internal friction angle gamma (default 13)");
-  cmd->add_option("--wedge-alpha-vp-deg", f->alpha_vp_deg, "wedge model: regime boundary alpha_vp (default 97)");
-  cmd->add_option("--wedge-mu-pi", f->mu_pi, "wedge model: |mu_peff| plateau of the default profile (default 0.27)");
-  cmd->add_option("--wedge-plate-length-m", f->plate_length_m, "wedge model: plate length l (default 0.1002)");
-  cmd->add_option("--wedge-plate-width-m", f->plate_width_m, "wedge model: plate width w (default 0.0254)");
-  cmd->add_option("--wedge-depth-m", f->wedge_depth_m, "wedge model: depth where W = c sin(alpha) holds (default 0.04)");
+  // --wedge-c-N, --wedge-psi-deg, --wedge-gamma-deg, --wedge-alpha-vp-deg,
+  // --wedge-mu-pi, --wedge-plate-length-m, --wedge-plate-width-m,
+  // --wedge-depth-m (lift::WedgeModelOptions) and --li-zeta-N-m3
+  // (lift::Li2013Options).
+  BindFlags(cmd, f->models);
   cmd->add_option("--wedge-friction", f->wedge_friction, "wedge model: mu_peff = tau/sigma from this plate table");
   cmd->add_option("--fit-wedge", f->fit_wedge,
                   "fit c, psi_bar, alpha_vp (Ceres) to this table's sigma(alpha), then use the fit");
   cmd->add_flag("--fit-gamma", f->fit_gamma, "with --fit-wedge: fit gamma too");
-  cmd->add_option("--li-zeta-N-m3", f->zeta_N_m3, "li2013: medium scale zeta [N/m^3] (default 1e6 = 1 N/cm^3)");
   cmd->add_option("--sweep-wedge", f->sweep_wedge, "wedge angles FROM:TO:STEP in deg: CSV of drag and lift (Fig. 49)");
   cmd->add_option("--output", f->output, "with --sweep-wedge: write the CSV here instead of stdout");
   cmd->add_option("--write-table", f->write_table, "tabulate the plate law into this CSV");
-  cmd->add_option("--table-alpha", f->table_alpha, "with --write-table: angles FROM:TO:STEP (default 0:180:1)");
-  cmd->add_option("--quadrature", f->quadrature, "adaptive (GSL QAGS, default) | gauss-legendre");
-  cmd->add_option("--rel-tol", f->rel_tol, "adaptive quadrature relative tolerance (default 1e-10)");
+  cmd->add_option("--table-alpha", f->table_alpha, "with --write-table: angles FROM:TO:STEP")->capture_default_str();
   cmd->add_flag("--no-depth-correction", f->no_depth_correction,
                 "every element at --depth-m (the uncorrected plate sum)");
   cmd->add_flag("--json", f->json, "print JSON instead of a table");

@@ -28,7 +28,9 @@
 #include "dem_cli_util.hpp"
 #include "grft/core/error.hpp"
 #include "grft/core/files.hpp"
+#include "grft/core/schema_json.hpp"
 #include "grft/core/table.hpp"
+#include "grft/core/units.hpp"
 #include "grft/lift/plate_law.hpp"
 #include "grft/rft3d/alpha_fit.hpp"
 #include "grft/rft3d/body.hpp"
@@ -37,34 +39,79 @@
 #include "grft/rft3d/motion.hpp"
 #include "grft/rft3d/rft3d.hpp"
 #include "plot.hpp"
+#include "schema_cli.hpp"
 
 namespace grft::cli {
 namespace {
 
 using rft3d::Vec3;
-constexpr double kDeg = M_PI / 180.0;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // ---- shared flags -------------------------------------------------------
+// Declared once (name, default, range, doc): the flags come from these
+// schemas (BindFlags) and every JSON result records them ("options").
 
+// The body: --body KIND (a primitive, with the sizes it takes) or --mesh.
+// NaN: not given (each kind requires the sizes it uses and refuses others).
 struct BodyFlags {
-  std::string kind;
+  std::string body;  ///< a rft3d::BodyKind name
   std::string mesh;
   double mesh_scale = 1.0;
   double length_m = kNaN, width_m = kNaN, height_m = kNaN, thickness_m = kNaN, radius_m = kNaN;
-  double arc_deg = kNaN;              // c-leg only (default 180)
-  int grousers = -1;                  // wheel only (default 0)
-  double grouser_height_m = kNaN, grouser_thickness_m = kNaN;  // wheel with grousers
+  double arc_deg = kNaN;  ///< c-leg only (default 180)
+  int grousers = 0;       ///< wheel only
+  double grouser_height_m = kNaN, grouser_thickness_m = kNaN;  ///< wheel with grousers
   double element_size_m = kNaN;
+
+  template <class A>
+  void Describe(A& a) {
+    using schema::Doc;
+    static const std::string kind_doc = "primitive: " + EnumAllowed<rft3d::BodyKind>();
+    constexpr double lo = 1e-6, hi = 100;
+    a.Visit("body", body, Doc(kind_doc));
+    a.Visit("mesh", mesh, Doc("closed triangle mesh (.stl or .obj) instead of --body"));
+    a.Visit("mesh_scale", mesh_scale, Doc("factor from the mesh's unit to m (1e-3 for mm)").Range(1e-12, 1e12));
+    a.Visit("length_m", length_m,
+            Doc("plate/box: extent along x; cylinder: length along y [m]").Range(lo, hi).DefaultDoc("none"));
+    a.Visit("width_m", width_m, Doc("plate/box: extent along y; c-leg, wheel: width along y [m]")
+                                    .Range(lo, hi)
+                                    .DefaultDoc("none"));
+    a.Visit("height_m", height_m, Doc("box: extent along z [m]").Range(lo, hi).DefaultDoc("none"));
+    a.Visit("thickness_m", thickness_m,
+            Doc("plate: thickness along z; c-leg: radial thickness [m]").Range(lo, hi).DefaultDoc("none"));
+    a.Visit("radius_m", radius_m,
+            Doc("cylinder, sphere, wheel rim, c-leg centreline radius [m]").Range(lo, hi).DefaultDoc("none"));
+    a.Visit("arc_deg", arc_deg, Doc("c-leg: arc spanned [deg]").Range(0, 360).DefaultDoc("180"));
+    a.Visit("grousers", grousers, Doc("wheel: number of radial blades").Range(0, 1000));
+    a.Visit("grouser_height_m", grouser_height_m,
+            Doc("wheel: blade height above the rim [m]").Range(lo, hi).DefaultDoc("none"));
+    a.Visit("grouser_thickness_m", grouser_thickness_m,
+            Doc("wheel: blade thickness [m]").Range(lo, hi).DefaultDoc("none"));
+    a.Visit("element_size_m", element_size_m,
+            Doc("largest element edge h [m]").Range(lo, hi).DefaultDoc("1/20 of the body's largest size"));
+  }
 };
 
+// The medium: one of a 3D RFT set, Li's generic shape scaled, or the
+// thesis's plate stresses (the free surface and the out-of-plane rule are
+// rft3d::EvaluateOptions).
 struct MediumFlags {
   std::string medium;
   double zeta_N_m3 = kNaN;
   std::string plate_stress;
   double table_depth_m = kNaN;
-  double surface_z_m = 0.0;
-  std::string out_of_plane = "scale";
+
+  template <class A>
+  void Describe(A& a) {
+    using schema::Doc;
+    a.Visit("medium", medium, Doc("3D RFT parameter set (TOML, model li2013), e.g. from grft rft3d fit"));
+    a.Visit("zeta_N_m3", zeta_N_m3,
+            Doc("Li's generic shape scaled by zeta [N/m^3]").Range(1e-9, 1e15).DefaultDoc("1e6 when no medium is given"));
+    a.Visit("plate_stress", plate_stress,
+            Doc("the thesis's plate stresses (table of grft lift/dem; horizontal motion only)"));
+    a.Visit("table_depth_m", table_depth_m,
+            Doc("depth at which --plate-stress was measured [m]").Range(1e-9, 1000).DefaultDoc("the table's depth_m"));
+  }
 };
 
 struct OutputFlags {
@@ -72,24 +119,49 @@ struct OutputFlags {
   std::string csv, plot, vtk;
 };
 
+// The motions' scalar options are the library's structs (their flags from
+// the declared schema, with this command's default numbers of steps); the
+// vectors X,Y,Z, the angles in degrees and the wheel's load are bound here.
 struct Rft3dFlags {
   BodyFlags body;
   MediumFlags medium;
+  rft3d::EvaluateOptions evaluate;
   OutputFlags out;
   std::string command;  // which subcommand
   std::string command_line;
   // force / intrude / sink
   std::string position = "0,0,-0.05", orientation = "0,0,0", velocity, angular_velocity = "0,0,0";
-  // wheel
-  double slip = 0.0, angular_speed = 1.0, sinkage_m = kNaN, load_N = kNaN, duration_s = kNaN;
-  int steps = 0, phases = 16;
-  // leg
+  // wheel: --slip, --angular-speed-rad-s, --steps
+  rft3d::WheelRolling wheel = [] {
+    rft3d::WheelRolling w;
+    w.steps = 360;
+    return w;
+  }();
+  double sinkage_m = kNaN, load_N = kNaN, duration_s = kNaN;
+  int phases = 16;
+  // leg: --angular-speed-rad-s, --steps
+  rft3d::LegRotation leg = [] {
+    rft3d::LegRotation l;
+    l.steps = 181;
+    return l;
+  }();
   std::string hip = "0,0,0", hip_velocity = "0,0,0";
   double start_deg = 0.0, sweep_deg = 180.0;
-  // intrude
+  // intrude: --speed-m-s, --steps
+  rft3d::LinearIntrusion intrude = [] {
+    rft3d::LinearIntrusion li;
+    li.steps = 101;
+    return li;
+  }();
   std::string start = "0,0,0", direction;
-  double gamma_deg = kNaN, speed_m_s = 0.01, distance_m = kNaN;
+  double gamma_deg = kNaN, distance_m = kNaN;
 };
+
+// "options" of a JSON result: the declared structs as used.
+nlohmann::json OptionsJson(const Rft3dFlags& f, const rft3d::EvaluateOptions& used) {
+  return {{"body", schema::ToJson(f.body)}, {"medium", schema::ToJson(f.medium)},
+          {"evaluate", schema::ToJson(used)}};
+}
 
 Vec3 ParseVec3(const std::string& spec, const std::string& flag) {
   Vec3 v;
@@ -117,34 +189,9 @@ Vec3 ParseVec3(const std::string& spec, const std::string& flag) {
 }
 
 
-void AddBodyFlags(CLI::App* c, BodyFlags& b) {
-  c->add_option("--body", b.kind, "primitive: plate | box | cylinder | sphere | c-leg | wheel");
-  c->add_option("--mesh", b.mesh, "closed triangle mesh (.stl or .obj) instead of --body");
-  c->add_option("--mesh-scale", b.mesh_scale, "factor from the mesh's unit to m (1e-3 for mm)")
-      ->capture_default_str();
-  c->add_option("--length-m", b.length_m, "plate/box: extent along x; cylinder/c-leg/wheel: width along y");
-  c->add_option("--width-m", b.width_m, "plate/box: extent along y; c-leg, wheel: width along y");
-  c->add_option("--height-m", b.height_m, "box: extent along z");
-  c->add_option("--thickness-m", b.thickness_m, "plate: thickness along z; c-leg: radial thickness");
-  c->add_option("--radius-m", b.radius_m, "cylinder, sphere, wheel rim, c-leg centreline radius");
-  c->add_option("--arc-deg", b.arc_deg, "c-leg: arc spanned (default 180)");
-  c->add_option("--grousers", b.grousers, "wheel: number of radial blades (default 0)");
-  c->add_option("--grouser-height-m", b.grouser_height_m, "wheel: blade height above the rim");
-  c->add_option("--grouser-thickness-m", b.grouser_thickness_m, "wheel: blade thickness");
-  c->add_option("--element-size-m", b.element_size_m,
-                "largest element edge h (default: 1/20 of the body's largest size)");
-}
-
-void AddMediumFlags(CLI::App* c, MediumFlags& m) {
-  c->add_option("--medium", m.medium, "3D RFT parameter set (TOML, model li2013), e.g. from grft rft3d fit");
-  c->add_option("--zeta-N-m3", m.zeta_N_m3,
-                "Li's generic shape scaled by zeta [N/m^3] (default 1e6 when no medium is given)");
-  c->add_option("--plate-stress", m.plate_stress,
-                "the thesis's plate stresses (table of grft lift/dem; horizontal motion only)");
-  c->add_option("--table-depth-m", m.table_depth_m, "depth at which --plate-stress was measured");
-  c->add_option("--surface-z-m", m.surface_z_m, "height of the flat free surface")->capture_default_str();
-  c->add_option("--out-of-plane", m.out_of_plane,
-                "velocity across an element's characteristic plane: scale (default) | ignore");
+void AddMediumFlags(CLI::App* c, MediumFlags& m, rft3d::EvaluateOptions& e) {
+  BindFlags(c, m);
+  BindFlags(c, e, {.skip = {"keep_elements"}, .group = ""});  // --surface-z-m, --out-of-plane
 }
 
 void AddOutputFlags(CLI::App* c, OutputFlags& o, bool trajectory) {
@@ -161,28 +208,32 @@ void AddOutputFlags(CLI::App* c, OutputFlags& o, bool trajectory) {
 
 rft3d::Body MakeBodyFromFlags(const BodyFlags& b, nlohmann::json* info) {
   const bool mesh = !b.mesh.empty();
-  if (mesh == !b.kind.empty()) throw Error("give exactly one body: --body KIND or --mesh FILE");
-  auto need = [](double v, const char* flag, const std::string& what) {
-    if (std::isnan(v)) throw Error(std::string(flag) + " is required for " + what);
+  if (mesh == !b.body.empty()) throw Error("give exactly one body: --body KIND or --mesh FILE");
+  using rft3d::BodyKind;
+  std::optional<BodyKind> kind;
+  if (!mesh) kind = ParseEnum<BodyKind>(b.body, "--body");
+  const std::string what = mesh ? "--mesh" : "--body " + std::string(EnumName(*kind));
+  auto need = [](double v, const char* flag, const std::string& for_what) {
+    if (std::isnan(v)) throw Error(std::string(flag) + " is required for " + for_what);
     RequireInRange(v, 1e-6, 100.0, flag);
     return v;
   };
   auto unused = [&](double v, const char* flag) {
     if (!std::isnan(v))
-      throw Error(std::string(flag) + " does not apply to " + (mesh ? "--mesh" : "--body " + b.kind));
+      throw Error(std::string(flag) + " does not apply to " + what);
   };
   auto h_for = [&](double size) {
     if (std::isnan(b.element_size_m)) return size / 20.0;
     RequireInRange(b.element_size_m, 1e-6, 100.0, "--element-size-m");
     return b.element_size_m;
   };
-  if (!std::isnan(b.arc_deg) && b.kind != "c-leg")
-    throw Error(std::string("--arc-deg applies to --body c-leg only, not ") + (mesh ? "--mesh" : "--body " + b.kind));
-  for (auto [given, flag] : {std::pair{b.grousers >= 0, "--grousers"},
+  if (!std::isnan(b.arc_deg) && kind != BodyKind::C_LEG)
+    throw Error(std::string("--arc-deg applies to --body c-leg only, not ") + what);
+  for (auto [given, flag] : {std::pair{b.grousers > 0, "--grousers"},
                              {!std::isnan(b.grouser_height_m), "--grouser-height-m"},
                              {!std::isnan(b.grouser_thickness_m), "--grouser-thickness-m"}})
-    if (given && b.kind != "wheel")
-      throw Error(std::string(flag) + " applies to --body wheel only, not " + (mesh ? "--mesh" : "--body " + b.kind));
+    if (given && kind != BodyKind::WHEEL)
+      throw Error(std::string(flag) + " applies to --body wheel only, not " + what);
   rft3d::Body body;
   if (mesh) {
     for (auto [v, f] : {std::pair{b.length_m, "--length-m"}, {b.width_m, "--width-m"},
@@ -198,21 +249,21 @@ rft3d::Body MakeBodyFromFlags(const BodyFlags& b, nlohmann::json* info) {
     }
     body = rft3d::ReadMeshBody(b.mesh, o);
     *info = {{"kind", "mesh"}, {"file", b.mesh}, {"scale_to_m", b.mesh_scale}};
-  } else if (b.kind == "plate") {
+  } else if (kind == BodyKind::PLATE) {
     unused(b.height_m, "--height-m");
     unused(b.radius_m, "--radius-m");
     const double lx = need(b.length_m, "--length-m", "a plate"), wy = need(b.width_m, "--width-m", "a plate"),
                  tz = need(b.thickness_m, "--thickness-m", "a plate");
     body = rft3d::MakePlate(lx, wy, tz, h_for(std::max(lx, wy)));
     *info = {{"kind", "plate"}, {"length_m", lx}, {"width_m", wy}, {"thickness_m", tz}};
-  } else if (b.kind == "box") {
+  } else if (kind == BodyKind::BOX) {
     unused(b.thickness_m, "--thickness-m");
     unused(b.radius_m, "--radius-m");
     const double lx = need(b.length_m, "--length-m", "a box"), wy = need(b.width_m, "--width-m", "a box"),
                  lz = need(b.height_m, "--height-m", "a box");
     body = rft3d::MakeBox(lx, wy, lz, h_for(std::max({lx, wy, lz})));
     *info = {{"kind", "box"}, {"length_m", lx}, {"width_m", wy}, {"height_m", lz}};
-  } else if (b.kind == "cylinder") {
+  } else if (kind == BodyKind::CYLINDER) {
     unused(b.width_m, "--width-m");
     unused(b.height_m, "--height-m");
     unused(b.thickness_m, "--thickness-m");
@@ -220,14 +271,14 @@ rft3d::Body MakeBodyFromFlags(const BodyFlags& b, nlohmann::json* info) {
                  ly = need(b.length_m, "--length-m", "a cylinder (its length along y)");
     body = rft3d::MakeCylinder(r, ly, h_for(std::max(2 * r, ly)));
     *info = {{"kind", "cylinder"}, {"radius_m", r}, {"length_m", ly}};
-  } else if (b.kind == "sphere") {
+  } else if (kind == BodyKind::SPHERE) {
     for (auto [v, f] : {std::pair{b.length_m, "--length-m"}, {b.width_m, "--width-m"},
                         {b.height_m, "--height-m"}, {b.thickness_m, "--thickness-m"}})
       unused(v, f);
     const double r = need(b.radius_m, "--radius-m", "a sphere");
     body = rft3d::MakeSphere(r, h_for(2 * r));
     *info = {{"kind", "sphere"}, {"radius_m", r}};
-  } else if (b.kind == "c-leg") {
+  } else if (kind == BodyKind::C_LEG) {
     unused(b.length_m, "--length-m");
     unused(b.height_m, "--height-m");
     const double r = need(b.radius_m, "--radius-m", "a c-leg"), t = need(b.thickness_m, "--thickness-m", "a c-leg"),
@@ -236,13 +287,12 @@ rft3d::Body MakeBodyFromFlags(const BodyFlags& b, nlohmann::json* info) {
     if (!(arc > 0 && arc < 360)) throw Error("--arc-deg " + FormatNumber(arc) + " is outside (0, 360)");
     body = rft3d::MakeCLeg(r, t, wy, arc, h_for(2 * r));
     *info = {{"kind", "c-leg"}, {"radius_m", r}, {"thickness_m", t}, {"width_m", wy}, {"arc_deg", arc}};
-  } else if (b.kind == "wheel") {
+  } else if (kind == BodyKind::WHEEL) {
     unused(b.length_m, "--length-m");
     unused(b.height_m, "--height-m");
     unused(b.thickness_m, "--thickness-m");
     const double r = need(b.radius_m, "--radius-m", "a wheel"), wy = need(b.width_m, "--width-m", "a wheel");
-    const int ng = b.grousers < 0 ? 0 : b.grousers;
-    if (ng > 1000) throw Error("--grousers " + std::to_string(ng) + " is outside [0, 1000]");
+    const int ng = b.grousers;
     double gh = 0.0, gt = 0.0;
     if (ng > 0) {
       gh = need(b.grouser_height_m, "--grouser-height-m", "a wheel with grousers");
@@ -253,8 +303,6 @@ rft3d::Body MakeBodyFromFlags(const BodyFlags& b, nlohmann::json* info) {
     body = rft3d::MakeWheel(r, wy, ng, gh, gt, h_for(2 * r));
     *info = {{"kind", "wheel"}, {"radius_m", r}, {"width_m", wy}, {"grousers", ng},
              {"grouser_height_m", gh}, {"grouser_thickness_m", gt}};
-  } else {
-    throw Error("--body " + b.kind + ": unknown body (allowed: plate | box | cylinder | sphere | c-leg | wheel)");
   }
   (*info)["name"] = body.name;
   (*info)["elements"] = body.elements.size();
@@ -268,13 +316,11 @@ struct MediumSetup {
   nlohmann::json info;
 };
 
-MediumSetup MakeMedium(const MediumFlags& m) {
+MediumSetup MakeMedium(const MediumFlags& m, const rft3d::EvaluateOptions& evaluate) {
   MediumSetup s;
   const int given = (!m.medium.empty()) + (!std::isnan(m.zeta_N_m3)) + (!m.plate_stress.empty());
   if (given > 1) throw Error("give at most one medium: --medium SET.toml, --zeta-N-m3 Z or --plate-stress TABLE.csv");
-  RequireFinite(m.surface_z_m, "--surface-z-m");
-  s.options.surface_z_m = m.surface_z_m;
-  s.options.out_of_plane = rft3d::StringToOutOfPlane(m.out_of_plane, "--out-of-plane");
+  s.options = evaluate;
   if (!std::isnan(m.table_depth_m) && m.plate_stress.empty())
     throw Error("--table-depth-m applies to --plate-stress only");
   if (!m.medium.empty()) {
@@ -303,8 +349,8 @@ MediumSetup MakeMedium(const MediumFlags& m) {
               {"zeta_source", std::isnan(m.zeta_N_m3) ? "default (1 N/cm^3)" : "--zeta-N-m3"}};
   }
   s.info["law"] = s.law->Describe();
-  s.info["surface_z_m"] = m.surface_z_m;
-  s.info["out_of_plane"] = m.out_of_plane;
+  s.info["surface_z_m"] = evaluate.surface_z_m;
+  s.info["out_of_plane"] = EnumName(evaluate.out_of_plane);
   return s;
 }
 
@@ -419,7 +465,7 @@ void RunForce(const Rft3dFlags& f) {
   tw.angular_velocity_rad_s = ParseVec3(f.angular_velocity, "--angular-velocity-rad-s");
   nlohmann::json binfo;
   const rft3d::Body body = MakeBodyFromFlags(f.body, &binfo);
-  MediumSetup m = MakeMedium(f.medium);
+  MediumSetup m = MakeMedium(f.medium, f.evaluate);
   rft3d::EvaluateOptions o = m.options;
   o.keep_elements = !f.out.vtk.empty();
   const rft3d::ForceResult r = rft3d::EvaluateForces(body, *m.law, pose, tw, o);
@@ -435,6 +481,7 @@ void RunForce(const Rft3dFlags& f) {
                                 {"angular_velocity_rad_s", Vec(tw.angular_velocity_rad_s)}}}};
     j.update(ForcesJson(r));
     if (!f.out.vtk.empty()) j["vtk"] = f.out.vtk;
+    j["options"] = OptionsJson(f, o);
     std::cout << j.dump(2) << "\n";
   } else {
     std::cout << body.name << "; " << m.law->Describe() << "\n";
@@ -450,19 +497,16 @@ void CheckTrajectoryOutputs(const Rft3dFlags& f) {
 
 void RunWheel(const Rft3dFlags& f) {
   CheckTrajectoryOutputs(f);
-  if (f.body.mesh.empty() && f.body.kind.empty()) throw Error("give the wheel: --body wheel ... or --mesh FILE");
+  if (f.body.mesh.empty() && f.body.body.empty()) throw Error("give the wheel: --body wheel ... or --mesh FILE");
   if (std::isnan(f.body.radius_m)) throw Error("--radius-m is required (the rim radius R of the slip)");
   if (std::isnan(f.sinkage_m) == std::isnan(f.load_N))
     throw Error("give exactly one of --sinkage-m D (rim depth below the surface) or --load-N W");
   nlohmann::json binfo;
   const rft3d::Body body = MakeBodyFromFlags(f.body, &binfo);
-  MediumSetup m = MakeMedium(f.medium);
-  rft3d::WheelRolling w;
+  MediumSetup m = MakeMedium(f.medium, f.evaluate);
+  rft3d::WheelRolling w = f.wheel;
   w.radius_m = f.body.radius_m;
-  w.angular_speed_rad_s = f.angular_speed;
-  w.slip = f.slip;
-  w.steps = f.steps > 0 ? f.steps : 360;
-  w.duration_s = std::isnan(f.duration_s) ? 2 * M_PI / f.angular_speed : f.duration_s;
+  w.duration_s = std::isnan(f.duration_s) ? 2 * kPi / w.angular_speed_rad_s : f.duration_s;
   std::string err;
   w.axle_z_m = 0.0;
   if (!w.IsValid(&err)) throw Error(err);
@@ -487,6 +531,9 @@ void RunWheel(const Rft3dFlags& f) {
   const rft3d::ForceResult mean = rft3d::MeanForces(t);
   info["drawbar_pull_N"] = mean.force_N.x();
   info["driving_torque_N_m"] = -mean.torque_N_m.y();
+  info["options"] = OptionsJson(f, m.options);
+  info["options"]["motion"] = schema::ToJson(w);
+  info["options"]["motion"]["phases"] = f.phases;
   WriteTrajectoryOutputs(f, body, *m.law, m.options, t, info, "wheel rotation (deg)", true);
 }
 
@@ -494,17 +541,18 @@ void RunLeg(const Rft3dFlags& f) {
   CheckTrajectoryOutputs(f);
   nlohmann::json binfo;
   const rft3d::Body body = MakeBodyFromFlags(f.body, &binfo);
-  MediumSetup m = MakeMedium(f.medium);
-  rft3d::LegRotation leg;
+  MediumSetup m = MakeMedium(f.medium, f.evaluate);
+  rft3d::LegRotation leg = f.leg;
   leg.hip_m = ParseVec3(f.hip, "--hip-m");
   leg.hip_velocity_m_s = ParseVec3(f.hip_velocity, "--hip-velocity-m-s");
-  leg.angular_speed_rad_s = f.angular_speed;
   leg.start_angle_rad = f.start_deg * kDeg;
   leg.sweep_rad = f.sweep_deg * kDeg;
-  leg.steps = f.steps > 0 ? f.steps : 181;
   const rft3d::Trajectory t = rft3d::RunTrajectory(body, *m.law, leg, m.options);
-  WriteTrajectoryOutputs(f, body, *m.law, m.options, t, {{"body", binfo}, {"medium", m.info}},
-                         "leg rotation (deg)", true);
+  nlohmann::json info{{"body", binfo}, {"medium", m.info}, {"options", OptionsJson(f, m.options)}};
+  info["options"]["motion"] = schema::ToJson(leg);
+  info["options"]["motion"]["hip_m"] = Vec(leg.hip_m);
+  info["options"]["motion"]["hip_velocity_m_s"] = Vec(leg.hip_velocity_m_s);
+  WriteTrajectoryOutputs(f, body, *m.law, m.options, t, info, "leg rotation (deg)", true);
 }
 
 void RunIntrude(const Rft3dFlags& f) {
@@ -514,8 +562,8 @@ void RunIntrude(const Rft3dFlags& f) {
     throw Error("give exactly one of --gamma-deg G (direction (cos G, 0, -sin G)) or --direction X,Y,Z");
   nlohmann::json binfo;
   const rft3d::Body body = MakeBodyFromFlags(f.body, &binfo);
-  MediumSetup m = MakeMedium(f.medium);
-  rft3d::LinearIntrusion li;
+  MediumSetup m = MakeMedium(f.medium, f.evaluate);
+  rft3d::LinearIntrusion li = f.intrude;
   li.start.position_m = ParseVec3(f.start, "--start-m");
   li.start.rotation = OrientationFrom(f.orientation);
   if (!std::isnan(f.gamma_deg)) {
@@ -526,12 +574,14 @@ void RunIntrude(const Rft3dFlags& f) {
     if (!(d.norm() > 0)) throw Error("--direction " + f.direction + ": must not be zero");
     li.direction = d.normalized();
   }
-  li.speed_m_s = f.speed_m_s;
   li.distance_m = f.distance_m;
-  li.steps = f.steps > 0 ? f.steps : 101;
   const rft3d::Trajectory t = rft3d::RunTrajectory(body, *m.law, li, m.options);
-  WriteTrajectoryOutputs(f, body, *m.law, m.options, t, {{"body", binfo}, {"medium", m.info}},
-                         "time (s)", false);
+  nlohmann::json info{{"body", binfo}, {"medium", m.info}, {"options", OptionsJson(f, m.options)}};
+  info["options"]["motion"] = schema::ToJson(li);
+  info["options"]["motion"]["start_m"] = Vec(li.start.position_m);
+  info["options"]["motion"]["orientation_deg"] = f.orientation;
+  info["options"]["motion"]["direction"] = Vec(li.direction);
+  WriteTrajectoryOutputs(f, body, *m.law, m.options, t, info, "time (s)", false);
 }
 
 void RunSink(const Rft3dFlags& f) {
@@ -539,7 +589,7 @@ void RunSink(const Rft3dFlags& f) {
   if (std::isnan(f.load_N)) throw Error("--load-N is required");
   nlohmann::json binfo;
   const rft3d::Body body = MakeBodyFromFlags(f.body, &binfo);
-  MediumSetup m = MakeMedium(f.medium);
+  MediumSetup m = MakeMedium(f.medium, f.evaluate);
   const Eigen::Matrix3d R = OrientationFrom(f.orientation);
   const rft3d::SinkageResult s = rft3d::FootSinkage(body, *m.law, R, f.load_N, m.options);
   if (!f.out.vtk.empty()) {
@@ -558,6 +608,7 @@ void RunSink(const Rft3dFlags& f) {
                      {"sinkage_m", s.sinkage_m}, {"reference_z_m", s.reference_z_m},
                      {"converged", s.converged}, {"evaluations", s.evaluations}};
     j.update(ForcesJson(s.forces));
+    j["options"] = OptionsJson(f, m.options);
     std::cout << j.dump(2) << "\n";
   } else {
     std::cout << body.name << "; " << m.law->Describe() << "\n";
@@ -570,8 +621,8 @@ void RunSink(const Rft3dFlags& f) {
 // ---- fit and maps ----------------------------------------------------------
 
 struct FitFlags {
-  std::string table, out, name, form = "series", covariance = "auto", plot, command_line;
-  int order_beta = 1, order_gamma = 1;
+  std::string table, out, name, plot, command_line;
+  rft3d::AlphaFitOptions options;  // --form, --order-beta, --order-gamma, --covariance-scaling
   bool json = false;
 };
 
@@ -649,17 +700,13 @@ void RunFit(const FitFlags& f) {
   if (f.table.empty()) throw Error("--table MAP.csv is required (beta_deg, gamma_deg, alpha_x_N_m3, alpha_z_N_m3)");
   if (!f.out.empty()) CheckOutPath(f.out, "--out");
   if (!f.plot.empty()) CheckPlotPath(f.plot);
-  rft3d::AlphaFitOptions o;
-  o.form = rft3d::StringToAlphaFitForm(f.form, "--form");
-  o.order_beta = f.order_beta;
-  o.order_gamma = f.order_gamma;
-  o.covariance = rft3d::StringToCovarianceScaling(f.covariance, "--covariance-scaling");
+  const rft3d::AlphaFitOptions& o = f.options;
   const Table t = ReadCsv(f.table);
   const std::vector<rft3d::AlphaSample> data = rft3d::AlphaSamplesFromTable(t);
   const rft3d::AlphaFitResult fit = rft3d::FitAlpha(data, o);
   rft3d::AlphaFitOptions g;
   g.form = rft3d::AlphaFitForm::GENERIC_SCALED;
-  g.covariance = o.covariance;
+  g.covariance_scaling = o.covariance_scaling;
   const rft3d::AlphaFitResult generic = rft3d::FitAlpha(data, g);
   std::vector<std::pair<std::string, std::string>> prov{
       {"source", "grft rft3d fit (Ceres) of Li 2013's Fourier form to " + f.table}};
@@ -687,7 +734,7 @@ void RunFit(const FitFlags& f) {
       p[r.parameter_names[i]] = r.parameters[static_cast<Eigen::Index>(i)];
       e[r.parameter_names[i]] = r.standard_errors[static_cast<Eigen::Index>(i)];
     }
-    return nlohmann::json{{"form", rft3d::AlphaFitFormToString(r.form)},
+    return nlohmann::json{{"form", EnumName(r.form)},
                           {"converged", r.converged},
                           {"zeta_N_m3", r.zeta_N_m3},
                           {"zeta_std_N_m3", r.zeta_std_N_m3},
@@ -696,7 +743,7 @@ void RunFit(const FitFlags& f) {
                           {"chi2", r.chi2},
                           {"dof", r.dof},
                           {"reduced_chi2", r.reduced_chi2},
-                          {"covariance_scaling", rft3d::CovarianceScalingToString(r.covariance_scaling)},
+                          {"covariance_scaling", EnumName(r.covariance_scaling)},
                           {"rms_residual_x_N_m3", r.rms_x_N_m3},
                           {"rms_residual_z_N_m3", r.rms_z_N_m3}};
   };
@@ -715,6 +762,7 @@ void RunFit(const FitFlags& f) {
     j["residuals"] = res;  // observed − fitted, per row
     if (!f.out.empty()) j["out"] = f.out;
     if (!f.plot.empty()) j["plot"] = f.plot;
+    j["options"] = schema::ToJson(o);
     std::cout << j.dump(2) << "\n";
   } else {
     std::cout << fit.BriefReport() << "\n";
@@ -731,6 +779,16 @@ struct AlphaFlags {
   std::string medium, compare, plot;
   double zeta_N_m3 = kNaN;
   bool json = false;
+
+  template <class A>
+  void Describe(A& a) {
+    using schema::Doc;
+    a.Visit("medium", medium, Doc("3D RFT set").DefaultDoc("Li's generic shape"));
+    a.Visit("zeta_N_m3", zeta_N_m3, Doc("zeta of the generic shape [N/m^3]").Range(1e-9, 1e15).DefaultDoc("1e6"));
+    a.Visit("compare", compare, Doc("a second set drawn dashed, or 'generic'"));
+    a.Visit("plot", plot, Doc("FILE.png|svg"));
+    a.Visit("json", json, Doc("print the law on a 15-degree grid"));
+  }
 };
 
 void RunAlpha(const AlphaFlags& f) {
@@ -770,7 +828,12 @@ void RunAlpha(const AlphaFlags& f) {
         const rft3d::Alpha a = law.EvaluateAngles(b * kDeg, g * kDeg);
         rows.push_back({{"beta_deg", b}, {"gamma_deg", g}, {"alpha_x_N_m3", a.x_N_m3}, {"alpha_z_N_m3", a.z_N_m3}});
       }
-    std::cout << nlohmann::json{{"law", label}, {"zeta_N_m3", law.zeta_N_m3}, {"grid", rows}}.dump(2) << "\n";
+    std::cout << nlohmann::json{{"law", label},
+                                {"zeta_N_m3", law.zeta_N_m3},
+                                {"grid", rows},
+                                {"options", schema::ToJson(f)}}
+                     .dump(2)
+              << "\n";
   }
 }
 
@@ -792,8 +855,8 @@ void AddRft3dCommand(CLI::App& app) {
 
   auto body_sub = [&](const char* name, const char* help, bool trajectory) {
     CLI::App* s = cmd->add_subcommand(name, help);
-    AddBodyFlags(s, f->body);
-    AddMediumFlags(s, f->medium);
+    BindFlags(s, f->body);
+    AddMediumFlags(s, f->medium, f->evaluate);
     AddOutputFlags(s, f->out, trajectory);
     return s;
   };
@@ -806,32 +869,27 @@ void AddRft3dCommand(CLI::App& app) {
       ->capture_default_str();
 
   CLI::App* wheel = body_sub("wheel", "a wheel rolling with slip: drawbar pull, torque, sinkage", true);
-  wheel->add_option("--slip", f->slip, "s = 1 - V/(Omega R), in [-1, 1]")->capture_default_str();
-  wheel->add_option("--angular-speed-rad-s", f->angular_speed, "Omega about +y (> 0)")->capture_default_str();
+  BindFlags(wheel, f->wheel, {.skip = {"radius_m", "axle_z_m", "duration_s", "start_angle_rad"}, .group = ""});
   wheel->add_option("--sinkage-m", f->sinkage_m, "rim depth below the surface");
   wheel->add_option("--load-N", f->load_N, "vertical load: solve the sinkage that carries it");
   wheel->add_option("--duration-s", f->duration_s, "trajectory length (default one revolution)");
-  wheel->add_option("--steps", f->steps, "samples (default 360)");
   wheel->add_option("--phases", f->phases, "rotation phases averaged per grouser pitch for --load-N")
       ->capture_default_str();
 
   CLI::App* leg = body_sub("leg", "a leg rotating about its hip (the C-leg of Li 2013)", true);
   leg->add_option("--hip-m", f->hip, "X,Y,Z of the hip (the body's origin)")->capture_default_str();
   leg->add_option("--hip-velocity-m-s", f->hip_velocity, "VX,VY,VZ of the hip")->capture_default_str();
-  leg->add_option("--angular-speed-rad-s", f->angular_speed, "about +y (non-zero)")->capture_default_str();
+  BindFlags(leg, f->leg, {.skip = {"start_angle_rad", "sweep_rad"}, .group = ""});
   leg->add_option("--start-deg", f->start_deg, "body rotation about +y at the start")->capture_default_str();
   leg->add_option("--sweep-deg", f->sweep_deg, "total rotation")->capture_default_str();
-  leg->add_option("--steps", f->steps, "samples (default 181)");
 
   CLI::App* intrude = body_sub("intrude", "a body translating along a line (a plate intruding at angle gamma)", true);
   intrude->add_option("--start-m", f->start, "X,Y,Z at the start")->capture_default_str();
   intrude->add_option("--orientation-deg", f->orientation, "roll,pitch,yaw")->capture_default_str();
   intrude->add_option("--gamma-deg", f->gamma_deg, "direction (cos g, 0, -sin g): 90 straight down");
   intrude->add_option("--direction", f->direction, "X,Y,Z direction instead of --gamma-deg");
-  intrude->add_option("--speed-m-s", f->speed_m_s, "speed (rate-independent; sets the time axis)")
-      ->capture_default_str();
-  intrude->add_option("--distance-m", f->distance_m, "distance travelled");
-  intrude->add_option("--steps", f->steps, "samples (default 101)");
+  BindFlags(intrude, f->intrude, {.skip = {"distance_m"}, .group = ""});  // --speed-m-s, --steps
+  intrude->add_option("--distance-m", f->distance_m, "distance travelled [m]");
 
   CLI::App* sink = body_sub("sink", "the depth at which a body pushed straight down carries a load", false);
   sink->add_option("--load-N", f->load_N, "the vertical load")->required();
@@ -852,11 +910,7 @@ void AddRft3dCommand(CLI::App& app) {
       ->required();
   fit->add_option("--out", ff->out, "parameter set to write (TOML)");
   fit->add_option("--name", ff->name, "name of the written set");
-  fit->add_option("--form", ff->form, "series (Li's 9 terms at order 1,1) | generic-scaled (zeta only)")
-      ->capture_default_str();
-  fit->add_option("--order-beta", ff->order_beta, "series order M in 2*beta")->capture_default_str();
-  fit->add_option("--order-gamma", ff->order_gamma, "series order N in gamma")->capture_default_str();
-  fit->add_option("--covariance-scaling", ff->covariance, "auto | absolute | residual")->capture_default_str();
+  BindFlags(fit, ff->options);
   fit->add_option("--plot", ff->plot, "fitted maps over the data beside the generic shape (FILE.png|svg)");
   fit->add_flag("--json", ff->json, "print JSON");
   fit->callback([ff, fit]() {
@@ -866,11 +920,7 @@ void AddRft3dCommand(CLI::App& app) {
 
   auto af = std::make_shared<AlphaFlags>();
   CLI::App* alpha = cmd->add_subcommand("alpha", "plot or list a law's alpha_x, alpha_z against beta and gamma");
-  alpha->add_option("--medium", af->medium, "3D RFT set (default: Li's generic shape)");
-  alpha->add_option("--zeta-N-m3", af->zeta_N_m3, "zeta of the generic shape (default 1e6)");
-  alpha->add_option("--compare", af->compare, "a second set drawn dashed, or 'generic'");
-  alpha->add_option("--plot", af->plot, "FILE.png|svg");
-  alpha->add_flag("--json", af->json, "print the law on a 15-degree grid");
+  BindFlags(alpha, *af);
   alpha->callback([af]() { RunAlpha(*af); });
 }
 

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
-#include <numbers>
 #include <random>
 #include <sstream>
 
@@ -11,53 +10,11 @@
 #include <Eigen/Dense>
 
 #include "grft/core/error.hpp"
+#include "grft/core/units.hpp"
 
 namespace grft::fit {
 
-std::string LossToString(Loss l) {
-  switch (l) {
-    case Loss::NONE: return "none";
-    case Loss::HUBER: return "huber";
-    case Loss::CAUCHY: return "cauchy";
-    case Loss::SOFT_L1: return "soft_l1";
-  }
-  return "unknown";
-}
-
-Loss StringToLoss(const std::string& s) {
-  if (s == "none") return Loss::NONE;
-  if (s == "huber") return Loss::HUBER;
-  if (s == "cauchy") return Loss::CAUCHY;
-  if (s == "soft_l1") return Loss::SOFT_L1;
-  throw Error("unknown loss '" + s + "' (allowed: none, huber, cauchy, soft_l1)");
-}
-
-std::string CovarianceScalingToString(CovarianceScaling s) {
-  switch (s) {
-    case CovarianceScaling::AUTO: return "auto";
-    case CovarianceScaling::ABSOLUTE: return "absolute";
-    case CovarianceScaling::RESIDUAL: return "residual";
-  }
-  return "unknown";
-}
-
-std::string StatusToString(Status s) {
-  switch (s) {
-    case Status::NOT_RUN: return "NOT_RUN";
-    case Status::CONVERGED: return "CONVERGED";
-    case Status::NOT_CONVERGED: return "NOT_CONVERGED";
-    case Status::TOO_FEW_POINTS: return "TOO_FEW_POINTS";
-    case Status::NARROW_ANGLES: return "NARROW_ANGLES";
-    case Status::MISSING_GEOMETRY: return "MISSING_GEOMETRY";
-    case Status::SINGULAR_COVARIANCE: return "SINGULAR_COVARIANCE";
-  }
-  return "UNKNOWN";
-}
-
 namespace {
-
-
-bool Positive(double v) { return std::isfinite(v) && v > 0; }
 
 // One scaled residual (F_c(ψ; p) − F_obs) / σ of one force component, for
 // ceres::AutoDiffCostFunction<ComponentResidual, 1, N>.
@@ -110,7 +67,7 @@ Data MakeData(const DragTable& t, const ModelSetup& setup) {
   Data d;
   d.setup = setup;
   for (std::size_t i = 0; i < t.size(); ++i) {
-    d.psi_rad.push_back(t.psi_deg[i] * std::numbers::pi / 180.0);
+    d.psi_rad.push_back(t.psi_deg[i] * kPi / 180.0);
     d.obs_perp.push_back(t.F_perp_N[i]);
     d.obs_par.push_back(t.F_par_N[i]);
     d.inv_perp.push_back(t.has_std() ? 1.0 / t.F_perp_std_N[i] : 1.0);
@@ -222,32 +179,21 @@ std::string Join(const std::vector<std::string>& v) {
 }  // namespace
 
 bool Options::IsValid(std::string* error) const {
-  auto nan_or_positive = [](double v) { return std::isnan(v) || Positive(v); };
-  if (!nan_or_positive(cylinder_length_m) || !nan_or_positive(cylinder_radius_m))
-    return ValidationFail(error, "cylinder_length_m and cylinder_radius_m must be > 0 (or unset)");
-  if (!nan_or_positive(speed_m_s)) return ValidationFail(error, "speed_m_s must be > 0 (or unset)");
-  if (!nan_or_positive(area_m2)) return ValidationFail(error, "area_m2 must be > 0 (or unset)");
-  if (!Positive(loss_scale) || loss_scale > 1e12)
+  // What the inclusive declared ranges cannot say (strict bounds, sizes),
+  // around the declared ranges themselves.
+  if (!(loss_scale > 0 && loss_scale <= 1e12))
     return ValidationFail(error, "loss_scale = " + FormatNumber(loss_scale) + " is outside (0, 1e12]");
-  if (starts < 1 || starts > 10000)
-    return ValidationFail(error, "starts = " + std::to_string(starts) + " is outside [1, 10000]");
+  if (!schema::CheckRanges(*this, error)) return false;
   const std::size_t n = ModelParameters(model).size();
   if (!initial.empty() && initial.size() != n)
     return ValidationFail(error, "initial has " + std::to_string(initial.size()) + " values; model " +
-                           FitModelToString(model) + " has " + std::to_string(n) + " parameters");
+                           std::string(EnumName(model)) + " has " + std::to_string(n) + " parameters");
   for (double v : initial)
     if (!std::isfinite(v)) return ValidationFail(error, "initial values must be finite");
-  if (!(agreement_rel_tol >= 0 && agreement_rel_tol < 1) ||
-      !(agreement_stderr_fraction >= 0 && agreement_stderr_fraction < 10))
+  if (!(agreement_rel_tol < 1) || !(agreement_stderr_fraction < 10))
     return ValidationFail(error, "agreement_rel_tol must be in [0, 1), agreement_stderr_fraction in [0, 10)");
-  if (!(min_angle_span_deg >= 0 && min_angle_span_deg <= 90))
-    return ValidationFail(error, "min_angle_span_deg = " + FormatNumber(min_angle_span_deg) +
-                           " is outside [0, 90]");
   if (!(min_reciprocal_condition > 0 && min_reciprocal_condition < 1))
     return ValidationFail(error, "min_reciprocal_condition must be in (0, 1)");
-  if (max_iterations < 1) return ValidationFail(error, "max_iterations must be >= 1");
-  if (!(function_tolerance >= 0) || !(parameter_tolerance >= 0) || !(gradient_tolerance >= 0))
-    return ValidationFail(error, "tolerances must be >= 0");
   return true;
 }
 
@@ -260,7 +206,7 @@ std::vector<double> Result::Values() const {
 std::string Result::BriefReport() const {
   std::ostringstream os;
   os.precision(6);
-  os << StatusToString(status) << ": ";
+  os << EnumName(status) << ": ";
   for (std::size_t i = 0; i < parameters.size(); ++i) {
     os << (i ? ", " : "") << parameters[i].name << " = " << parameters[i].value << " ± "
        << parameters[i].standard_error;
@@ -274,8 +220,8 @@ std::string Result::BriefReport() const {
 std::string ResolveSetup(const DragTable& t, const Options& o, ModelSetup* s) {
   s->model = o.model;
   s->part = o.part;
-  auto pick = [&](double opt, const char* key, double fallback) {
-    if (!std::isnan(opt)) return opt;
+  auto pick = [&](const std::optional<double>& opt, const char* key, double fallback) {
+    if (opt) return *opt;
     return t.MetaNumberOr(key, fallback, 1e-9, 1e6);
   };
   const double nan = std::numeric_limits<double>::quiet_NaN();
@@ -283,7 +229,7 @@ std::string ResolveSetup(const DragTable& t, const Options& o, ModelSetup* s) {
     s->cylinder_length_m = pick(o.cylinder_length_m, "cylinder_length_m", nan);
     s->cylinder_radius_m = pick(o.cylinder_radius_m, "cylinder_radius_m", nan);
     if (std::isnan(s->cylinder_length_m) || std::isnan(s->cylinder_radius_m))
-      return "model " + FitModelToString(o.model) +
+      return "model " + std::string(EnumName(o.model)) +
              " needs the cylinder's length l and radius r: give --cylinder-length-m and "
              "--cylinder-radius-m, or metadata '# cylinder_length_m: ...' and "
              "'# cylinder_radius_m: ...' in " + (t.source.empty() ? "the table" : t.source);
@@ -317,7 +263,7 @@ Result Fit(const DragTable& table, const Options& options) {
   if (m < n) {
     res.status = Status::TOO_FEW_POINTS;
     res.message = where + " has " + std::to_string(m) + " angle(s); model " +
-                  FitModelToString(options.model) + " has " + std::to_string(n) +
+                  std::string(EnumName(options.model)) + " has " + std::to_string(n) +
                   " parameters and needs at least " + std::to_string(n) + " angles";
     return res;
   }
@@ -337,10 +283,14 @@ Result Fit(const DragTable& table, const Options& options) {
     res.message = err;
     return res;
   }
-  res.options.cylinder_length_m = setup.cylinder_length_m;
-  res.options.cylinder_radius_m = setup.cylinder_radius_m;
-  res.options.speed_m_s = setup.speed_m_s;
-  res.options.area_m2 = setup.area_m2;
+  if (options.model == FitModel::EQ11 || options.model == FitModel::EQ12) {
+    res.options.cylinder_length_m = setup.cylinder_length_m;
+    res.options.cylinder_radius_m = setup.cylinder_radius_m;
+  }
+  if (options.model == FitModel::EQ10) {
+    res.options.speed_m_s = setup.speed_m_s;
+    res.options.area_m2 = setup.area_m2;
+  }
   const Data d = MakeData(table, setup);
 
   ceres::Solver::Options so;
@@ -530,7 +480,7 @@ std::vector<double> ParametersFromSet(const forcelaw::ParameterSet& set, FitMode
     if (law.model() != want)
       throw Error("parameter set " + (set.source_file.empty() ? set.name : set.source_file) +
                   " has model " + forcelaw::ModelToString(law.model()) + "; fit model " +
-                  FitModelToString(model) + " needs a " + forcelaw::ModelToString(want) + " set");
+                  std::string(EnumName(model)) + " needs a " + forcelaw::ModelToString(want) + " set");
   };
   switch (model) {
     case FitModel::EQ13: {
@@ -542,7 +492,7 @@ std::vector<double> ParametersFromSet(const forcelaw::ParameterSet& set, FitMode
     case FitModel::EQ12: {
       need(forcelaw::Model::CYLINDER_EQ12);
       const auto& c = law.cylinder();
-      return {c.C_S, c.C_F, c.gamma0 * 180.0 / std::numbers::pi};
+      return {c.C_S, c.C_F, RadToDeg(c.gamma0)};
     }
     case FitModel::EQ10: {
       need(forcelaw::Model::VISCOUS_EQ10);

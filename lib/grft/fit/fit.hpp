@@ -21,11 +21,14 @@
 
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "grft/core/enum_table.hpp"
+#include "grft/core/schema.hpp"
 #include "grft/fit/drag_table.hpp"
 #include "grft/fit/models.hpp"
 #include "grft/forcelaw/parameter_set.hpp"
@@ -33,8 +36,11 @@
 namespace grft::fit {
 
 enum class Loss { NONE, HUBER, CAUCHY, SOFT_L1 };
-std::string LossToString(Loss l);         ///< "none" | "huber" | "cauchy" | "soft_l1"
-Loss StringToLoss(const std::string& s);  ///< @throws grft::Error naming the allowed values
+inline constexpr EnumTable<Loss, 4> kLossNames{{{{Loss::NONE, "none"},
+                                                 {Loss::HUBER, "huber"},
+                                                 {Loss::CAUCHY, "cauchy"},
+                                                 {Loss::SOFT_L1, "soft_l1"}}}};
+constexpr const auto& EnumNames(Loss) { return kLossNames; }
 
 /// How the covariance (JᵀJ)⁻¹ of the scaled residuals is turned into the
 /// parameter covariance.
@@ -46,21 +52,26 @@ enum class CovarianceScaling {
   /// Scale by the residual variance s² = Σr²/(m − n) (unknown noise level).
   RESIDUAL,
 };
-std::string CovarianceScalingToString(CovarianceScaling s);
+inline constexpr EnumTable<CovarianceScaling, 3> kCovarianceScalingNames{
+    {{{CovarianceScaling::AUTO, "auto"},
+      {CovarianceScaling::ABSOLUTE, "absolute"},
+      {CovarianceScaling::RESIDUAL, "residual"}}}};
+constexpr const auto& EnumNames(CovarianceScaling) { return kCovarianceScalingNames; }
 
 struct Options {
   FitModel model = FitModel::EQ13;
   /// eq13 only: which surface the table measures.
   RodPart part = RodPart::SIDEWALL;
 
-  /// eq11/eq12 geometry [m]; NaN → the table's metadata `cylinder_length_m`
-  /// / `cylinder_radius_m` (the fit is refused when neither gives them).
-  double cylinder_length_m = std::numeric_limits<double>::quiet_NaN();
-  double cylinder_radius_m = std::numeric_limits<double>::quiet_NaN();
-  /// eq10: drag speed [m/s] and area [m²]; NaN → metadata `speed_m_s`
+  /// eq11/eq12 geometry [m]; unset → the table's metadata
+  /// `cylinder_length_m` / `cylinder_radius_m` (the fit is refused when
+  /// neither gives them).
+  std::optional<double> cylinder_length_m;
+  std::optional<double> cylinder_radius_m;
+  /// eq10: drag speed [m/s] and area [m²]; unset → metadata `speed_m_s`
   /// (required) / `area_m2` (default 1: the table holds stresses).
-  double speed_m_s = std::numeric_limits<double>::quiet_NaN();
-  double area_m2 = std::numeric_limits<double>::quiet_NaN();
+  std::optional<double> speed_m_s;
+  std::optional<double> area_m2;
 
   Loss loss = Loss::NONE;
   /// Scale of the robust loss, in units of the scaled residual (σ when the
@@ -94,6 +105,44 @@ struct Options {
   double parameter_tolerance = 1e-14;
   double gradient_tolerance = 1e-16;
 
+  /// The declared schema (name, default, range, doc) of every field: `grft
+  /// fit`'s flags and the record of the options a result used.
+  template <class A>
+  void Describe(A& a) {
+    using schema::Doc;
+    a.Visit("model", model, Doc("the law fitted (Eq. 10-13, docs/fit.md)").Required());
+    a.Visit("part", part, Doc("eq13: which surface of the rod the table measures"));
+    a.Visit("cylinder_length_m", cylinder_length_m,
+            Doc("eq11/eq12: cylinder length l [m]").Range(1e-9, 1e6).DefaultDoc("the table's metadata cylinder_length_m"));
+    a.Visit("cylinder_radius_m", cylinder_radius_m,
+            Doc("eq11/eq12: cylinder radius r [m]").Range(1e-9, 1e6).DefaultDoc("the table's metadata cylinder_radius_m"));
+    a.Visit("speed_m_s", speed_m_s,
+            Doc("eq10: drag speed [m/s]").Range(1e-9, 1e6).DefaultDoc("the table's metadata speed_m_s"));
+    a.Visit("area_m2", area_m2, Doc("eq10: area the stresses act on [m^2]")
+                                    .Range(1e-9, 1e6)
+                                    .DefaultDoc("the table's metadata area_m2, else 1"));
+    a.Visit("loss", loss, Doc("robust loss"));
+    a.Visit("loss_scale", loss_scale,
+            Doc("robust loss scale, in std units (or N without std columns), > 0").Range(0, 1e12));
+    a.Visit("starts", starts, Doc("number of starts").Range(1, 10000));
+    a.Visit("seed", seed, Doc("seed of the random starts"));
+    a.Visit("initial", initial, Doc("explicit start, one value per parameter (replaces start 0)"));
+    a.Visit("agreement_rel_tol", agreement_rel_tol, Doc("starts agree within this relative difference").Range(0, 1));
+    a.Visit("agreement_stderr_fraction", agreement_stderr_fraction,
+            Doc("... or within this fraction of the standard error").Range(0, 10));
+    a.Visit("min_angle_span_deg", min_angle_span_deg,
+            Doc("refuse tables whose angles span less [deg]").Range(0, 90));
+    a.Visit("min_reciprocal_condition", min_reciprocal_condition,
+            Doc("refuse a column-scaled Jacobian with sigma_min/sigma_max below this").Range(0, 1));
+    a.Visit("covariance_scaling", covariance_scaling,
+            Doc("covariance from the std columns (absolute) or the residuals (residual); "
+                "auto: absolute with std columns"));
+    a.Visit("max_iterations", max_iterations, Doc("Ceres iterations per start").Range(1, 1e9));
+    a.Visit("function_tolerance", function_tolerance, Doc("Ceres function tolerance").Range(0, 1));
+    a.Visit("parameter_tolerance", parameter_tolerance, Doc("Ceres parameter tolerance").Range(0, 1));
+    a.Visit("gradient_tolerance", gradient_tolerance, Doc("Ceres gradient tolerance").Range(0, 1));
+  }
+
   bool IsValid(std::string* error) const;
 };
 
@@ -106,7 +155,14 @@ enum class Status {
   MISSING_GEOMETRY,        ///< refused: eq10/11/12 need geometry (options or metadata)
   SINGULAR_COVARIANCE,     ///< refused: the data do not determine the parameters
 };
-std::string StatusToString(Status s);
+inline constexpr EnumTable<Status, 7> kStatusNames{{{{Status::NOT_RUN, "NOT_RUN"},
+                                                     {Status::CONVERGED, "CONVERGED"},
+                                                     {Status::NOT_CONVERGED, "NOT_CONVERGED"},
+                                                     {Status::TOO_FEW_POINTS, "TOO_FEW_POINTS"},
+                                                     {Status::NARROW_ANGLES, "NARROW_ANGLES"},
+                                                     {Status::MISSING_GEOMETRY, "MISSING_GEOMETRY"},
+                                                     {Status::SINGULAR_COVARIANCE, "SINGULAR_COVARIANCE"}}}};
+constexpr const auto& EnumNames(Status) { return kStatusNames; }
 
 struct FittedParameter {
   std::string name;  ///< unit-suffixed: "C_S_N", "gamma0_deg", ...
@@ -128,7 +184,7 @@ struct StartReport {
 struct Result {
   Status status = Status::NOT_RUN;
   std::string message = "Fit was not called";
-  Options options;         ///< as used (geometry resolved from metadata)
+  Options options;         ///< as used (the model's geometry resolved from metadata)
   std::vector<FittedParameter> parameters;
   Eigen::MatrixXd covariance;   ///< n × n, in the parameters' units
   Eigen::MatrixXd correlation;  ///< n × n

@@ -1,13 +1,13 @@
 #include "grft/fit/gsl_check.hpp"
 
 #include <cmath>
-#include <numbers>
 
 #include <gsl/gsl_blas.h>
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_multifit_nlinear.h>
 
 #include "grft/core/error.hpp"
+#include "grft/core/units.hpp"
 
 namespace grft::fit {
 
@@ -23,7 +23,7 @@ int Residuals(const gsl_vector* x, void* ctx, gsl_vector* f) {
   for (std::size_t k = 0; k < x->size; ++k) p[k] = gsl_vector_get(x, k);
   const DragTable& t = *d->table;
   for (std::size_t i = 0; i < t.size(); ++i) {
-    const auto F = ModelForces(d->setup, p.data(), t.psi_deg[i] * std::numbers::pi / 180.0);
+    const auto F = ModelForces(d->setup, p.data(), t.psi_deg[i] * kPi / 180.0);
     const double wp = t.has_std() ? 1.0 / t.F_perp_std_N[i] : 1.0;
     const double wa = t.has_std() ? 1.0 / t.F_par_std_N[i] : 1.0;
     gsl_vector_set(f, 2 * i, (F.perp - t.F_perp_N[i]) * wp);

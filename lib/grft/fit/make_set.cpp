@@ -1,9 +1,9 @@
 // MakeParameterSet (fit.hpp): a fit written as a complete parameter set.
 #include <cmath>
-#include <numbers>
 #include <sstream>
 
 #include "grft/core/error.hpp"
+#include "grft/core/units.hpp"
 #include "grft/fit/fit.hpp"
 
 namespace grft::fit {
@@ -22,7 +22,7 @@ bool Same(double a, double b) { return std::fabs(a - b) <= 1e-9 * std::max(std::
 forcelaw::ParameterSet MakeParameterSet(const Result& r, const DragTable& table,
                                         const SetInfo& info) {
   if (!r.IsUsable())
-    throw Error("cannot write a parameter set from a fit with status " + StatusToString(r.status) +
+    throw Error("cannot write a parameter set from a fit with status " + std::string(EnumName(r.status)) +
                 ": " + r.message);
   const Options& o = r.options;
   const std::vector<double> v = r.Values();
@@ -37,7 +37,7 @@ forcelaw::ParameterSet MakeParameterSet(const Result& r, const DragTable& table,
   switch (o.model) {
     case FitModel::EQ13: {
       if (!info.base)
-        throw Error("eq13: fitting one part (" + RodPartToString(o.part) +
+        throw Error("eq13: fitting one part (" + std::string(EnumName(o.part)) +
                     ") needs --base SET.toml to supply the other part of the parameter set");
       const auto& base = *info.base;
       if (base.law.model() != forcelaw::Model::ROD_EQ13)
@@ -85,9 +85,10 @@ forcelaw::ParameterSet MakeParameterSet(const Result& r, const DragTable& table,
     }
     case FitModel::EQ11:
     case FitModel::EQ12: {
-      const forcelaw::CylinderParams<double> c{v[0], v[1], v[2] * std::numbers::pi / 180.0};
-      set.law = forcelaw::ForceLaw::Cylinder(c, o.cylinder_radius_m);
-      set.body = info.body_given ? info.body : forcelaw::BodyDefaults{0.12, 2 * o.cylinder_radius_m};
+      const forcelaw::CylinderParams<double> c{v[0], v[1], v[2] * kPi / 180.0};
+      const double r_m = o.cylinder_radius_m.value();  // resolved by Fit
+      set.law = forcelaw::ForceLaw::Cylinder(c, r_m);
+      set.body = info.body_given ? info.body : forcelaw::BodyDefaults{0.12, 2 * r_m};
       break;
     }
     case FitModel::EQ10: {
@@ -106,27 +107,27 @@ forcelaw::ParameterSet MakeParameterSet(const Result& r, const DragTable& table,
   for (const char* key : {"source", "medium", "synthetic", "generator"}) {
     if (table.HasMeta(key)) pv.emplace_back(std::string("data_") + key, table.Meta(key));
   }
-  pv.emplace_back("model", FitModelToString(o.model) +
+  pv.emplace_back("model", std::string(EnumName(o.model)) +
                                (o.model == FitModel::EQ11 ? " (cylinder totals, Eq. 11)" : ""));
   if (o.model == FitModel::EQ13) {
-    pv.emplace_back("part", RodPartToString(o.part));
+    pv.emplace_back("part", std::string(EnumName(o.part)));
     pv.emplace_back("base", info.base_file);
     pv.emplace_back("base_part",
                     std::string(o.part == RodPart::SIDEWALL ? "endcap" : "sidewall") + " taken from base");
   }
   if (o.model == FitModel::EQ11 || o.model == FitModel::EQ12) {
-    pv.emplace_back("cylinder_length_m", Str(o.cylinder_length_m));
-    pv.emplace_back("cylinder_radius_m", Str(o.cylinder_radius_m));
+    pv.emplace_back("cylinder_length_m", Str(o.cylinder_length_m.value()));
+    pv.emplace_back("cylinder_radius_m", Str(o.cylinder_radius_m.value()));
   }
   if (o.model == FitModel::EQ10) {
-    pv.emplace_back("speed_m_s", Str(o.speed_m_s));
-    pv.emplace_back("area_m2", Str(o.area_m2));
+    pv.emplace_back("speed_m_s", Str(o.speed_m_s.value()));
+    pv.emplace_back("area_m2", Str(o.area_m2.value()));
   }
-  pv.emplace_back("loss", LossToString(o.loss) + (o.loss == Loss::NONE ? "" : " (scale " + Str(o.loss_scale) + ")"));
+  pv.emplace_back("loss", std::string(EnumName(o.loss)) + (o.loss == Loss::NONE ? "" : " (scale " + Str(o.loss_scale) + ")"));
   pv.emplace_back("starts", std::to_string(o.starts) + " (seed " + std::to_string(o.seed) + "), " +
                                 std::to_string(r.starts_agreeing) + " agree");
   pv.emplace_back("weights", table.has_std() ? "1/std^2 from F_perp_std_N, F_par_std_N" : "none (std = 1 N)");
-  pv.emplace_back("covariance_scaling", CovarianceScalingToString(r.covariance_scaling_used));
+  pv.emplace_back("covariance_scaling", std::string(EnumName(r.covariance_scaling_used)));
   if (!info.command.empty()) pv.emplace_back("command", info.command);
   pv.emplace_back("points", std::to_string(r.points));
   pv.emplace_back("rms_residual_N", Str(r.rms_residual_N));

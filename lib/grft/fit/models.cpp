@@ -4,32 +4,6 @@
 
 namespace grft::fit {
 
-std::string FitModelToString(FitModel m) {
-  switch (m) {
-    case FitModel::EQ10: return "eq10";
-    case FitModel::EQ11: return "eq11";
-    case FitModel::EQ12: return "eq12";
-    case FitModel::EQ13: return "eq13";
-  }
-  return "unknown";
-}
-
-FitModel StringToFitModel(const std::string& s) {
-  if (s == "eq10") return FitModel::EQ10;
-  if (s == "eq11") return FitModel::EQ11;
-  if (s == "eq12") return FitModel::EQ12;
-  if (s == "eq13") return FitModel::EQ13;
-  throw Error("unknown fit model '" + s + "' (allowed: eq10, eq11, eq12, eq13)");
-}
-
-std::string RodPartToString(RodPart p) { return p == RodPart::SIDEWALL ? "sidewall" : "endcap"; }
-
-RodPart StringToRodPart(const std::string& s) {
-  if (s == "sidewall") return RodPart::SIDEWALL;
-  if (s == "endcap") return RodPart::ENDCAP;
-  throw Error("unknown rod part '" + s + "' (allowed: sidewall, endcap)");
-}
-
 std::vector<ParameterInfo> ModelParameters(FitModel m) {
   // Upper limits are those ParseParameterSet accepts, so every fit result
   // can be written as a parameter set.
@@ -53,7 +27,7 @@ std::vector<ParameterInfo> ModelParameters(FitModel m) {
 }
 
 std::string ParameterSection(FitModel m, RodPart part) {
-  if (m == FitModel::EQ13) return RodPartToString(part);
+  if (m == FitModel::EQ13) return std::string(EnumName(part));
   return "parameters";
 }
 

@@ -7,10 +7,11 @@
 // (γ₀ in degrees → rad) and areas (stress → force) and nothing else.
 #pragma once
 
-#include <numbers>
 #include <string>
 #include <vector>
 
+#include "grft/core/enum_table.hpp"
+#include "grft/core/units.hpp"
 #include "grft/forcelaw/laws.hpp"
 
 namespace grft::fit {
@@ -22,18 +23,20 @@ enum class FitModel {
   EQ12,  ///< cylinder sidewall forces only, 2lr·(P⊥, P∥), Eq. 12
   EQ13,  ///< rod sidewall or end-cap forces in N, Eq. 13 — Table 2
 };
-/// "eq10" | "eq11" | "eq12" | "eq13".
-std::string FitModelToString(FitModel m);
-/// @throws grft::Error naming the allowed values.
-FitModel StringToFitModel(const std::string& s);
+inline constexpr EnumTable<FitModel, 4> kFitModelNames{{{{FitModel::EQ10, "eq10"},
+                                                         {FitModel::EQ11, "eq11"},
+                                                         {FitModel::EQ12, "eq12"},
+                                                         {FitModel::EQ13, "eq13"}}}};
+constexpr const auto& EnumNames(FitModel) { return kFitModelNames; }
 
 /// Eq. 13 only: which surface of the rod the table measures.
 enum class RodPart {
   SIDEWALL,  ///< F⊥ across, F∥ along the rod axis, on the sidewalls (Eq. 13)
   ENDCAP,    ///< one end cap: Eq. 13 with ψ → π/2 − ψ, forces in the rod frame
 };
-std::string RodPartToString(RodPart p);  ///< "sidewall" | "endcap"
-RodPart StringToRodPart(const std::string& s);
+inline constexpr EnumTable<RodPart, 2> kRodPartNames{{{{RodPart::SIDEWALL, "sidewall"},
+                                                       {RodPart::ENDCAP, "endcap"}}}};
+constexpr const auto& EnumNames(RodPart) { return kRodPartNames; }
 
 /// Everything the forward model needs besides the parameters.
 struct ModelSetup {
@@ -75,11 +78,11 @@ forcelaw::Components<T> ModelForces(const ModelSetup& s, const T* p, const T& ps
                                          : forcelaw::RodEndCap(r, psi);   // Eq. 13, ψ → π/2 − ψ
     }
     case FitModel::EQ11: {
-      const forcelaw::CylinderParams<T> c{p[0], p[1], p[2] * T(std::numbers::pi / 180.0)};
+      const forcelaw::CylinderParams<T> c{p[0], p[1], p[2] * T(kDeg)};
       return forcelaw::CylinderTotal(c, psi, s.cylinder_length_m, s.cylinder_radius_m);  // Eq. 11
     }
     case FitModel::EQ12: {
-      const forcelaw::CylinderParams<T> c{p[0], p[1], p[2] * T(std::numbers::pi / 180.0)};
+      const forcelaw::CylinderParams<T> c{p[0], p[1], p[2] * T(kDeg)};
       const forcelaw::Components<T> P = forcelaw::CylinderSidewallStress(c, psi);  // Eq. 12
       const T side(2.0 * s.cylinder_length_m * s.cylinder_radius_m);
       return {side * P.perp, side * P.par};

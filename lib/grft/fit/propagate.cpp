@@ -9,16 +9,6 @@
 
 namespace grft::fit {
 
-std::string PropagationStatusToString(PropagationStatus s) {
-  switch (s) {
-    case PropagationStatus::NOT_RUN: return "NOT_RUN";
-    case PropagationStatus::OK: return "OK";
-    case PropagationStatus::NO_COVARIANCE: return "NO_COVARIANCE";
-    case PropagationStatus::SOLVE_FAILED: return "SOLVE_FAILED";
-  }
-  return "UNKNOWN";
-}
-
 bool PropagationOptions::IsValid(std::string* error) const {
   if (!(step_in_sigma > 0 && step_in_sigma <= 1)) {
     if (error) *error = "step_in_sigma = " + FormatNumber(step_in_sigma) + " is outside (0, 1]";

@@ -21,6 +21,7 @@
 
 #include <Eigen/Core>
 
+#include "grft/core/enum_table.hpp"
 #include "grft/forcelaw/parameter_set.hpp"
 #include "grft/rft/cycle_averaged.hpp"
 
@@ -39,7 +40,14 @@ enum class PropagationStatus {
   NO_COVARIANCE,  ///< the set has no [covariance] table
   SOLVE_FAILED,   ///< rft::Solve failed at the nominal or a perturbed point
 };
-std::string PropagationStatusToString(PropagationStatus s);
+inline constexpr EnumTable<PropagationStatus, 4> kPropagationStatusNames{
+    {{{PropagationStatus::NOT_RUN, "NOT_RUN"},
+      {PropagationStatus::OK, "OK"},
+      {PropagationStatus::NO_COVARIANCE, "NO_COVARIANCE"},
+      {PropagationStatus::SOLVE_FAILED, "SOLVE_FAILED"}}}};
+constexpr const auto& EnumNames(PropagationStatus) { return kPropagationStatusNames; }
+/// EnumName(s) as a std::string (for tools/grft/uncertainty.cpp).
+inline std::string PropagationStatusToString(PropagationStatus s) { return std::string(EnumName(s)); }
 
 struct PropagationResult {
   PropagationStatus status = PropagationStatus::NOT_RUN;

@@ -2,11 +2,11 @@
 
 #include <charconv>
 #include <cmath>
-#include <numbers>
 #include <random>
 #include <sstream>
 
 #include "grft/core/error.hpp"
+#include "grft/core/units.hpp"
 #include "grft/fit/fit.hpp"
 
 namespace grft::fit {
@@ -47,11 +47,11 @@ DragTable SynthesizeFromParameters(const std::vector<double>& p, const ModelSetu
   std::string err;
   if (!o.IsValid(&err)) throw Error("synthesis options: " + err);
   if (p.size() != ModelParameters(setup.model).size())
-    throw Error("synthesis: wrong number of parameters for " + FitModelToString(setup.model));
+    throw Error("synthesis: wrong number of parameters for " + std::string(EnumName(setup.model)));
   DragTable t;
   std::vector<double> fp, fa;
   for (double a : o.angles_deg) {
-    const auto f = ModelForces(setup, p.data(), a * std::numbers::pi / 180.0);
+    const auto f = ModelForces(setup, p.data(), a * kPi / 180.0);
     fp.push_back(f.perp);
     fa.push_back(f.par);
   }
@@ -102,8 +102,8 @@ DragTable Synthesize(const forcelaw::ParameterSet& set, const std::string& law_f
   t.SetMeta("source", "SYNTHETIC: sampled from the law in " + law_file + " (not a measurement)");
   t.SetMeta("generator", "grft fit --synthesize (lib/grft/fit/synthesize.cpp)");
   t.SetMeta("law", law_file);
-  t.SetMeta("model", FitModelToString(o.model));
-  if (o.model == FitModel::EQ13) t.SetMeta("part", RodPartToString(o.part));
+  t.SetMeta("model", std::string(EnumName(o.model)));
+  if (o.model == FitModel::EQ13) t.SetMeta("part", std::string(EnumName(o.part)));
   t.SetMeta("noise", o.noise_rel > 0 ? "gaussian, std = " + Str(o.noise_rel) +
                                            " x max |F| per component"
                                      : "none");

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "grft/core/schema.hpp"
 #include "grft/fit/drag_table.hpp"
 #include "grft/fit/models.hpp"
 #include "grft/forcelaw/parameter_set.hpp"
@@ -32,6 +33,21 @@ struct SynthesisOptions {
   /// eq10: drag speed [m/s] and area [m²].
   double speed_m_s = 0.1;
   double area_m2 = 1.0;
+
+  /// The declared schema: the record of what a synthetic table was made with.
+  template <class A>
+  void Describe(A& a) {
+    using schema::Doc;
+    a.Visit("model", model, Doc("the law sampled"));
+    a.Visit("part", part, Doc("eq13: the surface of the rod"));
+    a.Visit("angles_deg", angles_deg, Doc("angles psi [deg], distinct").Range(0, 90));
+    a.Visit("noise_rel", noise_rel, Doc("Gaussian noise, std = noise_rel x max|F| per component").Range(0, 10));
+    a.Visit("seed", seed, Doc("seed of the noise"));
+    a.Visit("write_std", write_std, Doc("write the std columns (with noise)"));
+    a.Visit("cylinder_length_m", cylinder_length_m, Doc("eq11/eq12: cylinder length l [m]").Range(0, 100));
+    a.Visit("speed_m_s", speed_m_s, Doc("eq10: drag speed [m/s]").Range(0, 1e3));
+    a.Visit("area_m2", area_m2, Doc("eq10: area [m^2]").Range(0, 1e6));
+  }
 
   bool IsValid(std::string* error) const;
 };

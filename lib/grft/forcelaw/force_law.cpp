@@ -1,27 +1,11 @@
 #include "grft/forcelaw/force_law.hpp"
 
 #include <cmath>
-#include <numbers>
 
 #include "grft/core/error.hpp"
+#include "grft/core/units.hpp"
 
 namespace grft::forcelaw {
-
-std::string ModelToString(Model m) {
-  switch (m) {
-    case Model::ROD_EQ13: return "eq13";
-    case Model::CYLINDER_EQ12: return "eq12";
-    case Model::VISCOUS_EQ10: return "eq10";
-  }
-  return "unknown";
-}
-
-Model StringToModel(const std::string& s) {
-  if (s == "eq13") return Model::ROD_EQ13;
-  if (s == "eq12") return Model::CYLINDER_EQ12;
-  if (s == "eq10") return Model::VISCOUS_EQ10;
-  throw Error("unknown force-law model '" + s + "' (allowed: eq13, eq12, eq10)");
-}
 
 ForceLaw ForceLaw::Rod(const RodParams<double>& sidewall, const RodParams<double>& endcap,
                        const ReferenceGeometry& geometry) {
@@ -75,7 +59,7 @@ Components<double> ForceLaw::HeadCapForceSC(double s, double c, double /*speed*/
     case Model::ROD_EQ13: return RodEndCapSC(rod_cap_, s, c);
     case Model::CYLINDER_EQ12: {
       const double r = geometry_.cylinder_radius_m;
-      const double area = std::numbers::pi * r * r;
+      const double area = kPi * r * r;
       const auto P = CylinderEndCapStressSC(cyl_, s, c, cot_gamma0_);
       return {area * P.perp, area * P.par};
     }
@@ -94,7 +78,7 @@ std::vector<NamedValue> ForceLaw::Parameters() const {
     case Model::CYLINDER_EQ12:
       return {{"parameters.C_S_Pa", cyl_.C_S},
               {"parameters.C_F_Pa", cyl_.C_F},
-              {"parameters.gamma0_deg", cyl_.gamma0 * 180.0 / std::numbers::pi}};
+              {"parameters.gamma0_deg", RadToDeg(cyl_.gamma0)}};
     case Model::VISCOUS_EQ10:
       return {{"parameters.C_N_Pa_s_per_m", visc_.C_N}, {"parameters.C_L_Pa_s_per_m", visc_.C_L}};
   }
@@ -114,7 +98,7 @@ ForceLaw ForceLaw::WithParameters(const std::vector<double>& v) const {
       f.rod_cap_ = {v[4], v[5], v[6], v[7]};
       break;
     case Model::CYLINDER_EQ12:
-      f.cyl_ = {v[0], v[1], v[2] * std::numbers::pi / 180.0};
+      f.cyl_ = {v[0], v[1], v[2] * kPi / 180.0};
       f.cot_gamma0_ = 1.0 / std::tan(f.cyl_.gamma0);
       break;
     case Model::VISCOUS_EQ10: f.visc_ = {v[0], v[1]}; break;

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "grft/core/enum_table.hpp"
 #include "grft/forcelaw/laws.hpp"
 
 namespace grft::forcelaw {
@@ -16,10 +17,13 @@ enum class Model {
   VISCOUS_EQ10,   ///< Eq. 10, low-Re fluid
 };
 
-/// "eq13" | "eq12" | "eq10".
-std::string ModelToString(Model m);
-/// @throws grft::Error naming the allowed values.
-Model StringToModel(const std::string& s);
+/// The `model` key of a parameter set: "eq13" | "eq12" | "eq10".
+inline constexpr EnumTable<Model, 3> kModelNames{{{{Model::ROD_EQ13, "eq13"},
+                                                   {Model::CYLINDER_EQ12, "eq12"},
+                                                   {Model::VISCOUS_EQ10, "eq10"}}}};
+constexpr const auto& EnumNames(Model) { return kModelNames; }
+/// EnumName(m) as a std::string (kept for its many callers in messages).
+inline std::string ModelToString(Model m) { return std::string(EnumName(m)); }
 
 /// The geometry the law's forces refer to (Table 2: a square rod; Table 1: a
 /// cylinder of radius r).

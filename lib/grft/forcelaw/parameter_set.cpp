@@ -2,12 +2,13 @@
 
 #include <cmath>
 #include <iomanip>
-#include <numbers>
 #include <sstream>
 
 #include "grft/core/error.hpp"
 #include "grft/core/files.hpp"
+#include "grft/core/schema.hpp"
 #include "grft/core/toml_util.hpp"
+#include "grft/core/units.hpp"
 
 namespace grft::forcelaw {
 
@@ -18,9 +19,81 @@ constexpr double kMaxForceN = 1e5;
 constexpr double kMaxStressPa = 1e9;
 constexpr double kMinLengthM = 1e-5, kMaxLengthM = 100.0;
 
-RodParams<double> ReadRod(const TomlDoc& d, const std::string& sec) {
-  return {d.Number(sec + ".C_S_N", 0.0, kMaxForceN), d.Number(sec + ".C_F_N", 0.0, kMaxForceN),
-          d.Number(sec + ".C_L_N", -kMaxForceN, kMaxForceN), d.Number(sec + ".gamma", 0.0, 1e4)};
+// The declared tables of a parameter set, one struct per table and model;
+// every key of the file must be one of these (or under [provenance] /
+// [covariance]).
+struct Header {
+  std::string name, description;
+  Model model = Model::ROD_EQ13;
+  template <class A>
+  void Describe(A& a) {
+    a.Visit("name", name, schema::Doc("short name of the set"));
+    a.Visit("description", description, schema::Doc("one line: what the set is"));
+    a.Visit("model", model, schema::Doc("the force law").Required());
+  }
+};
+
+// [sidewall] / [endcap] of eq13 (Table 2): forces in N on the reference rod.
+struct RodTable {
+  double C_S_N = 0, C_F_N = 0, C_L_N = 0, gamma = 0;
+  template <class A>
+  void Describe(A& a) {
+    a.Visit("C_S_N", C_S_N, schema::Doc("C_S, Eq. 13 [N]").Range(0, kMaxForceN).Required());
+    a.Visit("C_F_N", C_F_N, schema::Doc("C_F, Eq. 13 [N]").Range(0, kMaxForceN).Required());
+    a.Visit("C_L_N", C_L_N, schema::Doc("C_L, Eq. 13 [N]").Range(-kMaxForceN, kMaxForceN).Required());
+    a.Visit("gamma", gamma, schema::Doc("gamma, Eq. 13").Range(0, 1e4).Required());
+  }
+  RodParams<double> Params() const { return {C_S_N, C_F_N, C_L_N, gamma}; }
+};
+
+// [geometry] of eq13: the reference rod.
+struct RodGeometry {
+  double rod_width_m = 0.016, rod_height_m = 0.016, rod_length_m = 0.04;
+  template <class A>
+  void Describe(A& a) {
+    a.Visit("rod_width_m", rod_width_m, schema::Doc("rod width").Range(kMinLengthM, kMaxLengthM));
+    a.Visit("rod_height_m", rod_height_m, schema::Doc("rod height b").Range(kMinLengthM, kMaxLengthM));
+    a.Visit("rod_length_m", rod_length_m,
+            schema::Doc("rod length d").Range(kMinLengthM, kMaxLengthM).Required());
+  }
+};
+
+// [parameters] of eq12 (Table 1) and [geometry] of its cylinder.
+struct CylinderTable {
+  double C_S_Pa = 0, C_F_Pa = 0, gamma0_deg = 0;
+  template <class A>
+  void Describe(A& a) {
+    a.Visit("C_S_Pa", C_S_Pa, schema::Doc("C_S, Eq. 12 [Pa]").Range(0, kMaxStressPa).Required());
+    a.Visit("C_F_Pa", C_F_Pa, schema::Doc("C_F, Eq. 12 [Pa]").Range(0, kMaxStressPa).Required());
+    a.Visit("gamma0_deg", gamma0_deg, schema::Doc("gamma_0, Eq. 12 [deg]").Range(0.01, 89.99).Required());
+  }
+};
+struct CylinderGeometry {
+  double cylinder_radius_m = 0;
+  template <class A>
+  void Describe(A& a) {
+    a.Visit("cylinder_radius_m", cylinder_radius_m,
+            schema::Doc("cylinder radius r").Range(kMinLengthM, kMaxLengthM).Required());
+  }
+};
+
+// [parameters] of eq10.
+struct ViscousTable {
+  double C_N_Pa_s_per_m = 0, C_L_Pa_s_per_m = 0;
+  template <class A>
+  void Describe(A& a) {
+    a.Visit("C_N_Pa_s_per_m", C_N_Pa_s_per_m, schema::Doc("C_N, Eq. 10").Range(0, kMaxStressPa).Required());
+    a.Visit("C_L_Pa_s_per_m", C_L_Pa_s_per_m, schema::Doc("C_L, Eq. 10").Range(0, kMaxStressPa).Required());
+  }
+};
+
+// Declares every key of the table first, so a missing required key's
+// misspelling hint looks only at keys no reader knows, then reads it.
+template <class S>
+S Read(const TomlDoc& d, std::string_view table, S s = S{}) {
+  for (const auto& f : schema::ListFields(s)) d.Declare(schema::Join(table, f.key));
+  schema::ReadToml(d, table, s);
+  return s;
 }
 
 }  // namespace
@@ -29,47 +102,43 @@ ParameterSet ParseParameterSet(const std::string& text, const std::string& sourc
   const TomlDoc d = TomlDoc::FromString(text, source);
   ParameterSet p;
   p.source_file = source;
-  p.name = d.StringOr("name", "");
-  p.description = d.StringOr("description", "");
-  const std::string model = d.String("model");
-  Model m;
-  try {
-    m = StringToModel(model);
-  } catch (const Error& e) {
-    throw Error(d.Where("model") + ": " + e.what());
-  }
-  switch (m) {
+  const Header h = Read<Header>(d, "");
+  p.name = h.name;
+  p.description = h.description;
+  switch (h.model) {
     case Model::ROD_EQ13: {
+      const RodGeometry rg = Read<RodGeometry>(d, "geometry");
       ReferenceGeometry g;
-      g.rod_width_m = d.NumberOr("geometry.rod_width_m", 0.016, kMinLengthM, kMaxLengthM);
-      g.rod_height_m = d.NumberOr("geometry.rod_height_m", 0.016, kMinLengthM, kMaxLengthM);
-      g.rod_length_m = d.Number("geometry.rod_length_m", kMinLengthM, kMaxLengthM);
-      p.law = ForceLaw::Rod(ReadRod(d, "sidewall"), ReadRod(d, "endcap"), g);
+      g.rod_width_m = rg.rod_width_m;
+      g.rod_height_m = rg.rod_height_m;
+      g.rod_length_m = rg.rod_length_m;
+      const RodTable side = Read<RodTable>(d, "sidewall");
+      const RodTable cap = Read<RodTable>(d, "endcap");
+      p.law = ForceLaw::Rod(side.Params(), cap.Params(), g);
       p.body.height_m = g.rod_height_m;
       break;
     }
     case Model::CYLINDER_EQ12: {
-      const double r = d.Number("geometry.cylinder_radius_m", kMinLengthM, kMaxLengthM);
-      CylinderParams<double> c{d.Number("parameters.C_S_Pa", 0.0, kMaxStressPa),
-                               d.Number("parameters.C_F_Pa", 0.0, kMaxStressPa),
-                               d.Number("parameters.gamma0_deg", 0.01, 89.99) *
-                                   std::numbers::pi / 180.0};
+      const double r = Read<CylinderGeometry>(d, "geometry").cylinder_radius_m;
+      const CylinderTable t = Read<CylinderTable>(d, "parameters");
+      // γ₀ in rad as (deg · π) / 180, the form the shipped results were made with.
+      const CylinderParams<double> c{t.C_S_Pa, t.C_F_Pa, t.gamma0_deg * kPi / 180.0};
       p.law = ForceLaw::Cylinder(c, r);
       p.body.height_m = 2 * r;
       break;
     }
     case Model::VISCOUS_EQ10: {
-      ViscousParams<double> v{d.Number("parameters.C_N_Pa_s_per_m", 0.0, kMaxStressPa),
-                              d.Number("parameters.C_L_Pa_s_per_m", 0.0, kMaxStressPa)};
+      const ViscousTable t = Read<ViscousTable>(d, "parameters");
+      const ViscousParams<double> v{t.C_N_Pa_s_per_m, t.C_L_Pa_s_per_m};
       if (v.C_N == 0 && v.C_L == 0)
         throw Error(d.Where("parameters.C_N_Pa_s_per_m") + ": C_N and C_L are both zero");
       p.law = ForceLaw::Viscous(v);
       break;
     }
   }
-  p.body.length_m = d.NumberOr("body.length_m", p.body.length_m, kMinLengthM, kMaxLengthM);
-  p.body.height_m = d.NumberOr("body.height_m", p.body.height_m, kMinLengthM, kMaxLengthM);
+  p.body = Read(d, "body", p.body);
 
+  d.Declare("provenance");  // free-form: any key, string values
   if (auto prov = d.root()["provenance"].as_table()) {
     for (const auto& [k, v] : *prov) {
       std::string key(k.str());
@@ -86,6 +155,7 @@ ParameterSet ParseParameterSet(const std::string& text, const std::string& sourc
     for (const auto& nv : p.law.Parameters()) all.push_back(nv.name);
     ReadCovarianceTable(d, all, &p.covariance_parameters, &p.covariance);
   }
+  d.RefuseUnknownKeys();
   return p;
 }
 
@@ -115,7 +185,7 @@ std::string ToToml(const ParameterSet& p) {
     case Model::CYLINDER_EQ12: {
       const auto& c = p.law.cylinder();
       os << "[parameters]\nC_S_Pa = " << TomlNumber(c.C_S) << "\nC_F_Pa = " << TomlNumber(c.C_F)
-         << "\ngamma0_deg = " << TomlNumber(c.gamma0 * 180.0 / std::numbers::pi) << "\n\n";
+         << "\ngamma0_deg = " << TomlNumber(RadToDeg(c.gamma0)) << "\n\n";
       os << "[geometry]\ncylinder_radius_m = " << TomlNumber(g.cylinder_radius_m) << "\n\n";
       break;
     }

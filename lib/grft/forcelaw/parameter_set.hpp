@@ -12,6 +12,9 @@
 //   [body]      length_m, height_m                (defaults for RFT)
 //   [provenance] free-form string keys (source, medium, ...)
 //   [covariance] parameters = [...], matrix = [[...], ...]   (optional)
+// Every key is declared (the section structs in parameter_set.cpp,
+// BodyDefaults below); any other key is refused with the file, its line
+// and the closest known key ("did you mean 'length_m'?").
 #pragma once
 
 #include <filesystem>
@@ -21,6 +24,7 @@
 
 #include <Eigen/Core>
 
+#include "grft/core/schema.hpp"
 #include "grft/forcelaw/force_law.hpp"
 
 namespace grft::forcelaw {
@@ -29,6 +33,14 @@ namespace grft::forcelaw {
 struct BodyDefaults {
   double length_m = 0.12;   ///< L, arc length of the body
   double height_m = 0.016;  ///< h, height of the body's longitudinal section
+
+  /// The [body] table (absent keys: 0.12 m, and the law's reference height).
+  template <class A>
+  void Describe(A& a) {
+    a.Visit("length_m", length_m, schema::Doc("L, arc length of the body [m]").Range(1e-5, 100));
+    a.Visit("height_m", height_m,
+            schema::Doc("h, height of the body's longitudinal section [m]").Range(1e-5, 100));
+  }
 };
 
 struct ParameterSet {

@@ -1,10 +1,10 @@
 #include "grft/lift/li2013.hpp"
 
 #include <cmath>
-#include <numbers>
 #include <sstream>
 
 #include "grft/core/error.hpp"
+#include "grft/core/units.hpp"
 
 namespace grft::lift {
 
@@ -19,7 +19,7 @@ Li2013Alpha Li2013Generic(double beta, double gamma, const Li2013Coefficients& k
 }
 
 double Li2013BetaFromThesisAlpha(double alpha_rad) {
-  return alpha_rad <= std::numbers::pi / 2 ? alpha_rad : alpha_rad - std::numbers::pi;
+  return alpha_rad <= kPi / 2 ? alpha_rad : alpha_rad - kPi;
 }
 
 Li2013PlateLaw::Li2013PlateLaw(double zeta_N_m3, Li2013Coefficients k) : zeta_(zeta_N_m3), k_(k) {
@@ -29,9 +29,9 @@ Li2013PlateLaw::Li2013PlateLaw(double zeta_N_m3, Li2013Coefficients k) : zeta_(z
 
 PlateTraction Li2013PlateLaw::Evaluate(double alpha_rad, double depth_m) const {
   PlateTraction r;
-  if (!(alpha_rad >= -1e-12 && alpha_rad <= std::numbers::pi + 1e-12)) {
+  if (!(alpha_rad >= -1e-12 && alpha_rad <= kPi + 1e-12)) {
     r.ok = false;
-    r.message = "alpha = " + FormatNumber(alpha_rad * 180 / std::numbers::pi) +
+    r.message = "alpha = " + FormatNumber(RadToDeg(alpha_rad)) +
                 " deg is outside [0, 180] deg";
     return r;
   }
@@ -42,7 +42,7 @@ PlateTraction Li2013PlateLaw::Evaluate(double alpha_rad, double depth_m) const {
   return r;
 }
 
-std::vector<double> Li2013PlateLaw::BreakpointsRad() const { return {std::numbers::pi / 2}; }
+std::vector<double> Li2013PlateLaw::BreakpointsRad() const { return {kPi / 2}; }
 
 std::string Li2013PlateLaw::Describe() const {
   std::ostringstream os;

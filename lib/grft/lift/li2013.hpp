@@ -31,6 +31,7 @@
 
 #include <string>
 
+#include "grft/core/schema.hpp"
 #include "grft/lift/plate_law.hpp"
 
 namespace grft::lift {
@@ -54,6 +55,15 @@ Li2013Alpha Li2013Generic(double beta_rad, double gamma_rad,
 
 /// β of Li et al. for the thesis's tangent angle α ∈ [0, π] (see above).
 double Li2013BetaFromThesisAlpha(double alpha_rad);
+
+/// The Li 2013 plate law as the command and the Python module set it.
+struct Li2013Options {
+  double zeta_N_m3 = 1e6;  ///< 1 N/cm³
+  template <class A>
+  void Describe(A& a) {
+    a.Visit("zeta_N_m3", zeta_N_m3, schema::Doc("li2013: medium scale zeta [N/m^3]").Range(1e-9, 1e12));
+  }
+};
 
 /// Li 2013 RFT for horizontal motion (γ = 0) as a plate law.
 class Li2013PlateLaw final : public PlateLaw {

@@ -1,17 +1,12 @@
 #include "grft/lift/plate_law.hpp"
 
 #include <cmath>
-#include <numbers>
 #include <sstream>
 
 #include "grft/core/error.hpp"
+#include "grft/core/units.hpp"
 
 namespace grft::lift {
-
-namespace {
-constexpr double kPi = std::numbers::pi;
-constexpr double kDeg = kPi / 180.0;
-}  // namespace
 
 LabStress ResolveToLab(double alpha_rad, double sigma_Pa, double tau_Pa) {
   // f = −σ n + τ t with n = (sin α, −cos α), t = (cos α, sin α) (Fig. 45).

@@ -26,6 +26,7 @@
 #include <string>
 #include <vector>
 
+#include "grft/core/enum_table.hpp"
 #include "grft/core/table.hpp"
 #include "grft/lift/monotone_cubic.hpp"
 
@@ -66,6 +67,13 @@ class PlateLaw {
   /// One line naming the law and its parameters.
   virtual std::string Describe() const = 0;
 };
+
+/// A plate law from a model rather than a table: the Coulomb wedge model
+/// (Sec. 4.5, wedge_model.hpp) or Li 2013's 3D RFT (li2013.hpp).
+enum class PlateModel { WEDGE, LI2013 };
+inline constexpr EnumTable<PlateModel, 2> kPlateModelNames{
+    {{{PlateModel::WEDGE, "wedge"}, {PlateModel::LI2013, "li2013"}}}};
+constexpr const auto& EnumNames(PlateModel) { return kPlateModelNames; }
 
 /// σ(α), τ(α) tabulated at a reference depth, interpolated by Steffen's
 /// monotone cubic (no overshoot), scaled by depth / reference depth.

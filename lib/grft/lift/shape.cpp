@@ -3,18 +3,16 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <numbers>
+#include <optional>
 #include <sstream>
 
 #include "grft/core/error.hpp"
 #include "grft/core/table.hpp"
+#include "grft/core/units.hpp"
 
 namespace grft::lift {
 
 namespace {
-constexpr double kPi = std::numbers::pi;
-constexpr double kDeg = kPi / 180.0;
-
 Segment Line(Point a, Point b) {
   Segment s;
   s.kind = Segment::Kind::LINE;
@@ -188,31 +186,41 @@ Shape Shape::PolygonFromCsv(const std::filesystem::path& path) {
   return Polygon(std::move(v), path.string());
 }
 
+std::string ShapeSpecAllowed() {
+  std::string out;
+  for (const auto& row : kShapeKindNames.rows) {
+    out += (out.empty() ? "" : " | ") + std::string(row.name);
+    if (row.value == ShapeKind::WEDGE) out += ":ANGLE_deg";
+    if (row.value == ShapeKind::POLYGON) out += ":FILE";
+  }
+  return out;
+}
+
 Shape Shape::FromSpec(const std::string& spec, double size_m, double wedge_mean_length_m) {
-  const bool is_polygon = spec.rfind("polygon:", 0) == 0;
-  if (is_polygon) {
+  const std::size_t colon = spec.find(':');
+  const std::optional<ShapeKind> kind = kShapeKindNames.Find(std::string_view(spec).substr(0, colon));
+  const bool has_parameter = kind == ShapeKind::WEDGE || kind == ShapeKind::POLYGON;
+  if (!kind || has_parameter != (colon != std::string::npos))
+    throw Error("--shape " + spec + ": unknown shape (allowed: " + ShapeSpecAllowed() + ")");
+  const std::string arg = has_parameter ? spec.substr(colon + 1) : "";
+  if (kind == ShapeKind::POLYGON) {
     if (!std::isnan(size_m))
       throw Error("--size-m does not apply to --shape polygon:FILE (its vertices are in metres)");
-    const std::string file = spec.substr(8);
-    if (file.empty()) throw Error("--shape polygon:FILE needs a file name");
-    return PolygonFromCsv(file);
+    if (arg.empty()) throw Error("--shape polygon:FILE needs a file name");
+    return PolygonFromCsv(arg);
   }
-  const char* allowed =
-      "cylinder | square | half-cylinder-flat-down | half-cylinder-flat-up | wedge:ANGLE_deg | "
-      "polygon:FILE";
-  const bool known = spec == "cylinder" || spec == "square" || spec == "half-cylinder-flat-down" ||
-                     spec == "half-cylinder-flat-up" || spec.rfind("wedge:", 0) == 0;
-  if (!known) throw Error("--shape " + spec + ": unknown shape (allowed: " + allowed + ")");
   if (std::isnan(size_m)) throw Error("--shape " + spec + " needs --size-m");
-  if (spec == "cylinder") return Cylinder(size_m);
-  if (spec == "square") return Square(size_m);
-  if (spec == "half-cylinder-flat-down") return HalfCylinderFlatDown(size_m);
-  if (spec == "half-cylinder-flat-up") return HalfCylinderFlatUp(size_m);
-  const std::string a = spec.substr(6);
+  switch (*kind) {
+    case ShapeKind::CYLINDER: return Cylinder(size_m);
+    case ShapeKind::SQUARE: return Square(size_m);
+    case ShapeKind::HALF_CYLINDER_FLAT_DOWN: return HalfCylinderFlatDown(size_m);
+    case ShapeKind::HALF_CYLINDER_FLAT_UP: return HalfCylinderFlatUp(size_m);
+    default: break;
+  }
   char* end = nullptr;
-  const double deg = std::strtod(a.c_str(), &end);
-  if (a.empty() || end != a.c_str() + a.size() || !std::isfinite(deg))
-    throw Error("--shape " + spec + ": '" + a + "' is not an angle in degrees (e.g. wedge:140)");
+  const double deg = std::strtod(arg.c_str(), &end);
+  if (arg.empty() || end != arg.c_str() + arg.size() || !std::isfinite(deg))
+    throw Error("--shape " + spec + ": '" + arg + "' is not an angle in degrees (e.g. wedge:140)");
   if (!(deg > 0 && deg < 180))
     throw Error("--shape " + spec + ": wedge angle = " + FormatNumber(deg) +
                 " deg is outside (0, 180) deg");

@@ -15,6 +15,8 @@
 #include <string>
 #include <vector>
 
+#include "grft/core/enum_table.hpp"
+
 namespace grft::lift {
 
 struct Point {
@@ -36,6 +38,21 @@ struct Segment {
   Point Start() const;
   Point End() const;
 };
+
+/// The kinds of Shape::FromSpec; wedge and polygon take a parameter after
+/// a colon ("wedge:140", "polygon:FILE").
+enum class ShapeKind { CYLINDER, SQUARE, HALF_CYLINDER_FLAT_DOWN, HALF_CYLINDER_FLAT_UP, WEDGE, POLYGON };
+inline constexpr EnumTable<ShapeKind, 6> kShapeKindNames{
+    {{{ShapeKind::CYLINDER, "cylinder"},
+      {ShapeKind::SQUARE, "square"},
+      {ShapeKind::HALF_CYLINDER_FLAT_DOWN, "half-cylinder-flat-down"},
+      {ShapeKind::HALF_CYLINDER_FLAT_UP, "half-cylinder-flat-up"},
+      {ShapeKind::WEDGE, "wedge"},
+      {ShapeKind::POLYGON, "polygon"}}}};
+constexpr const auto& EnumNames(ShapeKind) { return kShapeKindNames; }
+/// "cylinder | square | ... | wedge:ANGLE_deg | polygon:FILE": the spellings
+/// FromSpec accepts, from the table.
+std::string ShapeSpecAllowed();
 
 class Shape {
  public:

@@ -2,17 +2,15 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 #include <sstream>
 
 #include "grft/core/error.hpp"
 #include "grft/core/quadrature.hpp"
+#include "grft/core/units.hpp"
 
 namespace grft::lift {
 
 namespace {
-constexpr double kPi = std::numbers::pi;
-constexpr double kDeg = kPi / 180.0;
 constexpr double kLeadTol = 1e-12;  // n_x above this leads
 
 // A smooth piece of the leading surface, parametrised by u ∈ [u0, u1].
@@ -73,20 +71,6 @@ std::vector<Piece> LeadingPieces(const Shape& shape, const std::vector<double>& 
 }
 }  // namespace
 
-std::string QuadratureMethodToString(QuadratureMethod m) {
-  return m == QuadratureMethod::ADAPTIVE ? "adaptive" : "gauss-legendre";
-}
-
-std::string IntegralStatusToString(IntegralStatus s) {
-  switch (s) {
-    case IntegralStatus::NOT_COMPUTED: return "not_computed";
-    case IntegralStatus::OK: return "ok";
-    case IntegralStatus::LAW_INVALID: return "law_invalid";
-    case IntegralStatus::NOT_CONVERGED: return "not_converged";
-  }
-  return "unknown";
-}
-
 bool IntegrationOptions::IsValid(std::string* error) const {
   auto fail = [error](const std::string& m) {
     if (error) *error = m;
@@ -109,7 +93,7 @@ bool IntegrationOptions::IsValid(std::string* error) const {
 
 std::string ShapeForces::BriefReport() const {
   std::ostringstream os;
-  os << IntegralStatusToString(status) << ": drag " << drag_N << " N, lift " << lift_N
+  os << EnumName(status) << ": drag " << drag_N << " N, lift " << lift_N
      << " N (leading surface " << leading_length_m << " m, alpha " << alpha_min_rad / kDeg
      << ".." << alpha_max_rad / kDeg << " deg, " << evaluations << " evaluations)";
   if (!message.empty()) os << " " << message;
@@ -155,7 +139,7 @@ ShapeForces IntegrateShape(const Shape& shape, const PlateLaw& law, const Integr
       r.alpha_min_rad = std::min(r.alpha_min_rad, a);
       r.alpha_max_rad = std::max(r.alpha_max_rad, a);
     }
-    const bool fixed = o.method == QuadratureMethod::GAUSS_LEGENDRE || s.kind == Segment::Kind::LINE;
+    const bool fixed = o.quadrature == QuadratureMethod::GAUSS_LEGENDRE || s.kind == Segment::Kind::LINE;
     if (fixed) {
       const int m = s.kind == Segment::Kind::LINE ? 1 : o.panels_per_piece;
       const double h = (pc.u1 - pc.u0) / m;

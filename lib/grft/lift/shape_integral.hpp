@@ -21,13 +21,17 @@
 #include <string>
 #include <vector>
 
+#include "grft/core/enum_table.hpp"
+#include "grft/core/schema.hpp"
 #include "grft/lift/plate_law.hpp"
 #include "grft/lift/shape.hpp"
 
 namespace grft::lift {
 
 enum class QuadratureMethod { ADAPTIVE, GAUSS_LEGENDRE };
-std::string QuadratureMethodToString(QuadratureMethod m);
+inline constexpr EnumTable<QuadratureMethod, 2> kQuadratureMethodNames{
+    {{{QuadratureMethod::ADAPTIVE, "adaptive"}, {QuadratureMethod::GAUSS_LEGENDRE, "gauss-legendre"}}}};
+constexpr const auto& EnumNames(QuadratureMethod) { return kQuadratureMethodNames; }
 
 struct IntegrationOptions {
   /// Depth below the free surface of the shape's z = 0 (the vertical
@@ -37,7 +41,7 @@ struct IntegrationOptions {
   /// Length of the intruder along its axis (perpendicular to the motion)
   /// [m]; forces are per-length integrals times this.
   double length_m = 1.0;
-  QuadratureMethod method = QuadratureMethod::ADAPTIVE;
+  QuadratureMethod quadrature = QuadratureMethod::ADAPTIVE;
   /// ADAPTIVE: relative tolerance per piece and an absolute floor in N/m.
   double rel_tol = 1e-10;
   double abs_tol_N_m = 1e-10;
@@ -51,11 +55,33 @@ struct IntegrationOptions {
   /// Split pieces at the law's breakpoints (off only to study convergence).
   bool split_at_breakpoints = true;
 
+  /// The declared schema: `grft lift`'s flags and the record of what a
+  /// result used (depth_m has no default: the command requires it).
+  template <class A>
+  void Describe(A& a) {
+    using schema::Doc;
+    a.Visit("depth_m", depth_m,
+            Doc("depth of the shape's vertical mid-point (z = 0) [m]").Range(1e-9, 1000).DefaultDoc("none"));
+    a.Visit("length_m", length_m, Doc("intruder length along its axis [m] (1: forces per metre)").Range(1e-9, 1000));
+    a.Visit("quadrature", quadrature, Doc("adaptive (GSL QAGS) or a fixed Gauss-Legendre rule"));
+    a.Visit("rel_tol", rel_tol, Doc("adaptive quadrature relative tolerance").Range(1e-14, 0.1));
+    a.Visit("abs_tol_N_m", abs_tol_N_m, Doc("adaptive quadrature absolute floor [N/m]").Range(0, 1e300));
+    a.Visit("points_per_panel", points_per_panel, Doc("Gauss-Legendre nodes per panel").Range(1, 100));
+    a.Visit("panels_per_piece", panels_per_piece, Doc("Gauss-Legendre panels per smooth piece").Range(1, 1e6));
+    a.Visit("depth_correction", depth_correction, Doc("each element at its own depth (Sec. 4.4)"));
+    a.Visit("split_at_breakpoints", split_at_breakpoints, Doc("split pieces at the law's breakpoints"));
+  }
+
   bool IsValid(std::string* error) const;
 };
 
 enum class IntegralStatus { NOT_COMPUTED, OK, LAW_INVALID, NOT_CONVERGED };
-std::string IntegralStatusToString(IntegralStatus s);
+inline constexpr EnumTable<IntegralStatus, 4> kIntegralStatusNames{
+    {{{IntegralStatus::NOT_COMPUTED, "not_computed"},
+      {IntegralStatus::OK, "ok"},
+      {IntegralStatus::LAW_INVALID, "law_invalid"},
+      {IntegralStatus::NOT_CONVERGED, "not_converged"}}}};
+constexpr const auto& EnumNames(IntegralStatus) { return kIntegralStatusNames; }
 
 struct ShapeForces {
   IntegralStatus status = IntegralStatus::NOT_COMPUTED;

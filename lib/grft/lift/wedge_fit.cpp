@@ -6,11 +6,11 @@
 #include <ceres/ceres.h>
 
 #include "grft/core/error.hpp"
+#include "grft/core/units.hpp"
 
 namespace grft::lift {
 
 namespace {
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 struct WedgeResidual {
   double alpha, sigma;
@@ -40,20 +40,9 @@ bool WedgeFitOptions::IsValid(std::string* error) const {
   return true;
 }
 
-std::string FitStatusToString(FitStatus s) {
-  switch (s) {
-    case FitStatus::NOT_RUN: return "not_run";
-    case FitStatus::CONVERGED: return "converged";
-    case FitStatus::NO_CONVERGENCE: return "no_convergence";
-    case FitStatus::FAILURE: return "failure";
-    case FitStatus::INVALID_INPUT: return "invalid_input";
-  }
-  return "unknown";
-}
-
 std::string WedgeFitResult::BriefReport() const {
   std::ostringstream os;
-  os << FitStatusToString(status) << ": c = " << parameters.c_N << " N, psi_bar = "
+  os << EnumName(status) << ": c = " << parameters.c_N << " N, psi_bar = "
      << parameters.psi_bar_rad / kDeg << " deg, gamma = " << parameters.gamma_rad / kDeg
      << " deg, alpha_vp = " << parameters.alpha_vp_rad / kDeg << " deg, rms residual "
      << rms_residual_Pa << " Pa over " << rows << " rows, " << iterations << " iterations";

@@ -35,7 +35,12 @@ struct WedgeFitOptions {
 };
 
 enum class FitStatus { NOT_RUN, CONVERGED, NO_CONVERGENCE, FAILURE, INVALID_INPUT };
-std::string FitStatusToString(FitStatus s);
+inline constexpr EnumTable<FitStatus, 5> kFitStatusNames{{{{FitStatus::NOT_RUN, "not_run"},
+                                                           {FitStatus::CONVERGED, "converged"},
+                                                           {FitStatus::NO_CONVERGENCE, "no_convergence"},
+                                                           {FitStatus::FAILURE, "failure"},
+                                                           {FitStatus::INVALID_INPUT, "invalid_input"}}}};
+constexpr const auto& EnumNames(FitStatus) { return kFitStatusNames; }
 
 struct WedgeFitResult {
   FitStatus status = FitStatus::NOT_RUN;

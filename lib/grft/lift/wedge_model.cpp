@@ -6,11 +6,17 @@
 
 namespace grft::lift {
 
-namespace {
-constexpr double kPi = std::numbers::pi;
-constexpr double kDeg = kPi / 180.0;
-constexpr double kGravity = 9.81;
-}  // namespace
+WedgeParameters WedgeModelOptions::Parameters() const {
+  WedgeParameters p;
+  p.c_N = c_N;
+  p.psi_bar_rad = psi_deg * kDeg;
+  p.gamma_rad = gamma_deg * kDeg;
+  p.alpha_vp_rad = alpha_vp_deg * kDeg;
+  p.plate_length_m = plate_length_m;
+  p.plate_width_m = plate_width_m;
+  p.reference_depth_m = depth_m;
+  return p;
+}
 
 FrictionProfile::FrictionProfile(std::vector<double> alpha_rad, std::vector<double> mu,
                                  std::string description)
@@ -66,19 +72,6 @@ bool WedgeParameters::IsValid(std::string* error) const {
   return true;
 }
 
-std::string WedgeRegimeToString(WedgeRegime r) { return r == WedgeRegime::PLATE ? "P" : "VP"; }
-
-std::string WedgeStatusToString(WedgeStatus s) {
-  switch (s) {
-    case WedgeStatus::OK: return "ok";
-    case WedgeStatus::BAND_SINGULAR: return "band_singular";
-    case WedgeStatus::VIRTUAL_PLANE_SINGULAR: return "virtual_plane_singular";
-    case WedgeStatus::WEDGE_SINGULAR: return "wedge_singular";
-    case WedgeStatus::ALPHA_OUT_OF_RANGE: return "alpha_out_of_range";
-  }
-  return "unknown";
-}
-
 WedgeModel::WedgeModel(WedgeParameters p, FrictionProfile mu) : p_(p), mu_(std::move(mu)) {
   std::string err;
   if (!p_.IsValid(&err)) throw Error(err);
@@ -91,13 +84,13 @@ WedgeEvaluation WedgeModel::Evaluate(double alpha_rad) const {
                         p_.plate_area_m2(), &sigma, &e.regime);
   e.regime = alpha_rad >= p_.alpha_vp_rad ? WedgeRegime::PLATE : WedgeRegime::VIRTUAL_PLANE;
   e.weight_N = p_.c_N * std::sin(alpha_rad);
-  e.flow_area_m2 = e.weight_N / (p_.effective_density_kg_m3 * kGravity * p_.plate_length_m);
+  e.flow_area_m2 = e.weight_N / (p_.effective_density_kg_m3 * kStandardGravity * p_.plate_length_m);
   if (e.status != WedgeStatus::OK) {
     const double a = alpha_rad / kDeg;
     std::ostringstream os;
     os.precision(6);
     os << "wedge model has no solution at alpha = " << a << " deg ("
-       << WedgeStatusToString(e.status) << ": ";
+       << EnumName(e.status) << ": ";
     const double b = alpha_rad >= 0 && alpha_rad <= kPi ? mu_.Beta(alpha_rad) / kDeg : std::nan("");
     const double bvp = mu_.Beta(p_.alpha_vp_rad) / kDeg;
     const double psi = p_.psi_bar_rad / kDeg, gam = p_.gamma_rad / kDeg, avp = p_.alpha_vp_rad / kDeg;

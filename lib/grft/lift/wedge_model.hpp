@@ -29,11 +29,13 @@
 #pragma once
 
 #include <cmath>
-#include <numbers>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "grft/core/enum_table.hpp"
+#include "grft/core/schema.hpp"
+#include "grft/core/units.hpp"
 #include "grft/lift/monotone_cubic.hpp"
 #include "grft/lift/plate_law.hpp"
 
@@ -78,9 +80,9 @@ class FrictionProfile {
 
 struct WedgeParameters {
   double c_N = 5.7;                                      ///< W = c sin α (Fig. 47C)
-  double psi_bar_rad = 44.0 * std::numbers::pi / 180.0;  ///< slip-plane angle ψ̄
-  double gamma_rad = 13.0 * std::numbers::pi / 180.0;    ///< internal friction (repose) angle γ
-  double alpha_vp_rad = 97.0 * std::numbers::pi / 180.0; ///< regime boundary α_vp
+  double psi_bar_rad = 44.0 * kPi / 180.0;  ///< slip-plane angle ψ̄
+  double gamma_rad = 13.0 * kPi / 180.0;    ///< internal friction (repose) angle γ
+  double alpha_vp_rad = 97.0 * kPi / 180.0; ///< regime boundary α_vp
   double plate_length_m = 31.3 * 0.0032;  ///< l, along the plate's long axis
   double plate_width_m = 7.94 * 0.0032;   ///< w, across (the plate's height)
   double effective_density_kg_m3 = 1530;  ///< ρ_e: W = ρ_e g l A gives the flow area A
@@ -92,8 +94,40 @@ struct WedgeParameters {
   double plate_area_m2() const { return plate_length_m * plate_width_m; }
 };
 
+/// The wedge model at the edges (the command's flags, the Python module):
+/// angles in degrees and the default friction profile's plateau μ_pi, with
+/// the thesis's values (Sec. 4.5) as defaults. Parameters() is the model's
+/// own WedgeParameters (angles in rad).
+struct WedgeModelOptions {
+  double c_N = 5.7;
+  double psi_deg = 44;
+  double gamma_deg = 13;
+  double alpha_vp_deg = 97;
+  double mu_pi = 0.27;
+  double plate_length_m = 31.3 * 0.0032;
+  double plate_width_m = 7.94 * 0.0032;
+  double depth_m = 0.04;
+
+  template <class A>
+  void Describe(A& a) {
+    using schema::Doc;
+    a.Visit("c_N", c_N, Doc("wedge model: W = c sin(alpha) [N]").Range(0, 1e6));
+    a.Visit("psi_deg", psi_deg, Doc("wedge model: slip-plane angle psi_bar [deg]").Range(0, 90));
+    a.Visit("gamma_deg", gamma_deg, Doc("wedge model: internal friction angle gamma [deg]").Range(0, 90));
+    a.Visit("alpha_vp_deg", alpha_vp_deg, Doc("wedge model: regime boundary alpha_vp [deg]").Range(0, 180));
+    a.Visit("mu_pi", mu_pi, Doc("wedge model: |mu_peff| plateau of the default profile").Range(0, 2));
+    a.Visit("plate_length_m", plate_length_m, Doc("wedge model: plate length l [m]").Range(0, 100));
+    a.Visit("plate_width_m", plate_width_m, Doc("wedge model: plate width w [m]").Range(0, 100));
+    a.Visit("depth_m", depth_m, Doc("wedge model: depth where W = c sin(alpha) holds [m]").Range(0, 100));
+  }
+  /// psi_deg · kDeg etc.; ρ_e keeps its default.
+  WedgeParameters Parameters() const;
+};
+
 enum class WedgeRegime { PLATE, VIRTUAL_PLANE };
-std::string WedgeRegimeToString(WedgeRegime r);  ///< "P" | "VP"
+inline constexpr EnumTable<WedgeRegime, 2> kWedgeRegimeNames{
+    {{{WedgeRegime::PLATE, "P"}, {WedgeRegime::VIRTUAL_PLANE, "VP"}}}};
+constexpr const auto& EnumNames(WedgeRegime) { return kWedgeRegimeNames; }
 
 enum class WedgeStatus {
   OK,
@@ -102,10 +136,16 @@ enum class WedgeStatus {
   WEDGE_SINGULAR,          ///< (VP): α − β − γ outside (0°, 180°)
   ALPHA_OUT_OF_RANGE,      ///< α outside [0°, 180°]
 };
-std::string WedgeStatusToString(WedgeStatus s);
+inline constexpr EnumTable<WedgeStatus, 5> kWedgeStatusNames{
+    {{{WedgeStatus::OK, "ok"},
+      {WedgeStatus::BAND_SINGULAR, "band_singular"},
+      {WedgeStatus::VIRTUAL_PLANE_SINGULAR, "virtual_plane_singular"},
+      {WedgeStatus::WEDGE_SINGULAR, "wedge_singular"},
+      {WedgeStatus::ALPHA_OUT_OF_RANGE, "alpha_out_of_range"}}}};
+constexpr const auto& EnumNames(WedgeStatus) { return kWedgeStatusNames; }
 
 namespace internal {
-inline bool InOpenHalfTurn(double angle_rad) { return angle_rad > 0.0 && angle_rad < std::numbers::pi; }
+inline bool InOpenHalfTurn(double angle_rad) { return angle_rad > 0.0 && angle_rad < kPi; }
 }  // namespace internal
 
 /// σ(α) of the wedge model [Pa] at the parameters' reference depth, templated
@@ -118,7 +158,7 @@ WedgeStatus WedgeSigma(const T& alpha, const T& c_N, const T& psi, const T& gam,
   using std::cos;
   using std::sin;
   const double a = ScalarValue(alpha);
-  if (!(a >= -1e-12 && a <= std::numbers::pi + 1e-12)) return WedgeStatus::ALPHA_OUT_OF_RANGE;
+  if (!(a >= -1e-12 && a <= kPi + 1e-12)) return WedgeStatus::ALPHA_OUT_OF_RANGE;
   const T beta = mu.Beta(alpha);
   const T weight_stress = c_N * sin(alpha) / plate_area_m2;  // W / (l w), W = c sin α
   const T band = sin(psi + gam);

@@ -7,12 +7,12 @@
 #include <Eigen/QR>
 
 #include "grft/core/error.hpp"
+#include "grft/core/units.hpp"
 
 namespace grft::rft3d {
 
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
 
 // Basis function of a term at (β, γ): cos or sin of 2mβ + nγ.
 double Basis(const FourierTerm& t, double beta, double gamma) {
@@ -79,29 +79,6 @@ std::vector<AlphaSample> AlphaSamplesFromTable(const Table& t) {
     out.push_back(s);
   }
   return out;
-}
-
-std::string AlphaFitFormToString(AlphaFitForm f) {
-  return f == AlphaFitForm::SERIES ? "series" : "generic-scaled";
-}
-AlphaFitForm StringToAlphaFitForm(const std::string& s, const std::string& where) {
-  if (s == "series") return AlphaFitForm::SERIES;
-  if (s == "generic-scaled") return AlphaFitForm::GENERIC_SCALED;
-  throw Error(where + " '" + s + "': allowed: series | generic-scaled");
-}
-std::string CovarianceScalingToString(CovarianceScaling s) {
-  switch (s) {
-    case CovarianceScaling::AUTO: return "auto";
-    case CovarianceScaling::ABSOLUTE: return "absolute";
-    case CovarianceScaling::RESIDUAL: return "residual";
-  }
-  return "?";
-}
-CovarianceScaling StringToCovarianceScaling(const std::string& s, const std::string& where) {
-  if (s == "auto") return CovarianceScaling::AUTO;
-  if (s == "absolute") return CovarianceScaling::ABSOLUTE;
-  if (s == "residual") return CovarianceScaling::RESIDUAL;
-  throw Error(where + " '" + s + "': allowed: auto | absolute | residual");
 }
 
 bool AlphaFitOptions::IsValid(std::string* error) const {
@@ -204,9 +181,9 @@ AlphaFitResult FitAlpha(const std::vector<AlphaSample>& samples, const AlphaFitO
   res.chi2 = 2.0 * summary.final_cost;
   res.dof = nres - k;
   res.reduced_chi2 = res.chi2 / res.dof;
-  res.covariance_scaling = o.covariance == CovarianceScaling::AUTO
+  res.covariance_scaling = o.covariance_scaling == CovarianceScaling::AUTO
                                ? (all_std ? CovarianceScaling::ABSOLUTE : CovarianceScaling::RESIDUAL)
-                               : o.covariance;
+                               : o.covariance_scaling;
   if (res.covariance_scaling == CovarianceScaling::RESIDUAL) C *= res.reduced_chi2;
   res.covariance = C;
   res.standard_errors = C.diagonal().cwiseSqrt();
@@ -227,7 +204,7 @@ AlphaFitResult FitAlpha(const std::vector<AlphaSample>& samples, const AlphaFitO
   if (o.form == AlphaFitForm::SERIES) {
     Eigen::VectorXd gz = Eigen::VectorXd::Zero(k);
     for (int j = 0; j < k; ++j)
-      if (basis[j].for_z()) gz[j] = Basis(basis[j], 0.0, M_PI / 2);
+      if (basis[j].for_z()) gz[j] = Basis(basis[j], 0.0, kPi / 2);
     res.zeta_N_m3 = gz.dot(p);
     res.zeta_std_N_m3 = std::sqrt(gz.dot(C * gz));
     res.terms = basis;
@@ -251,10 +228,10 @@ AlphaFitResult FitAlpha(const std::vector<AlphaSample>& samples, const AlphaFitO
 
 std::string AlphaFitResult::BriefReport() const {
   std::ostringstream os;
-  os << "alpha fit (" << AlphaFitFormToString(form) << "): " << (converged ? "converged" : "NOT converged")
+  os << "alpha fit (" << EnumName(form) << "): " << (converged ? "converged" : "NOT converged")
      << ", zeta = " << FormatNumber(zeta_N_m3) << " +- " << FormatNumber(zeta_std_N_m3)
      << " N/m^3, chi2/dof = " << FormatNumber(reduced_chi2) << " (dof " << dof << ", "
-     << CovarianceScalingToString(covariance_scaling) << " covariance)";
+     << EnumName(covariance_scaling) << " covariance)";
   return os.str();
 }
 
@@ -262,14 +239,14 @@ Rft3dSet FittedSet(const AlphaFitResult& fit, const std::string& name,
                    const std::vector<std::pair<std::string, std::string>>& provenance) {
   Rft3dSet s;
   s.name = name;
-  s.description = "Li 2013 alpha maps fitted (" + AlphaFitFormToString(fit.form) + ")";
+  s.description = "Li 2013 alpha maps fitted (" + std::string(EnumName(fit.form)) + ")";
   s.law = fit.law;
   s.provenance = provenance;
   std::ostringstream q;
   q << fit.reduced_chi2;
-  s.provenance.emplace_back("fit_form", AlphaFitFormToString(fit.form));
+  s.provenance.emplace_back("fit_form", std::string(EnumName(fit.form)));
   s.provenance.emplace_back("fit_reduced_chi2", q.str());
-  s.provenance.emplace_back("fit_covariance_scaling", CovarianceScalingToString(fit.covariance_scaling));
+  s.provenance.emplace_back("fit_covariance_scaling", std::string(EnumName(fit.covariance_scaling)));
   if (fit.form == AlphaFitForm::SERIES) {
     for (const auto& t : fit.terms) s.covariance_parameters.push_back(t.Name());
     s.covariance = fit.covariance;

@@ -21,6 +21,8 @@
 
 #include <Eigen/Core>
 
+#include "grft/core/enum_table.hpp"
+#include "grft/core/schema.hpp"
 #include "grft/core/table.hpp"
 #include "grft/rft3d/law.hpp"
 
@@ -40,12 +42,16 @@ struct AlphaSample {
 std::vector<AlphaSample> AlphaSamplesFromTable(const Table& table);
 
 enum class AlphaFitForm { SERIES, GENERIC_SCALED };
-std::string AlphaFitFormToString(AlphaFitForm f);
-AlphaFitForm StringToAlphaFitForm(const std::string& s, const std::string& where);
+inline constexpr EnumTable<AlphaFitForm, 2> kAlphaFitFormNames{
+    {{{AlphaFitForm::SERIES, "series"}, {AlphaFitForm::GENERIC_SCALED, "generic-scaled"}}}};
+constexpr const auto& EnumNames(AlphaFitForm) { return kAlphaFitFormNames; }
 
 enum class CovarianceScaling { AUTO, ABSOLUTE, RESIDUAL };
-std::string CovarianceScalingToString(CovarianceScaling s);
-CovarianceScaling StringToCovarianceScaling(const std::string& s, const std::string& where);
+inline constexpr EnumTable<CovarianceScaling, 3> kCovarianceScalingNames{
+    {{{CovarianceScaling::AUTO, "auto"},
+      {CovarianceScaling::ABSOLUTE, "absolute"},
+      {CovarianceScaling::RESIDUAL, "residual"}}}};
+constexpr const auto& EnumNames(CovarianceScaling) { return kCovarianceScalingNames; }
 
 struct AlphaFitOptions {
   AlphaFitForm form = AlphaFitForm::SERIES;
@@ -53,7 +59,19 @@ struct AlphaFitOptions {
   int order_gamma = 1;  ///< N (SERIES)
   /// AUTO: ABSOLUTE when every row has standard errors, else RESIDUAL
   /// (covariance × reduced χ²).
-  CovarianceScaling covariance = CovarianceScaling::AUTO;
+  CovarianceScaling covariance_scaling = CovarianceScaling::AUTO;
+
+  /// The declared schema: `grft rft3d fit`'s flags and its record of options.
+  template <class A>
+  void Describe(A& a) {
+    using schema::Doc;
+    a.Visit("form", form, Doc("series (Li's 9 terms at order 1,1) or generic-scaled (zeta only)"));
+    a.Visit("order_beta", order_beta, Doc("series order M in 2*beta").Range(0, 4));
+    a.Visit("order_gamma", order_gamma, Doc("series order N in gamma").Range(0, 4));
+    a.Visit("covariance_scaling", covariance_scaling,
+            Doc("covariance from the std columns (absolute) or scaled by the reduced chi2 (residual); "
+                "auto: absolute when every row has standard errors"));
+  }
   bool IsValid(std::string* error) const;
 };
 

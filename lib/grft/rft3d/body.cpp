@@ -6,18 +6,17 @@
 #include <charconv>
 #include <cmath>
 #include <cstdint>
-#include <numbers>
 #include <queue>
 #include <unordered_map>
 #include <utility>
 
 #include "grft/core/error.hpp"
+#include "grft/core/units.hpp"
 
 namespace grft::rft3d {
 
 namespace {
 
-constexpr double kPi = std::numbers::pi;
 /// The most triangles a primitive or a refinement may produce.
 constexpr double kMaxTriangles = 5e6;
 /// A triangle whose area is below this fraction of the squared diagonal of

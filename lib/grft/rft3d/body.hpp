@@ -32,6 +32,8 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>  // Vec3::cross (declared in Core, defined here)
 
+#include "grft/core/enum_table.hpp"
+
 namespace grft::rft3d {
 
 using Vec3 = Eigen::Vector3d;
@@ -87,6 +89,16 @@ double EnclosedVolume(const Mesh& mesh);
 Mesh RefineMesh(const Mesh& mesh, double h);
 
 // ---- Primitives (every size in m, h the largest element edge) ----------
+
+/// The primitives below by name (`grft rft3d --body`).
+enum class BodyKind { PLATE, BOX, CYLINDER, SPHERE, C_LEG, WHEEL };
+inline constexpr EnumTable<BodyKind, 6> kBodyKindNames{{{{BodyKind::PLATE, "plate"},
+                                                         {BodyKind::BOX, "box"},
+                                                         {BodyKind::CYLINDER, "cylinder"},
+                                                         {BodyKind::SPHERE, "sphere"},
+                                                         {BodyKind::C_LEG, "c-leg"},
+                                                         {BodyKind::WHEEL, "wheel"}}}};
+constexpr const auto& EnumNames(BodyKind) { return kBodyKindNames; }
 // Each throws grft::Error naming the function and the argument for a size or
 // h that is not positive and finite (or outside its stated range), and for a
 // body of more than 5e6 triangles (h too small for the size).

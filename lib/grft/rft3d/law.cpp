@@ -7,7 +7,9 @@
 
 #include "grft/core/error.hpp"
 #include "grft/core/files.hpp"
+#include "grft/core/schema.hpp"
 #include "grft/core/toml_util.hpp"
+#include "grft/core/units.hpp"
 
 namespace grft::rft3d {
 
@@ -171,25 +173,36 @@ bool LiSeries::IsValid(std::string* error) const {
 
 // ---- parameter sets -------------------------------------------------------
 
+namespace {
+// The top level of a 3D RFT set; [coefficients], [provenance] and
+// [covariance] are tables of their own (term names, free-form strings, the
+// covariance block).
+struct SetHeader {
+  std::string name, description;
+  Rft3dModel model = Rft3dModel::LI2013;
+  double zeta_N_m3 = 1e6;
+  template <class A>
+  void Describe(A& a) {
+    a.Visit("name", name, schema::Doc("short name of the set"));
+    a.Visit("description", description, schema::Doc("one line: what the set is"));
+    a.Visit("model", model, schema::Doc("the element law").Required());
+    a.Visit("zeta_N_m3", zeta_N_m3,
+            schema::Doc("zeta = alpha_z(beta = 0, gamma = 90 deg) [N/m^3]").Range(1e-300, 1e15).Required());
+  }
+};
+}  // namespace
+
 Rft3dSet ParseRft3dSet(const std::string& text, const std::string& source) {
   const TomlDoc d = TomlDoc::FromString(text, source);
-  for (const auto& [k, v] : d.root()) {
-    const std::string key(k.str());
-    static const char* kKeys[] = {"name", "description", "model", "zeta_N_m3", "coefficients",
-                                  "provenance", "covariance"};
-    if (std::find(std::begin(kKeys), std::end(kKeys), key) == std::end(kKeys))
-      throw Error(d.Where(key) +
-                  ": unknown key (allowed: name, description, model, zeta_N_m3, [coefficients], "
-                  "[provenance], [covariance])");
-  }
+  for (const char* table : {"coefficients", "provenance", "covariance"}) d.Declare(table);
+  SetHeader h;
+  for (const auto& f : schema::ListFields(h)) d.Declare(f.key);  // hints name undeclared keys only
+  schema::ReadToml(d, "", h);
   Rft3dSet s;
   s.source_file = source;
-  s.name = d.StringOr("name", "");
-  s.description = d.StringOr("description", "");
-  const std::string model = d.String("model");
-  if (model != "li2013")
-    throw Error(d.Where("model") + ": '" + model + "' is not a 3D RFT model (allowed: li2013)");
-  s.law.zeta_N_m3 = d.Number("zeta_N_m3", 1e-300, 1e15);
+  s.name = h.name;
+  s.description = h.description;
+  s.law.zeta_N_m3 = h.zeta_N_m3;
   if (auto coeffs = d.root()["coefficients"].as_table()) {
     for (const auto& [k, v] : *coeffs) {
       const std::string key(k.str());
@@ -219,6 +232,7 @@ Rft3dSet ParseRft3dSet(const std::string& text, const std::string& source) {
     for (const auto& t : s.law.terms) all.push_back(t.Name());
     ReadCovarianceTable(d, all, &s.covariance_parameters, &s.covariance);
   }
+  d.RefuseUnknownKeys();
   return s;
 }
 
@@ -230,7 +244,7 @@ std::string ToToml(const Rft3dSet& s) {
   std::ostringstream os;
   if (!s.name.empty()) os << "name = " << TomlQuote(s.name) << "\n";
   if (!s.description.empty()) os << "description = " << TomlQuote(s.description) << "\n";
-  os << "model = \"li2013\"\n";
+  os << "model = " << TomlQuote(std::string(EnumName(Rft3dModel::LI2013))) << "\n";
   os << "# alpha = zeta * (dimensionless series); zeta = alpha_z(beta = 0, gamma = 90 deg)\n";
   os << "zeta_N_m3 = " << TomlNumber(s.law.zeta_N_m3) << "\n\n[coefficients]\n";
   for (const auto& t : s.law.terms) os << t.Name() << " = " << TomlNumber(t.value) << "\n";
@@ -276,10 +290,10 @@ PlaneStress PlateElementLaw::Stress(double cb, double sb, double cg, double sg, 
   if (std::fabs(sg) > 1e-9 || cg <= 0)
     throw Error("the thesis's plate stresses (Chapter IV) apply to horizontal motion only; an element "
                 "moves at gamma = " +
-                FormatNumber(std::atan2(sg, cg) * 180.0 / M_PI) +
+                FormatNumber(RadToDeg(std::atan2(sg, cg))) +
                 " deg (use the Li 2013 law for this motion)");
   const double beta = std::atan2(sb, cb);
-  const double alpha = beta > 0 ? beta : beta + M_PI;  // leading face tangent angle (lift/plate_law.hpp)
+  const double alpha = beta > 0 ? beta : beta + kPi;  // leading face tangent angle (lift/plate_law.hpp)
   const lift::PlateTraction t = law_->Evaluate(alpha, depth);
   if (!t.ok) throw Error("plate law " + law_->Describe() + ": " + t.message);
   return {t.f.fx_Pa, t.f.fz_Pa};

@@ -36,6 +36,7 @@
 
 #include <Eigen/Core>
 
+#include "grft/core/enum_table.hpp"
 #include "grft/lift/li2013.hpp"
 #include "grft/lift/plate_law.hpp"
 
@@ -108,6 +109,11 @@ class LiSeriesEvaluator {
   std::vector<Term> terms_;
 };
 
+/// The `model` key of a 3D RFT set (one law so far).
+enum class Rft3dModel { LI2013 };
+inline constexpr EnumTable<Rft3dModel, 1> kRft3dModelNames{{{{Rft3dModel::LI2013, "li2013"}}}};
+constexpr const auto& EnumNames(Rft3dModel) { return kRft3dModelNames; }
+
 /// Reads a 3D RFT parameter set (TOML):
 ///   name = "..."            # optional
 ///   description = "..."     # optional
@@ -118,7 +124,8 @@ class LiSeriesEvaluator {
 ///   [provenance] ...        # strings, optional
 ///   [covariance]            # optional: of the dimensional coefficients ζ·c
 ///   parameters = ["A00", ...]   matrix = [[...], ...]
-/// Every error names the file, the key and its line.
+/// Every error names the file, the key and its line; a key outside these
+/// is refused with the closest known one ("did you mean 'zeta_N_m3'?").
 struct Rft3dSet {
   std::string name;
   std::string description;

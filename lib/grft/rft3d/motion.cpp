@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "grft/core/error.hpp"
+#include "grft/core/units.hpp"
 #include "grft/core/roots.hpp"
 
 namespace grft::rft3d {
@@ -112,7 +113,7 @@ Trajectory RunTrajectory(const Body& body, const ElementLaw& law, const LegRotat
   Require(m.IsValid(&err), err);
   std::ostringstream d;
   d << "leg rotating about the hip (" << m.hip_m.x() << ", " << m.hip_m.y() << ", " << m.hip_m.z()
-    << ") m at " << m.angular_speed_rad_s << " rad/s through " << m.sweep_rad * 180.0 / M_PI << " deg";
+    << ") m at " << m.angular_speed_rad_s << " rad/s through " << RadToDeg(m.sweep_rad) << " deg";
   const double T = m.sweep_rad / m.angular_speed_rad_s;
   return SampleConstantTwist(
       body, law, options, d.str(), m.steps, [&](int k) { return T * k / (m.steps - 1); },
@@ -234,7 +235,7 @@ SinkageResult WheelSinkage(const Body& body, const ElementLaw& law, const WheelR
   o.keep_elements = false;
   const double R = wheel.radius_m;
   const double V = (1.0 - wheel.slip) * wheel.angular_speed_rad_s * R;
-  const double pitch = 2.0 * M_PI / std::max(1, grousers);
+  const double pitch = 2.0 * kPi / std::max(1, grousers);
   auto mean_at = [&](double h) {
     ForceResult m;
     for (int k = 0; k < phases; ++k) {

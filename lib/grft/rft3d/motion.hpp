@@ -22,6 +22,8 @@
 #include <string>
 #include <vector>
 
+#include "grft/core/schema.hpp"
+#include "grft/core/units.hpp"
 #include "grft/rft3d/rft3d.hpp"
 
 namespace grft::rft3d {
@@ -48,6 +50,18 @@ struct WheelRolling {
   double duration_s = 1.0;
   int steps = 1000;             ///< samples at t = k·duration/steps, k = 0..steps−1
   double start_angle_rad = 0.0;
+
+  template <class A>
+  void Describe(A& a) {
+    using schema::Doc;
+    a.Visit("radius_m", radius_m, Doc("rim radius R of the slip definition [m]").Range(0, 1e6));
+    a.Visit("axle_z_m", axle_z_m, Doc("axle height [m]").Range(-1e6, 1e6));
+    a.Visit("angular_speed_rad_s", angular_speed_rad_s, Doc("Omega about +y (> 0) [rad/s]").Range(0, 1e6));
+    a.Visit("slip", slip, Doc("s = 1 - V/(Omega R)").Range(-1, 1));
+    a.Visit("duration_s", duration_s, Doc("trajectory length [s]").Range(0, 1e9));
+    a.Visit("steps", steps, Doc("samples").Range(1, 1e7));
+    a.Visit("start_angle_rad", start_angle_rad, Doc("wheel rotation at t = 0 [rad]"));
+  }
   bool IsValid(std::string* error) const;
 };
 
@@ -56,8 +70,18 @@ struct LegRotation {
   Vec3 hip_velocity_m_s = Vec3::Zero();
   double angular_speed_rad_s = 1.0;  ///< about +y (≠ 0)
   double start_angle_rad = 0.0;      ///< body rotation about +y at t = 0
-  double sweep_rad = M_PI;           ///< total rotation (same sign as the speed)
+  double sweep_rad = kPi;            ///< total rotation (same sign as the speed)
   int steps = 100;
+
+  /// The scalar fields (the hip's position and velocity are vectors).
+  template <class A>
+  void Describe(A& a) {
+    using schema::Doc;
+    a.Visit("angular_speed_rad_s", angular_speed_rad_s, Doc("about +y, non-zero [rad/s]").Range(-1e6, 1e6));
+    a.Visit("start_angle_rad", start_angle_rad, Doc("body rotation about +y at the start [rad]"));
+    a.Visit("sweep_rad", sweep_rad, Doc("total rotation, of the angular speed's sign [rad]"));
+    a.Visit("steps", steps, Doc("samples").Range(2, 1e7));
+  }
   bool IsValid(std::string* error) const;
 };
 
@@ -67,6 +91,15 @@ struct LinearIntrusion {
   double speed_m_s = 0.01;
   double distance_m = 0.05;
   int steps = 100;
+
+  /// The scalar fields (the start pose and direction are vectors).
+  template <class A>
+  void Describe(A& a) {
+    using schema::Doc;
+    a.Visit("speed_m_s", speed_m_s, Doc("speed (rate-independent; sets the time axis) [m/s]").Range(0, 1e6));
+    a.Visit("distance_m", distance_m, Doc("distance travelled [m]").Range(0, 1e6));
+    a.Visit("steps", steps, Doc("samples").Range(2, 1e7));
+  }
   bool IsValid(std::string* error) const;
 };
 

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "grft/core/error.hpp"
+#include "grft/core/units.hpp"
 
 namespace grft::rft3d {
 
@@ -123,14 +124,6 @@ Eigen::Matrix3d Pose::FromRollPitchYaw(double roll, double pitch, double yaw) {
       .toRotationMatrix();
 }
 
-std::string OutOfPlaneToString(OutOfPlane o) { return o == OutOfPlane::SCALE ? "scale" : "ignore"; }
-
-OutOfPlane StringToOutOfPlane(const std::string& s, const std::string& where) {
-  if (s == "scale") return OutOfPlane::SCALE;
-  if (s == "ignore") return OutOfPlane::IGNORE;
-  throw Error(where + " '" + s + "': allowed: scale | ignore");
-}
-
 ForceResult EvaluateForces(const Body& body, const ElementLaw& law, const Pose& pose,
                            const Twist& twist, const EvaluateOptions& options) {
   if (const auto* li = dynamic_cast<const LiElementLaw*>(&law))
@@ -188,8 +181,8 @@ std::string ToVtk(const Body& body, const Pose& pose, const ForceResult& r,
   };
   scalars("depth_m", [](const ElementForce& e) { return e.depth_m; });
   scalars("active", [](const ElementForce& e) { return e.active ? 1.0 : 0.0; });
-  scalars("beta_deg", [](const ElementForce& e) { return e.beta_rad * 180.0 / M_PI; });
-  scalars("gamma_deg", [](const ElementForce& e) { return e.gamma_rad * 180.0 / M_PI; });
+  scalars("beta_deg", [](const ElementForce& e) { return RadToDeg(e.beta_rad); });
+  scalars("gamma_deg", [](const ElementForce& e) { return RadToDeg(e.gamma_rad); });
   return os.str();
 }
 

@@ -32,6 +32,8 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "grft/core/enum_table.hpp"
+#include "grft/core/schema.hpp"
 #include "grft/rft3d/body.hpp"
 #include "grft/rft3d/law.hpp"
 
@@ -53,13 +55,23 @@ struct Twist {
 };
 
 enum class OutOfPlane { SCALE, IGNORE };
-std::string OutOfPlaneToString(OutOfPlane o);
-OutOfPlane StringToOutOfPlane(const std::string& s, const std::string& where);
+inline constexpr EnumTable<OutOfPlane, 2> kOutOfPlaneNames{
+    {{{OutOfPlane::SCALE, "scale"}, {OutOfPlane::IGNORE, "ignore"}}}};
+constexpr const auto& EnumNames(OutOfPlane) { return kOutOfPlaneNames; }
 
 struct EvaluateOptions {
   double surface_z_m = 0.0;           ///< the flat free surface z = z_s
   OutOfPlane out_of_plane = OutOfPlane::SCALE;
   bool keep_elements = false;         ///< fill ForceResult::elements
+
+  template <class A>
+  void Describe(A& a) {
+    using schema::Doc;
+    a.Visit("surface_z_m", surface_z_m, Doc("height of the flat free surface [m]").Range(-1e6, 1e6));
+    a.Visit("out_of_plane", out_of_plane,
+            Doc("velocity across an element's characteristic plane: scale the force by |v_P|/|v| or ignore it"));
+    a.Visit("keep_elements", keep_elements, Doc("keep per-element detail"));
+  }
 };
 
 /// Per-element detail (world frame), for VTK output and tests.
