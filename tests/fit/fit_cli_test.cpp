@@ -13,6 +13,7 @@
 
 #include "grft/core/files.hpp"
 #include "grft/fit/drag_table.hpp"
+#include "grft/fit/fit.hpp"
 #include "grft/forcelaw/parameter_set.hpp"
 #include "grft/core/error.hpp"
 #include "uncertainty.hpp"
@@ -223,6 +224,31 @@ TEST(FitCli, SynthesizeThenFitEq11) {
   fs::remove_all(dir);
 }
 
+// The flags, their defaults in --help and the "options" record come from
+// fit::Options's declared schema; the record holds the options as used
+// (geometry resolved from the table's metadata, null where not used).
+TEST(FitCli, OptionsRecordAndHelpComeFromTheDeclaredSchema) {
+  const std::string data = kSrc + "/data/synthetic/glass-0.3mm-cp-eq11-total-noise3pct-seed7.csv";
+  const RunOut r = Exec("fit --model eq11 --data " + data + " --starts 2 --loss cauchy --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto o = nlohmann::json::parse(r.out)["options"];
+  EXPECT_EQ(o["model"], "eq11");
+  EXPECT_EQ(o["starts"], 2);
+  EXPECT_EQ(o["loss"], "cauchy");
+  EXPECT_EQ(o["cylinder_length_m"], 0.04);  // from '# cylinder_length_m: 0.04'
+  EXPECT_EQ(o["cylinder_radius_m"], 0.0079);
+  EXPECT_TRUE(o["speed_m_s"].is_null());  // eq10 only
+  EXPECT_EQ(o["max_iterations"], grft::fit::Options{}.max_iterations);
+  const RunOut h = Exec("fit --help");
+  ASSERT_EQ(h.code, 0) << h.out;
+  const std::size_t at = h.out.find("--starts");
+  ASSERT_NE(at, std::string::npos) << h.out;
+  EXPECT_NE(h.out.find("(default " + std::to_string(grft::fit::Options{}.starts) + ")", at), std::string::npos)
+      << h.out;
+  EXPECT_NE(h.out.find("(default: the table's metadata cylinder_length_m)"), std::string::npos) << h.out;
+  EXPECT_NE(h.out.find("none | huber | cauchy | soft_l1"), std::string::npos) << h.out;
+}
+
 TEST(FitCli, ErrorsNameTheProblemAndWriteNothing) {
   const fs::path dir = TempDir();
   const fs::path out = dir / "x.toml";
@@ -234,9 +260,10 @@ TEST(FitCli, ErrorsNameTheProblemAndWriteNothing) {
       << r.out;
   r = Exec("fit --model eq14 --data " + data + " --out " + out.string());
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.out.find("unknown fit model 'eq14' (allowed: eq10, eq11, eq12, eq13)"),
-            std::string::npos)
-      << r.out;
+  EXPECT_NE(r.out.find("--model: 'eq14': allowed: eq10 | eq11 | eq12 | eq13"), std::string::npos) << r.out;
+  r = Exec("fit --model eq13 --data " + data + " --starts 0");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("--starts: 0 is outside [1, 10000]"), std::string::npos) << r.out;
   {
     std::ofstream bad(dir / "bad.csv");
     bad << "psi_deg,F_perp_N,F_par_N\n0,0,1\n100,1,0\n";

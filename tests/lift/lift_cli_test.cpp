@@ -9,6 +9,9 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "grft/lift/shape_integral.hpp"
+#include "grft/lift/wedge_model.hpp"
+
 namespace {
 
 struct CliRun {
@@ -101,6 +104,24 @@ TEST(LiftCli, SweepWritesACsvWithLiftChangingSign) {
   EXPECT_LT(last, 0);
 }
 
+// "options" records the declared structs used: the integration and the
+// chosen model law's options, their defaults those of the library.
+TEST(LiftCli, JsonRecordsTheOptionsUsed) {
+  const CliRun w = Grft("--model wedge --wedge-gamma-deg 20 --shape square --size-m 0.02 --depth-m 0.05 "
+                        "--quadrature gauss-legendre --json");
+  ASSERT_EQ(w.rc, 0) << w.out;
+  const auto o = nlohmann::json::parse(w.out)["options"];
+  EXPECT_EQ(o["integration"]["quadrature"], "gauss-legendre");
+  EXPECT_EQ(o["integration"]["depth_m"], 0.05);
+  EXPECT_EQ(o["integration"]["rel_tol"], grft::lift::IntegrationOptions{}.rel_tol);
+  EXPECT_EQ(o["wedge"]["gamma_deg"], 20.0);
+  EXPECT_EQ(o["wedge"]["c_N"], grft::lift::WedgeModelOptions{}.c_N);
+  EXPECT_FALSE(o.contains("li"));
+  const CliRun l = Grft("--model li2013 --shape cylinder --size-m 0.02 --depth-m 0.05 --json");
+  ASSERT_EQ(l.rc, 0) << l.out;
+  EXPECT_EQ(nlohmann::json::parse(l.out)["options"]["li"]["zeta_N_m3"], 1e6);
+}
+
 TEST(LiftCli, RejectsBadInputWithClearMessages) {
   CliRun r = Grft("--model wedge --shape triangle --size-m 0.02 --depth-m 0.04");
   EXPECT_EQ(r.rc, 2);
@@ -108,7 +129,18 @@ TEST(LiftCli, RejectsBadInputWithClearMessages) {
 
   r = Grft("--model wedge --shape cylinder --size-m 0.02 --depth-m 0");
   EXPECT_EQ(r.rc, 2);
-  EXPECT_NE(r.out.find("grft: error: --depth-m = 0 is outside [1e-09, 1000]"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("grft: error: --depth-m: 0 is outside [1e-09, 1000]"), std::string::npos) << r.out;
+
+  // Enum and range checks come from the declared schemas.
+  r = Grft("--model wedge --shape cylinder --size-m 0.02 --depth-m 0.04 --quadrature simpson");
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_NE(r.out.find("'simpson': allowed: adaptive | gauss-legendre"), std::string::npos) << r.out;
+  r = Grft("--model wedge --shape cylinder --size-m 0.02 --depth-m 0.04 --wedge-mu-pi 3");
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_NE(r.out.find("--wedge-mu-pi: 3 is outside [0, 2]"), std::string::npos) << r.out;
+  r = Grft("--model cone --shape cylinder --size-m 0.02 --depth-m 0.04");
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_NE(r.out.find("grft: error: --model = 'cone': allowed: wedge | li2013"), std::string::npos) << r.out;
 
   const std::string bad = Write("lift_cli_bad.csv", "alpha_deg,sigma_Pa,tau_Pa\n0,1,2\n90,x,4\n");
   r = Grft("--stress " + bad + " --shape cylinder --size-m 0.02 --depth-m 0.04");

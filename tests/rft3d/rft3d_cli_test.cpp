@@ -168,12 +168,37 @@ TEST(Rft3dCli, FitWritesASetThatReproducesTheLawItWasFittedTo) {
                 0.03 * std::fabs(b["force_N"][i].get<double>()));
 }
 
+// Every JSON result records its options: the body, the medium, the
+// evaluation and (trajectories) the motion, as used.
+TEST(Rft3dCli, JsonRecordsTheOptionsUsed) {
+  const auto d = FreshDir("rft3d-options");
+  const auto w = Json(RunGrft("rft3d wheel --body wheel --radius-m 0.05 --width-m 0.03 --sinkage-m 0.01 "
+                              "--slip 0.3 --steps 12 --out-of-plane ignore --json",
+                              d));
+  const auto& o = w["options"];
+  EXPECT_EQ(o["body"]["body"], "wheel");
+  EXPECT_EQ(o["body"]["radius_m"], 0.05);
+  EXPECT_TRUE(o["body"]["length_m"].is_null());
+  EXPECT_EQ(o["evaluate"]["out_of_plane"], "ignore");
+  EXPECT_EQ(o["motion"]["slip"], 0.3);
+  EXPECT_EQ(o["motion"]["steps"], 12);
+  EXPECT_NEAR(o["motion"]["duration_s"].get<double>(), 2 * M_PI, 1e-12);  // one revolution at 1 rad/s
+  const auto f = Json(RunGrft("rft3d force --body sphere --radius-m 0.01 --velocity-m-s 0,0,-1 --json", d));
+  EXPECT_EQ(f["options"]["body"]["body"], "sphere");
+  EXPECT_EQ(f["options"]["evaluate"]["surface_z_m"], 0.0);
+}
+
 TEST(Rft3dCli, BadInputIsOneLineExitTwoAndWritesNothing) {
   const auto d = FreshDir("rft3d-bad");
   const std::string box = "rft3d force --body box --length-m 0.04 --width-m 0.03 --height-m 0.02 ";
   ExpectRefused(RunGrft(box + "--velocity-m-s nan,0,0", d), "--velocity-m-s");
   ExpectRefused(RunGrft(box + "--velocity-m-s 1,0,0 --position-m 0,0,1", d), "above the free surface");
-  ExpectRefused(RunGrft("rft3d force --body blob --velocity-m-s 1,0,0", d), "unknown body");
+  ExpectRefused(RunGrft("rft3d force --body blob --velocity-m-s 1,0,0", d),
+                "--body = 'blob': allowed: plate | box | cylinder | sphere | c-leg | wheel");
+  ExpectRefused(RunGrft(box + "--velocity-m-s 1,0,0 --out-of-plane drop", d), "'drop': allowed: scale | ignore");
+  ExpectRefused(RunGrft("rft3d wheel --body wheel --radius-m 0.05 --width-m 0.03 --sinkage-m 0.01 --slip 2", d),
+                "--slip: 2 is outside [-1, 1]");
+  ExpectRefused(RunGrft("rft3d fit --table x.csv --order-beta 5", d), "--order-beta: 5 is outside [0, 4]");
   ExpectRefused(RunGrft(box + "--arc-deg 90 --velocity-m-s 1,0,0", d), "");  // arc applies to c-leg only
   ExpectRefused(RunGrft(box + "--velocity-m-s 1,0,0 --zeta-N-m3 -5", d), "--zeta-N-m3");
   ExpectRefused(RunGrft(box + "--velocity-m-s 1,0,0 --vtk /nonexistent/x.vtk", d), "does not exist");
