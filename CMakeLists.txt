@@ -70,7 +70,14 @@ install(TARGETS grft_warnings EXPORT grftTargets)
 include(GrftModule)
 
 add_subdirectory(lib/grft)
+# Every library module and nothing else: what -DGRFT_BUILD_TOOLS=OFF installs
+# (tools/scripts/test-all.sh builds it in its library-only check).
+add_custom_target(grft_libraries)
+add_dependencies(grft_libraries ${GRFT_PRESENT_MODULES})
 
+# The command; tests that run it exist only with it (tests/*/CMakeLists.txt
+# check `if(TARGET grft_exe)`), so a library-only build configures with
+# BUILD_TESTING on or off.
 if(GRFT_BUILD_TOOLS)
   find_package(CLI11 2.1 REQUIRED)
   add_subdirectory(tools/grft)

@@ -1,6 +1,12 @@
-add_grft_test(test_cli SOURCES cli_test.cpp DEPENDS grft::core nlohmann_json::nlohmann_json)
-target_compile_definitions(test_cli PRIVATE GRFT_EXE="$<TARGET_FILE:grft_exe>")
-target_include_directories(test_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-add_dependencies(test_cli grft_exe)
-# The command's flag binding from declared schemas (unit test of grft_cli).
-add_grft_test(test_schema_cli SOURCES schema_cli_test.cpp DEPENDS grft_cli)
+# End-to-end tests of the grft command and unit tests of its flag binding:
+# only with the command (-DGRFT_BUILD_TOOLS=OFF builds the library alone).
+if(TARGET grft_exe)
+  add_grft_test(test_cli SOURCES cli_test.cpp DEPENDS grft::core nlohmann_json::nlohmann_json)
+  target_compile_definitions(test_cli PRIVATE GRFT_EXE="$<TARGET_FILE:grft_exe>")
+  target_include_directories(test_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  add_dependencies(test_cli grft_exe)
+endif()
+if(TARGET grft_cli)
+  # The command's flag binding from declared schemas (unit test of grft_cli).
+  add_grft_test(test_schema_cli SOURCES schema_cli_test.cpp DEPENDS grft_cli)
+endif()

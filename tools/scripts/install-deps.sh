@@ -7,7 +7,7 @@ if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
 export DEBIAN_FRONTEND=noninteractive
 $SUDO apt-get update -qq
 $SUDO apt-get install -y -qq --no-install-recommends \
-  build-essential cmake ninja-build pkg-config git \
+  build-essential cmake ninja-build pkg-config git ccache \
   libeigen3-dev libceres-dev libnlopt-dev libnlopt-cxx-dev libgsl-dev \
   libboost-dev libgtest-dev libgmock-dev googletest libbenchmark-dev \
   libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libassimp-dev gnuplot-nox \

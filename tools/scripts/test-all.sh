@@ -2,12 +2,23 @@
 # The whole test suite, as CI runs it:
 #   1. Release build (warnings as errors) and every test;
 #   2. the same tests under AddressSanitizer + UndefinedBehaviorSanitizer;
-#   3. install into a temporary prefix and build a downstream project that
-#      does find_package(grft) and links grft::grft, then run it.
+#   3. install into a temporary prefix;
+#   4. the library alone (-DGRFT_BUILD_TOOLS=OFF): configure (tests on, so
+#      their CMakeLists must not need the command), build, install, and
+#      build a downstream project against that install that does
+#      find_package(grft) and links grft::grft, then run it.
+# With ccache on the PATH every build goes through it; the library-only build
+# dir sits at the depth of build/release, so with CCACHE_BASEDIR at the repo
+# root its compile lines are the release build's and its objects cache hits.
 # Usage: bash tools/scripts/test-all.sh [--skip-asan]
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 jobs=$(nproc 2>/dev/null || echo 2)
+if command -v ccache >/dev/null 2>&1; then
+  export CMAKE_CXX_COMPILER_LAUNCHER="${CMAKE_CXX_COMPILER_LAUNCHER:-ccache}"
+  export CCACHE_BASEDIR="$PWD"
+  export CCACHE_NOHASHDIR=1
+fi
 # The DEM tests run 2 OpenMP threads; libgomp's default spin-waiting collapses
 # when a runner is shared (a descheduled spinning thread stalls every barrier).
 export OMP_WAIT_POLICY="${OMP_WAIT_POLICY:-passive}"
@@ -24,11 +35,20 @@ if [ "${1:-}" != "--skip-asan" ]; then
   ctest --preset asan
 fi
 
-echo "== downstream find_package(grft) consumer"
 prefix=$(mktemp -d)
 trap 'rm -rf "$prefix"' EXIT
-cmake --install build/release --prefix "$prefix/usr" >/dev/null
-cmake -S tests/consumer -B "$prefix/consumer" -G Ninja -DCMAKE_PREFIX_PATH="$prefix/usr" \
+echo "== install"
+cmake --install build/release --prefix "$prefix/full" >/dev/null
+"$prefix/full/bin/grft" --version
+
+echo "== library only (-DGRFT_BUILD_TOOLS=OFF): build, install, downstream find_package(grft) consumer"
+rm -rf build/lib-only
+cmake -S . -B build/lib-only -G Ninja -DCMAKE_BUILD_TYPE=Release -DGRFT_WERROR=ON \
+      -DGRFT_BUILD_TOOLS=OFF -DGRFT_BUILD_BENCHMARKS=OFF -DBUILD_TESTING=ON >/dev/null
+cmake --build build/lib-only --target grft_libraries -j "$jobs"
+cmake --install build/lib-only --prefix "$prefix/lib" >/dev/null
+if [ -e "$prefix/lib/bin/grft" ]; then echo "library-only install has the command" >&2; exit 1; fi
+cmake -S tests/consumer -B "$prefix/consumer" -G Ninja -DCMAKE_PREFIX_PATH="$prefix/lib" \
       -DGRFT_FITS_DIR="$PWD/fits" >/dev/null
 cmake --build "$prefix/consumer"
 ctest --test-dir "$prefix/consumer" --output-on-failure
