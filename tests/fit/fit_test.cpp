@@ -9,6 +9,7 @@
 
 #include "grft/core/error.hpp"
 #include "grft/fit/gsl_check.hpp"
+#include "grft/fit/propagate.hpp"
 #include "grft/fit/synthesize.hpp"
 #include "grft/forcelaw/parameter_set.hpp"
 
@@ -524,6 +525,27 @@ TEST(FitParameterSet, Eq11SetIsACylinderLawThatRoundTrips) {
   const auto g = ModelForces(ModelSetup{FitModel::EQ11, RodPart::SIDEWALL, 0.04, 0.0079, 1, 1}, v.data(), 0.7);
   EXPECT_NEAR(f.perp, g.perp, 1e-12 * std::fabs(g.perp));
   EXPECT_NEAR(f.par, g.par, 1e-12 * std::fabs(g.par));
+}
+
+// The names a fit prints and reads are one table per enum; the declared
+// ranges of Options are what IsValid checks.
+TEST(FitEnums, NamesComeFromOneTablePerEnum) {
+  EXPECT_EQ(EnumAllowed<FitModel>(), "eq10 | eq11 | eq12 | eq13");
+  EXPECT_EQ(EnumAllowed<RodPart>(), "sidewall | endcap");
+  EXPECT_EQ(EnumAllowed<Loss>(), "none | huber | cauchy | soft_l1");
+  EXPECT_EQ(EnumAllowed<CovarianceScaling>(), "auto | absolute | residual");
+  EXPECT_EQ(EnumName(Status::SINGULAR_COVARIANCE), "SINGULAR_COVARIANCE");
+  EXPECT_EQ(PropagationStatusToString(PropagationStatus::NO_COVARIANCE), "NO_COVARIANCE");
+  EXPECT_EQ(ParseEnum<Loss>("soft_l1", "--loss"), Loss::SOFT_L1);
+  Options o;
+  o.min_angle_span_deg = 120;
+  std::string err;
+  EXPECT_FALSE(o.IsValid(&err));
+  EXPECT_EQ(err, "min_angle_span_deg = 120 is outside [0, 90]");
+  o = Options{};
+  o.cylinder_radius_m = -1.0;
+  EXPECT_FALSE(o.IsValid(&err));
+  EXPECT_EQ(err, "cylinder_radius_m = -1 is outside [1e-09, 1000000]");
 }
 
 }  // namespace

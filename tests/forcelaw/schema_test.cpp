@@ -65,6 +65,13 @@ std::string Replace(std::string s, const std::string& from, const std::string& t
   return s.replace(at, from.size(), to);
 }
 
+TEST(ParameterSetSchema, ModelNamesComeFromOneTable) {
+  for (Model m : {Model::ROD_EQ13, Model::CYLINDER_EQ12, Model::VISCOUS_EQ10})
+    EXPECT_EQ(ParseEnum<Model>(EnumName(m), "model"), m);
+  EXPECT_EQ(EnumAllowed<Model>(), "eq13 | eq12 | eq10");
+  EXPECT_EQ(ModelToString(Model::CYLINDER_EQ12), "eq12");
+}
+
 TEST(ParameterSetSchema, EveryModelsSetLoadsAsWritten) {
   for (const char* text : {kEq13, kEq12, kEq10}) EXPECT_EQ(ErrorOf(text), "no error") << text;
 }

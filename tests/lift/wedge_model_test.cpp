@@ -225,5 +225,28 @@ TEST(WedgeFit, HoldsFixedParametersAndRejectsAnInvalidStart) {
       << rb.message;
 }
 
+// The wedge model at the edges: degrees and μ_pi, the thesis's values as
+// defaults, converted to the model's own parameters.
+TEST(WedgeModelOptions, DefaultsAreTheThesisValuesInDegrees) {
+  const WedgeModelOptions o;
+  const WedgeParameters p = o.Parameters(), d;
+  EXPECT_EQ(p.c_N, d.c_N);
+  EXPECT_NEAR(p.psi_bar_rad, d.psi_bar_rad, 1e-15);
+  EXPECT_NEAR(p.gamma_rad, d.gamma_rad, 1e-15);
+  EXPECT_NEAR(p.alpha_vp_rad, d.alpha_vp_rad, 1e-15);
+  EXPECT_EQ(p.plate_length_m, d.plate_length_m);
+  EXPECT_NEAR(p.reference_depth_m, d.reference_depth_m, 1e-15);
+  std::string err;
+  EXPECT_TRUE(schema::CheckRanges(o, &err)) << err;
+  WedgeModelOptions bad;
+  bad.mu_pi = 3;
+  EXPECT_FALSE(schema::CheckRanges(bad, &err));
+  EXPECT_EQ(err, "mu_pi = 3 is outside [0, 2]");
+  EXPECT_EQ(EnumAllowed<PlateModel>(), "wedge | li2013");
+  EXPECT_EQ(EnumName(WedgeRegime::VIRTUAL_PLANE), "VP");
+  EXPECT_EQ(EnumAllowed<QuadratureMethod>(), "adaptive | gauss-legendre");
+  EXPECT_EQ(EnumName(Segment::Kind::ARC), "arc");
+}
+
 }  // namespace
 }  // namespace grft::lift

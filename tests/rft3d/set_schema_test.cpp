@@ -13,6 +13,7 @@
 #include "grft/core/files.hpp"
 #include "grft/rft3d/alpha_fit.hpp"
 #include "grft/rft3d/law.hpp"
+#include "grft/rft3d/rft3d.hpp"
 
 namespace grft::rft3d {
 namespace {
@@ -60,6 +61,20 @@ TEST(Rft3dSetSchema, MissingKeysAreNamedWithTheLikelyMisspelling) {
   // Coefficient names are checked as terms of the series.
   EXPECT_NE(ErrorOf("model = \"li2013\"\nzeta_N_m3 = 1\n[coefficients]\nA0O = 0.2\n").find("set.toml:4"),
             std::string::npos);
+}
+
+TEST(Rft3dEnums, NamesRoundTripAndListInTableOrder) {
+  EXPECT_EQ(EnumAllowed<BodyKind>(), "plate | box | cylinder | sphere | c-leg | wheel");
+  EXPECT_EQ(ParseEnum<BodyKind>("c-leg", "--body"), BodyKind::C_LEG);
+  EXPECT_EQ(EnumAllowed<OutOfPlane>(), "scale | ignore");
+  EXPECT_EQ(EnumAllowed<AlphaFitForm>(), "series | generic-scaled");
+  EXPECT_EQ(EnumName(CovarianceScaling::RESIDUAL), "residual");
+  try {
+    ParseEnum<AlphaFitForm>("fourier", "--form");
+    ADD_FAILURE();
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), "--form = 'fourier': allowed: series | generic-scaled");
+  }
 }
 
 TEST(Rft3dSetSchema, ShippedSetsAndFittedSetsLoad) {

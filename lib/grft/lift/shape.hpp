@@ -38,6 +38,9 @@ struct Segment {
   Point Start() const;
   Point End() const;
 };
+inline constexpr EnumTable<Segment::Kind, 2> kSegmentKindNames{
+    {{{Segment::Kind::LINE, "line"}, {Segment::Kind::ARC, "arc"}}}};
+constexpr const auto& EnumNames(Segment::Kind) { return kSegmentKindNames; }
 
 /// The kinds of Shape::FromSpec; wedge and polygon take a parameter after
 /// a colon ("wedge:140", "polygon:FILE").
