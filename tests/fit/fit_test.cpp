@@ -9,6 +9,7 @@
 
 #include "grft/core/error.hpp"
 #include "grft/fit/gsl_check.hpp"
+#include "grft/fit/propagate.hpp"
 #include "grft/fit/synthesize.hpp"
 #include "grft/forcelaw/parameter_set.hpp"
 
@@ -55,7 +56,7 @@ TEST(Fit, Eq13NoiselessCurvesReturnTable2) {
     Options o;
     o.part = row.part;
     const Result r = Fit(t, o);
-    const std::string what = std::string(row.file) + " " + RodPartToString(row.part);
+    const std::string what = std::string(row.file) + " " + std::string(EnumName(row.part));
     ASSERT_TRUE(r.IsUsable()) << what << ": " << r.message;
     ExpectRelNear(r.Values(), row.table2, 1e-8, what);
     EXPECT_LT(r.rms_residual_N, 1e-10) << what;
@@ -83,7 +84,8 @@ TEST(Fit, Eq11NoiselessTotalsReturnTable1) {
     const Result r = Fit(t, o);  // geometry from the table's metadata
     ASSERT_TRUE(r.IsUsable()) << row.file << ": " << r.message;
     ExpectRelNear(r.Values(), row.table1, 1e-8, row.file);
-    EXPECT_DOUBLE_EQ(r.options.cylinder_length_m, 0.04);
+    ASSERT_TRUE(r.options.cylinder_length_m.has_value());
+    EXPECT_DOUBLE_EQ(*r.options.cylinder_length_m, 0.04);
   }
 }
 
@@ -189,7 +191,7 @@ TEST(Fit, AgreesWithGslMultifitNlinear) {
     double dmax = 0;
     for (std::size_t k = 0; k < g.parameters.size(); ++k)
       dmax = std::max(dmax, std::fabs(r.Values()[k] - g.parameters[k]) / std::fabs(g.parameters[k]));
-    std::cout << "gsl " << c.file << " " << RodPartToString(c.part) << " " << FitModelToString(c.model)
+    std::cout << "gsl " << c.file << " " << EnumName(c.part) << " " << EnumName(c.model)
               << ": max relative parameter difference " << dmax << "\n";
     for (Eigen::Index i = 0; i < g.covariance.rows(); ++i)
       for (Eigen::Index j = 0; j < g.covariance.cols(); ++j)
@@ -233,9 +235,9 @@ TEST(Fit, RobustLossIgnoresAGrossOutlier) {
     o.loss = loss;
     o.loss_scale = 2.0;  // 2σ
     const Result r = Fit(t, o);
-    ASSERT_TRUE(r.IsUsable()) << LossToString(loss) << ": " << r.message;
-    EXPECT_LT(worst_rel(r), 0.03) << LossToString(loss);
-    EXPECT_LT(worst_sigma(r), 3.0) << LossToString(loss);
+    ASSERT_TRUE(r.IsUsable()) << EnumName(loss) << ": " << r.message;
+    EXPECT_LT(worst_rel(r), 0.03) << EnumName(loss);
+    EXPECT_LT(worst_sigma(r), 3.0) << EnumName(loss);
   }
 }
 
@@ -523,6 +525,27 @@ TEST(FitParameterSet, Eq11SetIsACylinderLawThatRoundTrips) {
   const auto g = ModelForces(ModelSetup{FitModel::EQ11, RodPart::SIDEWALL, 0.04, 0.0079, 1, 1}, v.data(), 0.7);
   EXPECT_NEAR(f.perp, g.perp, 1e-12 * std::fabs(g.perp));
   EXPECT_NEAR(f.par, g.par, 1e-12 * std::fabs(g.par));
+}
+
+// The names a fit prints and reads are one table per enum; the declared
+// ranges of Options are what IsValid checks.
+TEST(FitEnums, NamesComeFromOneTablePerEnum) {
+  EXPECT_EQ(EnumAllowed<FitModel>(), "eq10 | eq11 | eq12 | eq13");
+  EXPECT_EQ(EnumAllowed<RodPart>(), "sidewall | endcap");
+  EXPECT_EQ(EnumAllowed<Loss>(), "none | huber | cauchy | soft_l1");
+  EXPECT_EQ(EnumAllowed<CovarianceScaling>(), "auto | absolute | residual");
+  EXPECT_EQ(EnumName(Status::SINGULAR_COVARIANCE), "SINGULAR_COVARIANCE");
+  EXPECT_EQ(PropagationStatusToString(PropagationStatus::NO_COVARIANCE), "NO_COVARIANCE");
+  EXPECT_EQ(ParseEnum<Loss>("soft_l1", "--loss"), Loss::SOFT_L1);
+  Options o;
+  o.min_angle_span_deg = 120;
+  std::string err;
+  EXPECT_FALSE(o.IsValid(&err));
+  EXPECT_EQ(err, "min_angle_span_deg = 120 is outside [0, 90]");
+  o = Options{};
+  o.cylinder_radius_m = -1.0;
+  EXPECT_FALSE(o.IsValid(&err));
+  EXPECT_EQ(err, "cylinder_radius_m = -1 is outside [1e-09, 1000000]");
 }
 
 }  // namespace
