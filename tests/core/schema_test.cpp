@@ -185,3 +185,34 @@ TEST(Schema, ClosestNameIsCaseInsensitiveAndBounded) {
 
 }  // namespace
 }  // namespace grft
+
+namespace grft {
+namespace {
+
+struct Two {
+  double a_long_name = 1;
+  double a_long_nama = 2;  // a correct key close to the other one
+  template <class A>
+  void Describe(A& a) {
+    a.Visit("a_long_name", a_long_name, schema::Doc("first").Required());
+    a.Visit("a_long_nama", a_long_nama, schema::Doc("second"));
+  }
+};
+
+TEST(Schema, TheMisspellingHintNeverPointsAtACorrectKeyReadLater) {
+  // a_long_name is missing; a_long_nama is present and correct (read after
+  // it): the hint must not call it a misspelling.
+  const auto doc = TomlDoc::FromString("a_long_nama = 3\n", "h.toml");
+  Two t;
+  try {
+    schema::ReadToml(doc, "", t);
+    FAIL() << "missing key not reported";
+  } catch (const Error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("key 'a_long_name': missing"), std::string::npos) << m;
+    EXPECT_EQ(m.find("misspelling"), std::string::npos) << m;
+  }
+}
+
+}  // namespace
+}  // namespace grft

@@ -11,4 +11,5 @@ $SUDO apt-get install -y -qq --no-install-recommends \
   libeigen3-dev libceres-dev libnlopt-dev libnlopt-cxx-dev libgsl-dev \
   libboost-dev libgtest-dev libgmock-dev googletest libbenchmark-dev \
   libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libassimp-dev gnuplot-nox \
+  pybind11-dev python3-dev python3-numpy python3-pytest \
   libomp-dev lammps >/dev/null

@@ -144,12 +144,36 @@ class TomlReader {
   std::string prefix_;
 };
 
+/// Declares a struct's keys in a TomlDoc without reading them.
+class Declarer {
+ public:
+  Declarer(const TomlDoc& doc, std::string prefix) : doc_(doc), prefix_(std::move(prefix)) {}
+  template <class T>
+  void Visit(std::string_view name, T&, const Spec&) {
+    doc_.Declare(Join(prefix_, name));
+  }
+  template <class S>
+  void Section(std::string_view name, S& sub) {
+    Declarer inner(doc_, Join(prefix_, name));
+    sub.Describe(inner);
+  }
+
+ private:
+  const TomlDoc& doc_;
+  std::string prefix_;
+};
+
 /// Reads the fields of `s` under table `section` ("" for the top level) of
 /// `doc`. Keys absent from the file keep the values `s` holds (its
 /// defaults). Declares every key, so call doc.RefuseUnknownKeys() after all
 /// of the file's readers ran.
 template <class S>
 void ReadToml(const TomlDoc& doc, std::string_view section, S& s) {
+  // Declare every field first, so a missing required key's misspelling hint
+  // never points at a correct key that is merely not read yet.
+  S copy = s;
+  Declarer d(doc, std::string(section));
+  copy.Describe(d);
   TomlReader r(doc, std::string(section));
   s.Describe(r);
 }
