@@ -189,11 +189,12 @@ TEST(DemBed, BadBoxAndPackingAreRejected) {
   EXPECT_FALSE(o.IsValid(&err));
   EXPECT_NE(err.find("each side must be in [4 d, 100] m"), std::string::npos) << err;
   try {
-    PackingFromString("dense", "--packing");
+    ParseEnum<Packing>("dense", "--packing");
     FAIL();
   } catch (const Error& e) {
-    EXPECT_STREQ(e.what(), "--packing = 'dense' is not a packing (allowed: loose, close)");
+    EXPECT_STREQ(e.what(), "--packing = 'dense': allowed: loose | close");
   }
+  EXPECT_EQ(EnumName(Packing::CLOSE), "close");
 }
 
 }  // namespace

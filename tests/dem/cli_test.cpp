@@ -93,7 +93,7 @@ TEST(DemCli, BadInputGivesClearErrors) {
       << o.text;
   o = Sh("dem bed --medium " + Medium() + " --box 0.1x0.1x0.1 --packing dense --out /tmp/x.grftbed");
   EXPECT_EQ(o.rc, 2);
-  EXPECT_NE(o.text.find("--packing = 'dense' is not a packing"), std::string::npos) << o.text;
+  EXPECT_NE(o.text.find("--packing: 'dense': allowed: loose | close"), std::string::npos) << o.text;
   o = Sh("dem bed --medium /nonexistent.toml --box 0.1x0.1x0.1 --out /tmp/x.grftbed");
   EXPECT_EQ(o.rc, 2);
   o = Sh("dem info /etc/hostname");

@@ -367,7 +367,8 @@ TEST(DemEngine, UnknownMediumKeyIsRejected) {
     MediumFromToml(TomlDoc::FromString("hardness_k = 2e5\nhardnes_k = 3\n", "m.toml"));
     FAIL();
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("m.toml:2: unknown medium key 'hardnes_k' (allowed: "),
+    EXPECT_NE(std::string(e.what()).find("m.toml:2: unknown key 'hardnes_k'; did you mean 'hardness_k'? "
+                                         "(known at the top level: "),
               std::string::npos)
         << e.what();
   }

@@ -70,7 +70,7 @@ TEST(DemExperimentCli, BadInput) {
   EXPECT_NE(o.text.find("a scene runs its own motion"), std::string::npos) << o.text;
   o = Sh("dem run " + Scene("rod-drag-6mm-ci") + " --set depth=0.02");
   EXPECT_EQ(o.rc, 2);
-  EXPECT_NE(o.text.find("'depth' is not one of psi_deg, alpha_deg, depth_m, speed_m_s"),
+  EXPECT_NE(o.text.find("'depth' is not one of psi_deg | alpha_deg | depth_m | speed_m_s | beta_deg | gamma_deg"),
             std::string::npos) << o.text;
 }
 

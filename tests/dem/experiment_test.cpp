@@ -108,7 +108,7 @@ TEST(ExperimentScene, EveryKeyIsChecked) {
   std::string e = ErrorOf(std::string(kGood) + "speeed = 3\n");
   EXPECT_NE(e.find("s.toml:14: unknown key 'motion.speeed'"), std::string::npos) << e;
   e = ErrorOf(std::string(kGood) + "[runn]\n");
-  EXPECT_NE(e.find("s.toml:14: unknown scene section 'runn'"), std::string::npos) << e;
+  EXPECT_NE(e.find("s.toml:14: unknown key 'runn'; did you mean 'run'?"), std::string::npos) << e;
   std::string t = kGood;
   t.replace(t.find("psi_deg = 45"), 12, "psi_deg = 95");
   e = ErrorOf(t);
@@ -121,7 +121,10 @@ TEST(ExperimentScene, EveryKeyIsChecked) {
   t = kGood;
   t.replace(t.find("\"rod_drag\""), 10, "\"rod_dreg\"");
   e = ErrorOf(t);
-  EXPECT_NE(e.find("'rod_dreg': allowed: rod_drag, plate_drag, broadside"), std::string::npos) << e;
+  EXPECT_NE(e.find("s.toml:2: key 'experiment.kind': 'rod_dreg': allowed: rod_drag | plate_drag | "
+                   "broadside | plate_intrusion"),
+            std::string::npos)
+      << e;
   t = kGood;
   t.replace(t.find("file = \"x.grftbed\""), 18, "file = \"x.grftbed\"\nseed = 3");
   e = ErrorOf(t);
@@ -153,8 +156,10 @@ TEST(ExperimentScene, SweptParameters) {
     SetSweptParameter(&s, "width_m", 1);
     FAIL();
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("allowed: psi_deg, alpha_deg, depth_m, speed_m_s"),
-              std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("sweep parameter = 'width_m': allowed: psi_deg | alpha_deg | "
+                                         "depth_m | speed_m_s | beta_deg | gamma_deg"),
+              std::string::npos)
+        << e.what();
   }
 }
 
@@ -481,7 +486,7 @@ TEST(PlateIntrusion, BadScenesNameTheirKeys) {
   sc = IntrusionScene(0, 90);
   sc.intruder.beta_deg = 100;
   e = err_of(sc);
-  EXPECT_NE(e.find("intruder.beta_deg = 100 is outside [-90, 90] deg"), std::string::npos) << e;
+  EXPECT_NE(e.find("intruder.beta_deg = 100 is outside [-90, 90]"), std::string::npos) << e;
   // Sweeps: beta_deg, gamma_deg only for plate_intrusion, within [-90, 90].
   ExperimentScene rod = LoadExperimentScene(ScenePath("rod-drag-6mm-ci"));
   for (const char* k : {"beta_deg", "gamma_deg"}) {

@@ -58,10 +58,13 @@ TEST(DemReposeCli, BadInputIsOneLineAndWritesNothing) {
     std::string args, message;
   };
   const Case cases[] = {
-      {"--box 0.03x0.014x0.01 --tilt-deg 95", "tilt_deg = 95 must be in (0, 90) degrees"},
+      {"--box 0.03x0.014x0.01 --tilt-deg 95", "--tilt-deg: 95 is outside [0, 90]"},
+      {"--box 0.03x0.014x0.01 --tilt-deg 90", "tilt_deg = 90 must be in (0, 90) degrees"},
       {"--box 0.03x0.014x0.01 --seeds 1,x", "--seeds = '1,x': 'x' is not a non-negative integer"},
       {"--box 0.03x0.014", "--box = '0.03x0.014' must be LXxLYxLZ in metres"},
-      {"--box 0.03x0.014x0.01 --rate-deg-s nan", "rate_deg_s = nan must be > 0"},
+      {"--box 0.03x0.014x0.01 --rate-deg-s nan", "--rate-deg-s: 'nan' is not a finite number"},
+      {"--box 0.03x0.014x0.01 --rate-deg-s 0", "rate_deg_s = 0 must be > 0"},
+      {"--box 0.03x0.014x0.01 --threads 0", "--threads: 0 is outside [1, 256]"},
       {"--box 0.03x0.014x0.01 --tangential-damping-ratio -1", "--tangential-damping-ratio"},
       {"--box 0.03x0.014x0.01 --plot " + (dir / "p.txt").string(), ".png or .svg"},
   };

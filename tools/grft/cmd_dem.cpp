@@ -20,9 +20,11 @@
 
 #include "cli_common.hpp"
 #include "dem_cli_util.hpp"
+#include "dem_schema_cli.hpp"
 #include "commands.hpp"
 #include "grft/core/table.hpp"
 #include "grft/core/error.hpp"
+#include "grft/core/schema_json.hpp"
 #include "grft/dem/bed.hpp"
 #include "grft/dem/experiment.hpp"
 #include "grft/dem/io.hpp"
@@ -33,12 +35,8 @@ namespace grft::cli {
 namespace {
 
 struct BedFlags {
-  std::string medium, box, packing = "loose", out, vtk;
-  std::uint64_t seed = 1;
-  int threads = 1;
-  double ke_threshold = 1e-4;
-  double max_settle_time_s = 2.0;
-  bool relax = false;
+  std::string medium, box, out, vtk;
+  dem::BedOptions options;  // --packing, --seed, --threads, --ke-threshold, ... (BindFlags)
   bool json = false, quiet = false;
 };
 
@@ -93,16 +91,9 @@ std::string InfoText(const dem::Simulation& sim, const dem::BedInfo& info) {
 
 void RunBed(const BedFlags& f) {
   // Validate everything before computing.
-  dem::BedOptions o;
+  dem::BedOptions o = f.options;
   o.medium = dem::LoadMedium(f.medium);
   ParseBox(f.box, &o.lx_m, &o.ly_m, &o.height_m);
-  o.packing = dem::PackingFromString(f.packing, "--packing");
-  o.seed = f.seed;
-  RequireInRange(f.threads, 1, 256, "--threads");
-  o.threads = f.threads;
-  o.ke_threshold = f.ke_threshold;
-  o.max_settle_time_s = f.max_settle_time_s;
-  o.relax_with_medium_law = f.relax;
   o.progress = !f.quiet;
   std::string err;
   if (!o.IsValid(&err)) throw Error(err);
@@ -123,14 +114,15 @@ void RunBed(const BedFlags& f) {
   if (!f.vtk.empty()) dem::WriteVtk(sim, f.vtk);
   if (f.json) {
     nlohmann::json j = InfoJson(sim, r.info);
-    j["status"] = dem::BedStatusToString(r.status);
+    j["status"] = EnumName(r.status);
     j["message"] = r.message;
-    j["packing"] = f.packing;
-    j["seed"] = f.seed;
+    j["packing"] = EnumName(o.packing);
+    j["seed"] = o.seed;
     j["out"] = f.out;
+    j["options"] = schema::ToJson(o);
     std::cout << j.dump(2) << "\n";
   } else {
-    std::cout << "status               " << dem::BedStatusToString(r.status) << " (" << r.message
+    std::cout << "status               " << EnumName(r.status) << " (" << r.message
               << ")\n"
               << InfoText(sim, r.info) << "written              " << f.out << "\n";
   }
@@ -142,12 +134,12 @@ void RunInfo(const InfoFlags& f) {
   const dem::BedInfo info = dem::MeasureBed(sim);
   if (f.json) {
     nlohmann::json j = InfoJson(sim, info);
-    j["kind"] = st.kind == dem::StateKind::BED ? "bed" : "checkpoint";
+    j["kind"] = EnumName(st.kind);
     j["format_version"] = dem::kStateFormatVersion;
     std::cout << j.dump(2) << "\n";
   } else {
     std::cout << "file                 " << f.bed << " ("
-              << (st.kind == dem::StateKind::BED ? "bed" : "checkpoint") << ", format v"
+              << EnumName(st.kind) << ", format v"
               << dem::kStateFormatVersion << ")\n"
               << InfoText(sim, info);
   }
@@ -187,8 +179,10 @@ void RunRun(const RunFlags& f) {
   const dem::BedInfo info = dem::MeasureBed(sim);
   if (f.json) {
     nlohmann::json j = InfoJson(sim, info);
-    j["status"] = dem::RunStatusToString(r.status);
+    j["status"] = EnumName(r.status);
     j["particle_steps_per_second"] = r.particle_steps_per_second;
+    j["options"] = schema::ToJson(ro);
+    j["options"]["threads"] = f.threads;
     std::cout << j.dump(2) << "\n";
   } else {
     std::cout << r.BriefReport() << "\n" << InfoText(sim, info);
@@ -210,21 +204,18 @@ std::pair<std::string, double> ParseSet(const std::string& s, const std::string&
   const double v = std::strtod(val.c_str(), &end);
   if (val.empty() || end != val.c_str() + val.size() || !std::isfinite(v))
     throw Error(flag + " '" + s + "': '" + val + "' is not a number");
-  bool known = false;
-  for (const auto& k : dem::SweepableParameters()) known = known || k == name;
-  if (!known)
-    throw Error(flag + " '" + s + "': '" + name +
-                "' is not one of psi_deg, alpha_deg, depth_m, speed_m_s, beta_deg, gamma_deg");
+  if (!dem::kSweepParameterNames.Find(name))
+    throw Error(flag + " '" + s + "': '" + name + "' is not one of " + EnumAllowed<dem::SweepParameter>());
   return {name, v};
 }
 
-nlohmann::json ExperimentJson(const dem::ExperimentScene& sc, const dem::PreparedExperiment& prep,
-                              const dem::ExperimentResult& r) {
+nlohmann::json ExperimentJson(const dem::ExperimentScene& sc, const dem::SetUpOptions& so,
+                              const dem::PreparedExperiment& prep, const dem::ExperimentResult& r) {
   nlohmann::json j;
   j["scene"] = sc.source;
   j["name"] = sc.name;
-  j["kind"] = dem::ExperimentKindToString(sc.kind);
-  j["status"] = dem::ExperimentStatusToString(r.status);
+  j["kind"] = EnumName(sc.kind);
+  j["status"] = EnumName(r.status);
   j["message"] = r.message;
   for (const auto& k : dem::SweepableParameters())
     if (dem::KindHasParameter(sc.kind, k)) j[k] = dem::GetSweptParameter(sc, k);
@@ -245,6 +236,11 @@ nlohmann::json ExperimentJson(const dem::ExperimentScene& sc, const dem::Prepare
   j["motion_steps"] = prep.motion_steps;
   j["wall_seconds"] = r.wall_seconds;
   j["particle_steps_per_second"] = r.particle_steps_per_second;
+  // The configuration of the result: the scene with its --set overrides,
+  // its medium's values (a prepared bed) and the set-up options.
+  nlohmann::json options = {{"scene", schema::ToJson(sc)}, {"set_up", schema::ToJson(so)}};
+  if (sc.bed.prepared()) options["medium"] = schema::ToJson(sc.bed.medium);
+  j["options"] = options;
   return j;
 }
 
@@ -307,9 +303,9 @@ void RunExperimentScene(const RunFlags& f) {
   }
   if (!f.series.empty()) WriteSeries(r, prep.body->shape(), f.series);
   if (f.json) {
-    std::cout << ExperimentJson(sc, prep, r).dump(2) << "\n";
+    std::cout << ExperimentJson(sc, so, prep, r).dump(2) << "\n";
   } else {
-    std::cout << sc.name << " (" << dem::ExperimentKindToString(sc.kind) << "): "
+    std::cout << sc.name << " (" << EnumName(sc.kind) << "): "
               << r.BriefReport() << "\n  window " << FormatNumber(r.window_start_s) << " - "
               << FormatNumber(r.window_end_s) << " s, drift " << FormatNumber(100 * r.drift_rel)
               << " %, " << r.particles << " grains (" << r.removed_particles << " removed), bed "
@@ -794,15 +790,11 @@ void AddDemCommand(CLI::App& app) {
                                              "removal, settling under gravity)");
   bed->add_option("--medium", b->medium, "medium TOML (data/media/*.toml)")->required();
   bed->add_option("--box", b->box, "container LXxLYxLZ in metres (LZ: fill height)")->required();
-  bed->add_option("--packing", b->packing, "loose (phi ~ 0.59) or close (phi ~ 0.62)");
-  bed->add_option("--seed", b->seed, "random seed (same seed: same bed, bit for bit)");
-  bed->add_option("--threads", b->threads, "OpenMP threads (results do not depend on it)");
-  bed->add_option("--ke-threshold", b->ke_threshold,
-                  "settled when kinetic energy per particle < this x m g d (default 1e-4)");
-  bed->add_option("--max-settle-time", b->max_settle_time_s, "simulated seconds per stage (default 2)");
-  bed->add_flag("--relax", b->relax,
-                "after settling with static friction, relax in the medium's own Eq. 29 law "
-                "(a bed at rest for runs; a loose bed compacts to phi ~ 0.61, docs/dem.md)");
+  // Help, defaults and ranges from dem::BedOptions's declaration; two flags
+  // keep their names, which do not follow the fields.
+  BindFlagsOf(bed, b->options, {"packing", "seed", "threads", "ke_threshold"});
+  AddDeclaredOption(bed, "--max-settle-time", b->options.max_settle_time_s, b->options, "max_settle_time_s");
+  AddDeclaredFlag(bed, "--relax", b->options.relax_with_medium_law, b->options, "relax_with_medium_law");
   bed->add_option("--out", b->out, "bed file to write (.grftbed)")->required();
   bed->add_option("--vtk", b->vtk, "also write a VTK snapshot of the bed");
   bed->add_flag("--json", b->json, "print the result as JSON");
@@ -822,9 +814,8 @@ void AddDemCommand(CLI::App& app) {
       ->required();
   run->add_option("--steps", r->steps, "steps to advance (bed/checkpoint)");
   run->add_option("--out", r->out, "state file to write at the end (bed/checkpoint)");
-  run->add_option("--set", r->set, "scene: override a swept parameter, NAME=VALUE "
-                                   "(psi_deg, alpha_deg, depth_m, speed_m_s, beta_deg, "
-                                   "gamma_deg); repeatable");
+  run->add_option("--set", r->set, "scene: override a swept parameter, NAME=VALUE (NAME " +
+                                       EnumAllowed<dem::SweepParameter>() + "); repeatable");
   run->add_option("--series", r->series, "scene: write the force time series (CSV)");
   run->add_option("--bed-cache", r->bed_cache,
                   "scene: folder of cached prepared beds (default $GRFT_DEM_CACHE or ./.grft-cache)");

@@ -15,11 +15,12 @@
 
 #include "cli_common.hpp"
 #include "dem_cli_util.hpp"
-#include "grft/core/progress.hpp"
+#include "dem_schema_cli.hpp"
 #include "commands.hpp"
 #include "grft/core/error.hpp"
 #include "grft/core/progress.hpp"
 #include "grft/core/files.hpp"
+#include "grft/core/schema_json.hpp"
 #include "grft/dem/medium.hpp"
 #include "grft/dem/repose.hpp"
 #include "grft/dem/run.hpp"
@@ -31,12 +32,10 @@ namespace {
 
 struct ReposeFlags {
   std::string medium, box, seeds = "1", series, plot;
-  double tilt_deg = 30.0, rate_deg_s = 20.0, hold_s = 4.0, sample_every_s = 0.05;
-  double still_window_s = 1.0, still_deg = 0.5;
+  dem::ReposeOptions options;  // --tilt-deg, --rate-deg-s, ..., --threads, --relax (declared)
   double x_t = 0.0;  // --tangential-damping-ratio, when x_t_set
   bool x_t_set = false;
-  int threads = 1;
-  bool relax = false, json = false, quiet = false;
+  bool json = false, quiet = false;
 };
 
 // "1,2,3" or "1:6" (inclusive range).
@@ -122,28 +121,24 @@ void Plot(const std::string& path, const std::vector<std::uint64_t>& seeds,
 
 void RunRepose(const ReposeFlags& f) {
   // Validate everything before computing.
-  dem::ReposeOptions o;
+  dem::ReposeOptions o = f.options;
   o.bed.medium = dem::LoadMedium(f.medium);
   if (f.x_t_set) {
     RequireInRange(f.x_t, 0.0, 1e6, "--tangential-damping-ratio");
     o.tilt_tangential_damping_ratio = f.x_t;
   }
   ParseBox(f.box, &o.bed.lx_m, &o.bed.ly_m, &o.bed.height_m);
-  RequireInRange(f.threads, 1, 256, "--threads");
-  o.bed.threads = f.threads;
-  o.bed.relax_with_medium_law = f.relax;
-  o.tilt_deg = f.tilt_deg;
-  o.rate_deg_s = f.rate_deg_s;
-  o.hold_s = f.hold_s;
-  o.sample_every_s = f.sample_every_s;
-  o.still_window_s = f.still_window_s;
-  o.still_deg = f.still_deg;
   std::string err;
   if (!o.IsValid(&err)) throw Error(err);
   const std::vector<std::uint64_t> seeds = ParseSeeds(f.seeds);
   if (!f.series.empty()) CheckOutPath(f.series, "--series");
   if (!f.plot.empty()) CheckPlotPath(f.plot);
   dem::InstallInterruptHandlers();
+  // The configuration of the result: the options with the first seed, and
+  // the seeds of the runs.
+  o.bed.seed = seeds.front();
+  nlohmann::json options = schema::ToJson(o);
+  options["seeds"] = seeds;
 
   std::vector<dem::ReposeResult> rs;
   for (std::uint64_t seed : seeds) {
@@ -169,8 +164,8 @@ void RunRepose(const ReposeFlags& f) {
   if (!f.series.empty()) {
     std::ostringstream csv;
     csv << "# grft dem repose --medium " << f.medium << " --box " << f.box << " --seeds " << f.seeds
-        << " --tilt-deg " << FormatNumber(f.tilt_deg) << " --rate-deg-s " << FormatNumber(f.rate_deg_s)
-        << " --hold-s " << FormatNumber(f.hold_s) << (f.relax ? " --relax" : "")
+        << " --tilt-deg " << FormatNumber(o.tilt_deg) << " --rate-deg-s " << FormatNumber(o.rate_deg_s)
+        << " --hold-s " << FormatNumber(o.hold_s) << (o.bed.relax_with_medium_law ? " --relax" : "")
         << (f.x_t_set ? " --tangential-damping-ratio " + FormatNumber(f.x_t) : std::string())
         << "\n"
         << "seed,t_s,tilt_deg,angle_deg,ke_mgd\n";
@@ -188,9 +183,9 @@ void RunRepose(const ReposeFlags& f) {
     nlohmann::json j;
     j["medium"] = o.bed.medium.name;
     j["box"] = f.box;
-    j["tilt_deg"] = f.tilt_deg;
-    j["rate_deg_s"] = f.rate_deg_s;
-    j["hold_s"] = f.hold_s;
+    j["tilt_deg"] = o.tilt_deg;
+    j["rate_deg_s"] = o.rate_deg_s;
+    j["hold_s"] = o.hold_s;
     j["tangential_damping_ratio"] =
         f.x_t_set ? f.x_t : o.bed.medium.tangential_damping_ratio;  // during the tilt
     nlohmann::json runs = nlohmann::json::array();
@@ -211,13 +206,14 @@ void RunRepose(const ReposeFlags& f) {
     j["mean_angle_deg"] = JsonNumber(s.mean);
     j["standard_error_deg"] = JsonNumber(s.sem);
     j["thesis_simulated_deg"] = {{"value", 13.0}, {"uncertainty", 1.0}};
+    j["options"] = options;
     std::cout << j.dump(2) << "\n";
     return;
   }
   std::printf("angle of repose by tilting: %s (x_t = %g), box %s, tilt to %g deg at %g deg/s, "
               "hold %g s\n", o.bed.medium.name.c_str(),
               f.x_t_set ? f.x_t : o.bed.medium.tangential_damping_ratio,
-              f.box.c_str(), f.tilt_deg, f.rate_deg_s, f.hold_s);
+              f.box.c_str(), o.tilt_deg, o.rate_deg_s, o.hold_s);
   std::printf("%6s %7s %6s %10s %12s %10s %10s\n", "seed", "grains", "phi", "initial", "post-aval.",
               "at t (s)", "end of hold");
   for (std::size_t k = 0; k < rs.size(); ++k) {
@@ -255,19 +251,16 @@ void AddDemReposeCommand(CLI::App& app) {
   c->add_option("--box", f->box, "container LXxLYxLZ in metres (LZ: fill height); tilted about y")
       ->required();
   c->add_option("--seeds", f->seeds, "bed seeds, 1,2,3 or FROM:TO (one run each; default 1)");
-  c->add_option("--tilt-deg", f->tilt_deg, "final tilt (default 30)");
-  c->add_option("--rate-deg-s", f->rate_deg_s, "tilting rate (default 20)");
-  c->add_option("--hold-s", f->hold_s, "simulated seconds held at the final tilt (default 4)");
-  c->add_option("--sample-every-s", f->sample_every_s, "surface fit interval (default 0.05)");
-  c->add_option("--still-window-s", f->still_window_s,
-                "post-avalanche rule: the angle must move less than --still-deg over this (default 1)");
-  c->add_option("--still-deg", f->still_deg, "see --still-window-s (default 0.5)");
+  // Help, defaults and ranges from dem::ReposeOptions's declaration.
+  BindFlagsOf(c, f->options, {"tilt_deg", "rate_deg_s", "hold_s", "sample_every_s", "still_window_s", "still_deg"});
+  BindFlagsOf(c, f->options.bed, {"threads"});
+  AddDeclaredFlag(c, "--relax", f->options.bed.relax_with_medium_law, f->options.bed, "relax_with_medium_law");
+  // Hand-bound: its name does not follow tilt_tangential_damping_ratio, and
+  // on the command line it is [0, 1e6] (not giving it: the medium's).
   c->add_option("--tangential-damping-ratio", f->x_t,
                 "the friction regularisation x_t during the tilt (the bed is prepared with the "
                 "medium's; docs/dem.md); large x_t approaches Eq. 29's literal F_s = mu F_n")
       ->each([f](const std::string&) { f->x_t_set = true; });
-  c->add_option("--threads", f->threads, "OpenMP threads (results do not depend on it)");
-  c->add_flag("--relax", f->relax, "relax the bed in the medium's Eq. 29 law before tilting");
   c->add_option("--series", f->series, "write the angle and kinetic energy time series (CSV)");
   c->add_option("--plot", f->plot, "plot of the angle versus time (.png or .svg)");
   c->add_flag("--json", f->json, "print the result as JSON");

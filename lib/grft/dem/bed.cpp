@@ -7,61 +7,31 @@
 
 #include "grft/core/error.hpp"
 #include "grft/core/quadrature.hpp"
+#include "grft/core/units.hpp"
 #include "grft/dem/run.hpp"
 
 namespace grft::dem {
 
-std::string PackingToString(Packing p) { return p == Packing::LOOSE ? "loose" : "close"; }
-Packing PackingFromString(const std::string& s, const std::string& field) {
-  if (s == "loose") return Packing::LOOSE;
-  if (s == "close") return Packing::CLOSE;
-  throw Error(field + " = '" + s + "' is not a packing (allowed: loose, close)");
-}
-std::string BedStatusToString(BedStatus s) {
-  switch (s) {
-    case BedStatus::NOT_RUN: return "NOT_RUN";
-    case BedStatus::SETTLED: return "SETTLED";
-    case BedStatus::NOT_SETTLED: return "NOT_SETTLED";
-  }
-  return "UNKNOWN";
-}
-
 std::string BedResult::BriefReport() const {
   std::ostringstream os;
-  os << BedStatusToString(status) << ": " << message << "; N = " << info.n
+  os << EnumName(status) << ": " << message << "; N = " << info.n
      << ", phi = " << info.volume_fraction << ", height = " << info.height_m << " m";
   return os.str();
 }
 
 bool BedOptions::IsValid(std::string* error) const {
-  auto fail = [&](const std::string& m) {
-    if (error) *error = m;
-    return false;
-  };
   if (!medium.IsValid(error)) return false;
   const double d = medium.diameter_large_m;
   auto in = [](double v, double lo, double hi) { return v >= lo && v <= hi; };
   if (!in(lx_m, 4 * d, 100.0) || !in(ly_m, 4 * d, 100.0) || !in(height_m, 2 * d, 100.0))
-    return fail("box = " + FormatNumber(lx_m) + "x" + FormatNumber(ly_m) + "x" +
-                FormatNumber(height_m) + " m: each side must be in [4 d, 100] m and the height in [2 d, 100] m (d = " +
-                FormatNumber(d) + " m)");
-  if (!in(place_fraction, 0.01, 0.45))
-    return fail("place_fraction = " + FormatNumber(place_fraction) + " is outside [0.01, 0.45]");
-  if (!in(ke_threshold, 1e-15, 1.0))
-    return fail("ke_threshold = " + FormatNumber(ke_threshold) + " is outside [1e-15, 1]");
-  if (!in(max_settle_time_s, 1e-3, 1e4))
-    return fail("max_settle_time_s = " + FormatNumber(max_settle_time_s) + " is outside [1e-3, 1e4] s");
-  if (!in(steps_per_contact, 10, 1e4))
-    return fail("steps_per_contact = " + FormatNumber(steps_per_contact) + " is outside [10, 1e4]");
-  if (!in(settle_spring_ratio, 0, 10))
-    return fail("settle_spring_ratio = " + FormatNumber(settle_spring_ratio) + " is outside [0, 10]");
-  if (!in(background_damping_per_s, 0, 1e4))
-    return fail("background_damping_per_s = " + FormatNumber(background_damping_per_s) +
-                " is outside [0, 1e4]");
+    return ValidationFail(error, "box = " + FormatNumber(lx_m) + "x" + FormatNumber(ly_m) + "x" +
+                                     FormatNumber(height_m) +
+                                     " m: each side must be in [4 d, 100] m and the height in [2 d, 100] m (d = " +
+                                     FormatNumber(d) + " m)");
+  if (!schema::CheckRanges(*this, error)) return false;  // the declared ranges (bed.hpp)
   const long n = ParticleCount();
   if (n < 1 || n > 50000000)
-    return fail("the box holds " + std::to_string(n) + " particles; allowed [1, 5e7]");
-  if (threads < 1) return fail("threads must be >= 1");
+    return ValidationFail(error, "the box holds " + std::to_string(n) + " particles; allowed [1, 5e7]");
   return true;
 }
 
@@ -176,8 +146,7 @@ Simulation PrepareBed(const BedOptions& o, BedResult* result) {
   res.relax_iterations =
       RemoveOverlaps(p, lid, ThreadsForRows(p.size(), o.threads, o.min_rows_per_thread));
   // 3. settle with the packing's friction and background drag
-  const double g = 9.81;
-  const double v_max = std::sqrt(2.0 * g * h_place) + 0.1;
+  const double v_max = std::sqrt(2.0 * kStandardGravity * h_place) + 0.1;
   EngineOptions eo;
   eo.max_impact_speed_m_s = v_max;
   eo.dt_s = ChooseTimeStep(sc, v_max, o.steps_per_contact);
@@ -189,8 +158,8 @@ Simulation PrepareBed(const BedOptions& o, BedResult* result) {
   sc.prep_tangential_spring_k = o.settle_spring_ratio * o.medium.hardness_k;
   Simulation sim(sc, std::move(p), eo);
   const Species& s0 = sim.scene().species[0];
-  const double ke = o.ke_threshold * s0.mass_kg * g * 2.0 * s0.radius_m;
-  const double t_fall = std::sqrt(2.0 * h_place / g);
+  const double ke = o.ke_threshold * s0.mass_kg * kStandardGravity * 2.0 * s0.radius_m;
+  const double t_fall = std::sqrt(2.0 * h_place / kStandardGravity);
   RunResult r1 = Settle(sim, 1.5 * t_fall, o.max_settle_time_s, ke, o.progress, "dem bed: settle");
   // 4. hand-off to the medium's own law (Eq. 29 with μ_pp, no spring, no
   // drag); optionally relax in it until the kinetic energy is low again.
@@ -236,7 +205,7 @@ double TwoFaceOverlap(double r, double u, double v) {
       [&](double x) {
         const double rho2 = std::max(r * r - x * x, 0.0), rho = std::sqrt(rho2);
         if (v >= rho) return 0.0;
-        if (v <= -rho) return M_PI * rho2;
+        if (v <= -rho) return kPi * rho2;
         return rho2 * std::acos(v / rho) - v * std::sqrt(rho2 - v * v);
       },
       a, r);
@@ -257,11 +226,11 @@ double SphereVolumeInBox(Vec3 c, double r, Vec3 lo, Vec3 hi) {
   // Inclusion–exclusion: sphere − caps beyond each face + the parts beyond
   // two faces (subtracted twice). The parts beyond three faces (corners of
   // the window) are neglected: a relative error of order 8 r³ / V_window.
-  double v = 4.0 / 3.0 * M_PI * r * r * r;
+  double v = 4.0 / 3.0 * kPi * r * r * r;
   for (int a = 0; a < 3; ++a) {
     if (dist[a] >= r) continue;
     const double hcap = r - dist[a];  // height of the cap beyond the face
-    v -= M_PI * hcap * hcap * (3.0 * r - hcap) / 3.0;
+    v -= kPi * hcap * hcap * (3.0 * r - hcap) / 3.0;
     for (int b = a + 1; b < 3; ++b)
       if (dist[b] < r) v += TwoFaceOverlap(r, dist[a], dist[b]);
   }
@@ -280,7 +249,7 @@ BedInfo MeasureBed(const Simulation& sim) {
   for (std::size_t i = 0; i < p.size(); ++i) {
     const double r = sc.species[p.species[i]].radius_m;
     zmax = std::max(zmax, p.x[i].z + r);
-    vol_total += 4.0 / 3.0 * M_PI * r * r * r;
+    vol_total += 4.0 / 3.0 * kPi * r * r * r;
   }
   const double lx = sc.box_m.x, ly = sc.box_m.y;
   // Window: 2 d from the side walls and floor, top 3 d below the surface;

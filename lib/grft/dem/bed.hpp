@@ -35,6 +35,8 @@
 #include <cstdint>
 #include <string>
 
+#include "grft/core/enum_table.hpp"
+#include "grft/core/schema.hpp"
 #include "grft/dem/system.hpp"
 
 namespace grft::dem {
@@ -47,9 +49,25 @@ namespace grft::dem {
 inline constexpr int kBedPreparationVersion = 2;
 
 enum class Packing { LOOSE, CLOSE };
-std::string PackingToString(Packing p);
-/// "loose" or "close"; throws grft::Error naming the flag otherwise.
-Packing PackingFromString(const std::string& s, const std::string& field);
+inline constexpr EnumTable<Packing, 2> kPackingNames{{{{Packing::LOOSE, "loose"}, {Packing::CLOSE, "close"}}}};
+constexpr const auto& EnumNames(Packing) { return kPackingNames; }
+/// EnumName(p) as a std::string (kept for the table and LAMMPS metadata writers).
+inline std::string PackingToString(Packing p) { return std::string(EnumName(p)); }
+
+/// The settling keys BedOptions shares with a scene's [bed] table
+/// (experiment.hpp): one declaration of their doc and range for both.
+template <class Archive>
+void DescribeSettling(Archive& a, double& ke_threshold, double& max_settle_time_s,
+                      double& steps_per_contact) {
+  a.Visit("ke_threshold", ke_threshold,
+          schema::Doc("settled when the kinetic energy per particle is below this x m g d")
+              .Range(1e-15, 1.0));
+  a.Visit("max_settle_time_s", max_settle_time_s,
+          schema::Doc("simulated time limit per settling stage [s]").Range(1e-3, 1e4));
+  a.Visit("steps_per_contact", steps_per_contact,
+          schema::Doc("settling time step: dt = Hertz contact time at the fall speed / this")
+              .Range(10.0, 1e4));
+}
 
 struct BedOptions {
   Medium medium;
@@ -77,8 +95,33 @@ struct BedOptions {
   double steps_per_contact = 40.0;
   int threads = 1;
   std::size_t min_rows_per_thread = 1000;  ///< EngineOptions::min_rows_per_thread
-  bool progress = false;
+  bool progress = false;                   ///< (not declared: no part of the result)
   bool IsValid(std::string* error) const;
+
+  template <class Archive>
+  void Describe(Archive& a) {
+    using schema::Doc;
+    a.Section("medium", medium);
+    a.Visit("lx_m", lx_m, Doc("container length along x [m] (at least 4 grain diameters)").Range(0.0, 100.0));
+    a.Visit("ly_m", ly_m, Doc("container width along y [m] (at least 4 grain diameters)").Range(0.0, 100.0));
+    a.Visit("height_m", height_m, Doc("nominal fill height [m] (at least 2 grain diameters)").Range(0.0, 100.0));
+    a.Visit("packing", packing, Doc("settling friction: loose (phi ~ 0.59) or close (phi ~ 0.62)"));
+    a.Visit("seed", seed, Doc("random seed (same seed: same bed, bit for bit)"));
+    a.Visit("place_fraction", place_fraction, Doc("volume fraction during random placement").Range(0.01, 0.45));
+    a.Visit("mu_settle_loose", mu_settle_loose, Doc("settling friction of a loose bed (negative: the medium's mu_pp)"));
+    a.Visit("mu_settle_close", mu_settle_close, Doc("settling friction of a close bed (negative: the medium's mu_pp)"));
+    a.Visit("background_damping_per_s", background_damping_per_s,
+            Doc("background drag -c m v during settling [1/s]").Range(0.0, 1e4));
+    a.Visit("settle_spring_ratio", settle_spring_ratio,
+            Doc("tangential-spring stiffness during settling / the medium's k (0: Eq. 29's friction only)")
+                .Range(0.0, 10.0));
+    a.Visit("relax_with_medium_law", relax_with_medium_law,
+            Doc("after settling, relax in the medium's own Eq. 29 law (a bed at rest for runs)"));
+    DescribeSettling(a, ke_threshold, max_settle_time_s, steps_per_contact);
+    a.Visit("threads", threads, Doc("OpenMP threads (results do not depend on it)").Range(1, 256));
+    a.Visit("min_rows_per_thread", min_rows_per_thread,
+            Doc("particles per thread below which fewer threads are used"));
+  }
   /// Number of particles that fills lx × ly × height at the nominal φ of
   /// the packing (0.59 loose, 0.63 close).
   long ParticleCount() const;
@@ -94,7 +137,10 @@ struct BedInfo {
 };
 
 enum class BedStatus { NOT_RUN, SETTLED, NOT_SETTLED };
-std::string BedStatusToString(BedStatus s);
+inline constexpr EnumTable<BedStatus, 3> kBedStatusNames{{{{BedStatus::NOT_RUN, "NOT_RUN"},
+                                                           {BedStatus::SETTLED, "SETTLED"},
+                                                           {BedStatus::NOT_SETTLED, "NOT_SETTLED"}}}};
+constexpr const auto& EnumNames(BedStatus) { return kBedStatusNames; }
 
 struct BedResult {
   BedStatus status = BedStatus::NOT_RUN;

@@ -5,13 +5,14 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <set>
+#include <optional>
 #include <sstream>
 
 #include "grft/core/error.hpp"
 #include "grft/core/progress.hpp"
 #include "grft/core/files.hpp"
 #include "grft/core/toml_util.hpp"
+#include "grft/core/units.hpp"
 #include "grft/dem/io.hpp"
 #include "grft/dem/run.hpp"
 
@@ -20,60 +21,71 @@ namespace grft::dem {
 namespace fs = std::filesystem;
 
 namespace {
-constexpr double kDeg = M_PI / 180.0;
-
-std::string Join(const std::set<std::string>& s) {
-  std::string out;
-  for (const auto& a : s) out += (out.empty() ? "" : ", ") + a;
-  return out;
-}
-
 int LineOf(const toml::node& n) { return static_cast<int>(n.source().begin.line); }
 
-// Unknown sections and keys are errors (a typo must not fall back to a default).
-void CheckKeys(const TomlDoc& doc) {
-  static const std::set<std::string> kSections = {"experiment", "bed", "intruder", "motion", "run"};
-  static const std::set<std::string> kExperiment = {"kind", "name", "description"};
-  static const std::set<std::string> kBed = {"file",         "medium",            "box_m",
-                                             "packing",      "seed",              "ke_threshold",
-                                             "max_settle_time_s", "steps_per_contact"};
-  static const std::set<std::string> kIntruder = {
-      "shape",    "width_m", "height_m", "length_m",  "radius_m",    "thickness_m", "segments",
-      "mu_body",  "psi_deg", "alpha_deg", "beta_deg", "depth_m",  "clearance_m"};
-  static const std::set<std::string> kMotion = {"speed_m_s", "travel_m", "average_from_m",
-                                                "relax_s", "gamma_deg"};
-  static const std::set<std::string> kRun = {"threads", "steps_per_contact", "max_impact_speed_m_s",
-                                             "sample_every", "blocks", "insert_margin_m"};
-  for (const auto& [key, node] : doc.root()) {
-    const std::string k(key.str());
-    if (!kSections.count(k))
-      throw Error(Located(doc.source(), LineOf(node),
-                          "unknown scene section '" + k + "' (allowed: " + Join(kSections) + ")"));
+// The sections of a scene: each present one must be a table, the first
+// four must be present (their keys are ExperimentScene::Describe's).
+void CheckSections(const TomlDoc& doc) {
+  for (const auto& [key, node] : doc.root())
     if (!node.is_table())
-      throw Error(Located(doc.source(), LineOf(node), "'" + k + "' must be a table [" + k + "]"));
-    const std::set<std::string>& allowed = k == "experiment" ? kExperiment
-                                           : k == "bed"      ? kBed
-                                           : k == "intruder" ? kIntruder
-                                           : k == "motion"   ? kMotion
-                                                             : kRun;
-    for (const auto& [sub, subnode] : *node.as_table()) {
-      const std::string s(sub.str());
-      if (!allowed.count(s))
-        throw Error(Located(doc.source(), LineOf(subnode),
-                            "unknown key '" + k + "." + s + "' (allowed in [" + k + "]: " +
-                                Join(allowed) + ")"));
-    }
-  }
+      throw Error(Located(doc.source(), LineOf(node),
+                          "'" + std::string(key.str()) + "' must be a table [" + std::string(key.str()) + "]"));
   for (const char* req : {"experiment", "bed", "intruder", "motion"})
-    if (!doc.Has(req))
+    if (!doc.root().contains(req))  // (not doc.Has: that would declare the whole table)
       throw Error(Located(doc.source(), 0, std::string("missing section [") + req + "]"));
 }
 
-long Integer(const TomlDoc& doc, const std::string& key, long fallback, long lo, long hi) {
-  if (!doc.Has(key)) return fallback;
-  const double v = doc.Number(key, static_cast<double>(lo), static_cast<double>(hi));
-  if (v != std::floor(v)) throw Error(doc.Where(key) + ": " + FormatNumber(v) + " must be an integer");
-  return static_cast<long>(v);
+// Keys by shape and kind: what one shape or kind needs, the others refuse.
+void RequireKey(const TomlDoc& doc, const std::string& key, const std::string& by) {
+  if (!doc.Has(key))
+    throw Error(doc.Where(key) + ": missing (required by " + by + ")" + doc.MisspellingHint(key));
+}
+void RefuseKey(const TomlDoc& doc, const std::string& key, const std::string& why) {
+  if (doc.Has(key)) throw Error(doc.Where(key) + ": " + why);
+}
+
+// The kind that owns an angle parameter (none for depth_m and speed_m_s),
+// and the scene key a swept parameter sets.
+std::optional<ExperimentKind> OnlyKindOf(SweepParameter p) {
+  switch (p) {
+    case SweepParameter::PSI_DEG: return ExperimentKind::ROD_DRAG;
+    case SweepParameter::ALPHA_DEG: return ExperimentKind::PLATE_DRAG;
+    case SweepParameter::BETA_DEG:
+    case SweepParameter::GAMMA_DEG: return ExperimentKind::PLATE_INTRUSION;
+    case SweepParameter::DEPTH_M:
+    case SweepParameter::SPEED_M_S: return std::nullopt;
+  }
+  return std::nullopt;
+}
+std::string SceneKeyOf(SweepParameter p) {
+  const bool motion = p == SweepParameter::SPEED_M_S || p == SweepParameter::GAMMA_DEG;
+  return std::string(motion ? "motion." : "intruder.") + std::string(EnumName(p));
+}
+template <class SceneT>  // ExperimentScene or const ExperimentScene
+auto& SweptField(SceneT& s, SweepParameter p) {
+  switch (p) {
+    case SweepParameter::PSI_DEG: return s.intruder.psi_deg;
+    case SweepParameter::ALPHA_DEG: return s.intruder.alpha_deg;
+    case SweepParameter::DEPTH_M: return s.intruder.depth_m;
+    case SweepParameter::SPEED_M_S: return s.motion.speed_m_s;
+    case SweepParameter::BETA_DEG: return s.intruder.beta_deg;
+    case SweepParameter::GAMMA_DEG: return s.motion.gamma_deg;
+  }
+  return s.intruder.depth_m;
+}
+// The declared spec of a scene key ("intruder.psi_deg").
+const schema::Spec& SceneSpec(const std::string& key) {
+  static const std::vector<schema::FieldInfo> fields = schema::ListFields<ExperimentScene>();
+  for (const auto& f : fields)
+    if (f.key == key) return f.spec;
+  throw Error("experiment: no scene key '" + key + "'");
+}
+// "deg", "m/s", "m": the unit a parameter's name ends in.
+std::string UnitOf(std::string_view name) {
+  auto ends = [&](std::string_view t) {
+    return name.size() >= t.size() && name.substr(name.size() - t.size()) == t;
+  };
+  return ends("_deg") ? "deg" : ends("_m_s") ? "m/s" : ends("_m") ? "m" : "";
 }
 
 fs::path Resolve(const TomlDoc& doc, const std::string& p) {
@@ -166,33 +178,6 @@ std::string CacheDir(const SetUpOptions& o) {
   return ".grft-cache";
 }
 }  // namespace
-
-std::string ExperimentKindToString(ExperimentKind k) {
-  switch (k) {
-    case ExperimentKind::ROD_DRAG: return "rod_drag";
-    case ExperimentKind::PLATE_DRAG: return "plate_drag";
-    case ExperimentKind::BROADSIDE: return "broadside";
-    case ExperimentKind::PLATE_INTRUSION: return "plate_intrusion";
-  }
-  return "unknown";
-}
-
-ExperimentKind ExperimentKindFromString(const std::string& s, const std::string& field) {
-  if (s == "rod_drag") return ExperimentKind::ROD_DRAG;
-  if (s == "plate_drag") return ExperimentKind::PLATE_DRAG;
-  if (s == "broadside") return ExperimentKind::BROADSIDE;
-  if (s == "plate_intrusion") return ExperimentKind::PLATE_INTRUSION;
-  throw Error(field + " = '" + s + "': allowed: rod_drag, plate_drag, broadside, plate_intrusion");
-}
-
-std::string ExperimentStatusToString(ExperimentStatus s) {
-  switch (s) {
-    case ExperimentStatus::NOT_RUN: return "NOT_RUN";
-    case ExperimentStatus::COMPLETED: return "COMPLETED";
-    case ExperimentStatus::INTERRUPTED: return "INTERRUPTED";
-  }
-  return "UNKNOWN";
-}
 
 BedOptions BedSpec::ToBedOptions(int threads, bool progress) const {
   BedOptions o;
@@ -307,57 +292,49 @@ bool CheckPlateIntrusionPath(const ExperimentScene& s, double surface_z_m, doubl
 
 Shape IntruderSpec::MakeShape() const {
   const double hl = 0.5 * length_m;
-  if (shape == "box") return Shape::Box(0.5 * width_m, hl, 0.5 * (height_m > 0 ? height_m : width_m));
-  if (shape == "cylinder") return Shape::Cylinder(radius_m, hl);
-  if (shape == "half_cylinder") return Shape::HalfCylinder(radius_m, hl, segments);
-  if (shape == "plate") return Shape::Plate(0.5 * thickness_m, hl, 0.5 * width_m);
-  throw Error("intruder.shape = '" + shape + "': allowed: box, cylinder, half_cylinder, plate");
+  switch (Kind()) {
+    case IntruderShape::BOX: return Shape::Box(0.5 * width_m, hl, 0.5 * (height_m > 0 ? height_m : width_m));
+    case IntruderShape::CYLINDER: return Shape::Cylinder(radius_m, hl);
+    case IntruderShape::HALF_CYLINDER: return Shape::HalfCylinder(radius_m, hl, segments);
+    case IntruderShape::PLATE: return Shape::Plate(0.5 * thickness_m, hl, 0.5 * width_m);
+  }
+  return Shape::Box(0.5 * width_m, hl, 0.5 * width_m);
 }
 
 bool ExperimentScene::IsValid(std::string* error) const {
   const IntruderSpec& in = intruder;
-  if (in.shape != "box" && in.shape != "cylinder" && in.shape != "half_cylinder" &&
-      in.shape != "plate")
-    return ValidationFail(error, "intruder.shape = '" + in.shape +
-                                     "': allowed: box, cylinder, half_cylinder, plate");
+  const auto shape = kIntruderShapeNames.Find(in.shape);
+  if (!shape)
+    return ValidationFail(error, "intruder.shape = '" + in.shape.substr(0, 60) +
+                                     "': allowed: " + EnumAllowed<IntruderShape>());
   const bool plate_kind = kind == ExperimentKind::PLATE_DRAG || kind == ExperimentKind::PLATE_INTRUSION;
-  if (plate_kind && in.shape != "plate")
+  if (plate_kind && *shape != IntruderShape::PLATE)
     return ValidationFail(error, "experiment.kind = " + ExperimentKindToString(kind) +
                                      " needs intruder.shape = plate, got '" + in.shape + "'");
-  if (!plate_kind && in.shape == "plate")
+  if (!plate_kind && *shape == IntruderShape::PLATE)
     return ValidationFail(error, "intruder.shape = plate needs experiment.kind = plate_drag or "
                                  "plate_intrusion");
   if (kind == ExperimentKind::BROADSIDE && in.psi_deg != 90.0)
     return ValidationFail(error, "broadside: intruder.psi_deg must be 90 (got " +
                                      FormatNumber(in.psi_deg) + ")");
-  if (!InRange(in.psi_deg, 0.0, 90.0))
-    return ValidationFail(error, OutsideRange("intruder.psi_deg", in.psi_deg, "[0, 90] deg"));
-  if (!InRange(in.alpha_deg, 0.0, 180.0))
-    return ValidationFail(error, OutsideRange("intruder.alpha_deg", in.alpha_deg, "[0, 180] deg"));
-  if (!InRange(in.beta_deg, -90.0, 90.0))
-    return ValidationFail(error, OutsideRange("intruder.beta_deg", in.beta_deg, "[-90, 90] deg"));
-  if (!InRange(motion.gamma_deg, -90.0, 90.0))
-    return ValidationFail(error, OutsideRange("motion.gamma_deg", motion.gamma_deg, "[-90, 90] deg"));
-  if (!InRange(in.depth_m, 0.0, 10.0))
-    return ValidationFail(error, OutsideRange("intruder.depth_m", in.depth_m, "[0, 10] m"));
-  if (!InRange(in.length_m, 1e-4, 10.0))
-    return ValidationFail(error, OutsideRange("intruder.length_m", in.length_m, "[1e-4, 10] m"));
-  if (!InRange(motion.speed_m_s, 1e-4, 10.0))
-    return ValidationFail(error, OutsideRange("motion.speed_m_s", motion.speed_m_s, "[1e-4, 10] m/s"));
-  if (!InRange(motion.travel_m, 1e-4, 100.0))
-    return ValidationFail(error, OutsideRange("motion.travel_m", motion.travel_m, "[1e-4, 100] m"));
+  // The declared ranges (Describe), each "default" sentinel replaced by what
+  // it stands for; a saved bed's [bed] holds no box to check.
+  ExperimentScene eff = *this;
+  if (eff.intruder.height_m < 0) eff.intruder.height_m = eff.intruder.width_m;
+  if (eff.intruder.mu_body < 0) eff.intruder.mu_body = 0.0;          // the medium's
+  if (eff.intruder.clearance_m < 0) eff.intruder.clearance_m = 0.0;  // 2 grain diameters
+  eff.motion.average_from_m = eff.motion.AverageFrom();
+  schema_util::InlineSection checked{[&eff](auto& a) {
+    a.Section("intruder", eff.intruder);
+    a.Section("motion", eff.motion);
+    a.Section("run", eff.run);
+    if (eff.bed.prepared()) a.Section("bed", eff.bed);
+  }};
+  if (!schema::CheckRanges(checked, error)) return false;
   if (!InRange(motion.AverageFrom(), 0.0, 0.95 * motion.travel_m))
     return ValidationFail(error, OutsideRange("motion.average_from_m", motion.AverageFrom(),
                                               "[0, 0.95 x travel_m = " +
                                                   FormatNumber(0.95 * motion.travel_m) + "] m"));
-  if (!InRange(motion.relax_s, 0.0, 100.0))
-    return ValidationFail(error, OutsideRange("motion.relax_s", motion.relax_s, "[0, 100] s"));
-  if (run.threads < 1 || run.threads > 256)
-    return ValidationFail(error, OutsideRange("run.threads", run.threads, "[1, 256]"));
-  if (run.blocks < 2 || run.blocks > 1000)
-    return ValidationFail(error, OutsideRange("run.blocks", run.blocks, "[2, 1000]"));
-  if (run.sample_every < 1)
-    return ValidationFail(error, OutsideRange("run.sample_every", static_cast<double>(run.sample_every), "[1, 1e6]"));
   std::string err;
   if (!in.MakeShape().IsValid(&err)) return ValidationFail(error, "intruder: " + err);
   // plate_intrusion with a prepared bed: the path is checked before any bed
@@ -372,106 +349,79 @@ bool ExperimentScene::IsValid(std::string* error) const {
 }
 
 ExperimentScene ExperimentSceneFromToml(const TomlDoc& doc) {
-  CheckKeys(doc);
+  CheckSections(doc);
   ExperimentScene s;
   s.source = doc.source();
-  s.kind = ExperimentKindFromString(doc.String("experiment.kind"), doc.Where("experiment.kind"));
-  s.name = doc.StringOr("experiment.name", doc.source().empty() ? std::string("experiment")
-                                                                : fs::path(doc.source()).stem().string());
-  s.description = doc.StringOr("experiment.description", "");
+  // Every key of ExperimentScene::Describe: types, ranges, enum names and
+  // the always-required keys; absent keys keep the structs' defaults.
+  schema_util::DeclareKeys(doc, "", s);
+  doc.RefuseUnknownKeys();
+  schema::ReadToml(doc, "", s);
+  if (!doc.Has("experiment.name"))
+    s.name = doc.source().empty() ? std::string("experiment") : fs::path(doc.source()).stem().string();
 
-  // [bed]
+  // [bed]: a saved bed, or the keys of a prepared one.
   BedSpec& b = s.bed;
   if (doc.Has("bed.file")) {
-    for (const char* k : {"bed.medium", "bed.box_m", "bed.packing", "bed.seed"})
-      if (doc.Has(k))
-        throw Error(doc.Where(k) + ": give either bed.file (a saved bed) or the keys of a "
-                                   "prepared bed (medium, box_m, packing, seed), not both");
-    b.file = Resolve(doc, doc.String("bed.file")).string();
+    for (const char* k : {"bed.medium", "bed.box_m", "bed.packing", "bed.seed", "bed.ke_threshold",
+                          "bed.max_settle_time_s", "bed.steps_per_contact"})
+      RefuseKey(doc, k,
+                "give either bed.file (a saved bed) or the keys of a prepared bed (medium, box_m, "
+                "packing, seed, ke_threshold, max_settle_time_s, steps_per_contact), not both");
+    b.file = Resolve(doc, b.file).string();
   } else {
-    const fs::path mf = Resolve(doc, doc.String("bed.medium"));
+    RequireKey(doc, "bed.medium", "a prepared bed (no bed.file)");
+    RequireKey(doc, "bed.box_m", "a prepared bed (no bed.file)");
+    const toml::array* box = doc.root()["bed"]["box_m"].as_array();
+    if (!box || box->size() != 3)
+      throw Error(doc.Where("bed.box_m") + ": must be an array [lx, ly, height] of 3 numbers in m");
+    const fs::path mf = Resolve(doc, b.medium_file);
     if (!fs::exists(mf))
       throw Error(doc.Where("bed.medium") + ": medium file " + mf.string() + " does not exist");
     b.medium_file = mf.string();
     b.medium = LoadMedium(mf);
-    const toml::node_view<const toml::node> box = doc.root()["bed"]["box_m"];
-    const toml::array* arr = box.as_array();
-    if (!arr || arr->size() != 3)
-      throw Error(doc.Where("bed.box_m") + ": must be an array [lx, ly, height] of 3 numbers in m");
-    double v[3];
-    for (std::size_t i = 0; i < 3; ++i) {
-      const auto x = (*arr)[i].value<double>();
-      if (!x || !InRange(*x, 1e-3, 10.0))
-        throw Error(doc.Where("bed.box_m") + ": element " + std::to_string(i) +
-                    " must be a number in [0.001, 10] m");
-      v[i] = *x;
-    }
-    b.lx_m = v[0];
-    b.ly_m = v[1];
-    b.height_m = v[2];
-    b.packing = PackingFromString(doc.StringOr("bed.packing", "loose"), doc.Where("bed.packing"));
-    b.seed = static_cast<std::uint64_t>(Integer(doc, "bed.seed", 1, 0, 9007199254740992L));
-    b.ke_threshold = doc.NumberOr("bed.ke_threshold", 1e-4, 1e-15, 1.0);
-    b.max_settle_time_s = doc.NumberOr("bed.max_settle_time_s", 2.0, 1e-3, 1e4);
-    b.steps_per_contact = doc.NumberOr("bed.steps_per_contact", 40.0, 10.0, 1e4);
     std::string err;
     if (!b.ToBedOptions(1, false).IsValid(&err)) throw Error(doc.Where("bed") + ": " + err);
   }
 
-  // [intruder]
+  // [intruder], [motion]: the keys one shape or kind needs, the others
+  // refuse (all refusals first: a key in the wrong place is the likelier
+  // mistake than one left out).
   IntruderSpec& in = s.intruder;
-  in.shape = doc.String("intruder.shape");
-  if (in.shape != "box" && in.shape != "cylinder" && in.shape != "half_cylinder" && in.shape != "plate")
-    throw Error(doc.Where("intruder.shape") + ": '" + in.shape +
-                "' (allowed: box, cylinder, half_cylinder, plate)");
-  const bool needs_width = in.shape == "box" || in.shape == "plate";
-  const bool needs_radius = in.shape == "cylinder" || in.shape == "half_cylinder";
-  auto forbid = [&](const char* key, bool allowed) {
-    if (!allowed && doc.Has(key))
-      throw Error(doc.Where(key) + ": not used by intruder.shape = " + in.shape);
+  const IntruderShape shape = in.Kind();
+  const bool box = shape == IntruderShape::BOX, plate = shape == IntruderShape::PLATE;
+  const bool round = shape == IntruderShape::CYLINDER || shape == IntruderShape::HALF_CYLINDER;
+  struct Rule {
+    std::string key;
+    bool used, required;
+    std::string refused, required_by;
   };
-  forbid("intruder.width_m", needs_width);
-  forbid("intruder.height_m", in.shape == "box");
-  forbid("intruder.radius_m", needs_radius);
-  forbid("intruder.thickness_m", in.shape == "plate");
-  forbid("intruder.segments", in.shape == "half_cylinder");
-  forbid("intruder.psi_deg", s.kind == ExperimentKind::ROD_DRAG);
-  forbid("intruder.alpha_deg", s.kind == ExperimentKind::PLATE_DRAG);
-  for (const char* key : {"intruder.beta_deg", "motion.gamma_deg"})
-    if (s.kind != ExperimentKind::PLATE_INTRUSION && doc.Has(key))
-      throw Error(doc.Where(key) + ": only a plate_intrusion scene has it (this is " +
-                  ExperimentKindToString(s.kind) + ")");
-  if (needs_width) in.width_m = doc.Number("intruder.width_m", 1e-4, 10.0);
-  if (in.shape == "box") in.height_m = doc.NumberOr("intruder.height_m", in.width_m, 1e-4, 10.0);
-  if (needs_radius) in.radius_m = doc.Number("intruder.radius_m", 1e-4, 10.0);
-  if (in.shape == "plate") in.thickness_m = doc.Number("intruder.thickness_m", 1e-5, 1.0);
-  in.segments = static_cast<int>(Integer(doc, "intruder.segments", 48, 3, 4096));
-  in.length_m = doc.Number("intruder.length_m", 1e-4, 10.0);
-  in.mu_body = doc.NumberOr("intruder.mu_body", -1.0, 0.0, 10.0);
-  if (s.kind == ExperimentKind::ROD_DRAG) in.psi_deg = doc.Number("intruder.psi_deg", 0.0, 90.0);
-  if (s.kind == ExperimentKind::PLATE_DRAG) in.alpha_deg = doc.Number("intruder.alpha_deg", 0.0, 180.0);
-  if (s.kind == ExperimentKind::PLATE_INTRUSION) in.beta_deg = doc.Number("intruder.beta_deg", -90.0, 90.0);
-  in.depth_m = doc.Number("intruder.depth_m", 0.0, 10.0);
-  // plate_intrusion: no clearance_m means 2 grain diameters (negative here).
-  in.clearance_m = doc.NumberOr("intruder.clearance_m",
-                                s.kind == ExperimentKind::PLATE_INTRUSION ? -1.0 : 0.02, 0.0, 10.0);
-
-  // [motion]
+  const std::string by_shape = "intruder.shape = " + in.shape;
+  std::vector<Rule> rules = {
+      {"intruder.width_m", box || plate, true, "not used by " + by_shape, by_shape},
+      {"intruder.height_m", box, false, "not used by " + by_shape, by_shape},
+      {"intruder.radius_m", round, true, "not used by " + by_shape, by_shape},
+      {"intruder.thickness_m", plate, true, "not used by " + by_shape, by_shape},
+      {"intruder.segments", shape == IntruderShape::HALF_CYLINDER, false, "not used by " + by_shape, by_shape}};
+  for (const auto& row : kSweepParameterNames.rows)  // the kinds' angles
+    if (const std::optional<ExperimentKind> only = OnlyKindOf(row.value))
+      rules.push_back({SceneKeyOf(row.value), s.kind == *only, true,
+                       "only a " + ExperimentKindToString(*only) + " scene has it (this is " +
+                           ExperimentKindToString(s.kind) + ")",
+                       "experiment.kind = " + ExperimentKindToString(s.kind)});
+  for (const Rule& r : rules)
+    if (!r.used) RefuseKey(doc, r.key, r.refused);
+  for (const Rule& r : rules)
+    if (r.used && r.required) RequireKey(doc, r.key, r.required_by);
+  // Defaults that depend on the shape or kind.
+  if (box && !doc.Has("intruder.height_m")) in.height_m = in.width_m;
+  if (s.kind == ExperimentKind::PLATE_INTRUSION && !doc.Has("intruder.clearance_m"))
+    in.clearance_m = -1.0;  // 2 grain diameters
+  // A range that depends on another key.
   MotionSpec& m = s.motion;
-  m.speed_m_s = doc.Number("motion.speed_m_s", 1e-4, 10.0);
-  m.travel_m = doc.Number("motion.travel_m", 1e-4, 100.0);
-  m.average_from_m = doc.NumberOr("motion.average_from_m", -1.0, 0.0, 0.95 * m.travel_m);
-  m.relax_s = doc.NumberOr("motion.relax_s", 0.05, 0.0, 100.0);
-  if (s.kind == ExperimentKind::PLATE_INTRUSION) m.gamma_deg = doc.Number("motion.gamma_deg", -90.0, 90.0);
-
-  // [run]
-  ExperimentRunSpec& r = s.run;
-  r.threads = static_cast<int>(Integer(doc, "run.threads", 1, 1, 256));
-  r.steps_per_contact = doc.NumberOr("run.steps_per_contact", 12.0, 10.0, 1e4);
-  r.max_impact_speed_m_s = doc.NumberOr("run.max_impact_speed_m_s", 0.5, 1e-3, 100.0);
-  r.sample_every = Integer(doc, "run.sample_every", 20, 1, 1000000);
-  r.blocks = static_cast<int>(Integer(doc, "run.blocks", 10, 2, 1000));
-  r.insert_margin_m = doc.NumberOr("run.insert_margin_m", 0.0, 0.0, 1.0);
+  if (doc.Has("motion.average_from_m") && !(m.average_from_m <= 0.95 * m.travel_m))
+    throw Error(doc.Where("motion.average_from_m") + ": " + FormatNumber(m.average_from_m) +
+                " is outside [0, " + FormatNumber(0.95 * m.travel_m) + "] (at most 0.95 x travel_m)");
 
   std::string err;
   if (!s.IsValid(&err)) throw Error(doc.source() + ": " + err);
@@ -486,70 +436,42 @@ ExperimentScene LoadExperimentScene(const fs::path& path) {
 }
 
 const std::vector<std::string>& SweepableParameters() {
-  static const std::vector<std::string> k = {"psi_deg",   "alpha_deg", "depth_m",
-                                             "speed_m_s", "beta_deg",  "gamma_deg"};
+  static const std::vector<std::string> k = [] {
+    std::vector<std::string> v;
+    for (const auto& row : kSweepParameterNames.rows) v.emplace_back(row.name);
+    return v;
+  }();
   return k;
 }
 
 bool KindHasParameter(ExperimentKind kind, const std::string& name) {
-  if (name == "psi_deg") return kind == ExperimentKind::ROD_DRAG;
-  if (name == "alpha_deg") return kind == ExperimentKind::PLATE_DRAG;
-  if (name == "beta_deg" || name == "gamma_deg") return kind == ExperimentKind::PLATE_INTRUSION;
-  return name == "depth_m" || name == "speed_m_s";
+  const std::optional<SweepParameter> p = kSweepParameterNames.Find(name);
+  if (!p) return false;
+  const std::optional<ExperimentKind> only = OnlyKindOf(*p);
+  return !only || *only == kind;
 }
 
 std::vector<std::string> KindAngleParameters(ExperimentKind kind) {
-  switch (kind) {
-    case ExperimentKind::ROD_DRAG: return {"psi_deg"};
-    case ExperimentKind::PLATE_DRAG: return {"alpha_deg"};
-    case ExperimentKind::PLATE_INTRUSION: return {"beta_deg", "gamma_deg"};
-    case ExperimentKind::BROADSIDE: return {};
-  }
-  return {};
+  std::vector<std::string> out;
+  for (const auto& row : kSweepParameterNames.rows)
+    if (OnlyKindOf(row.value) == kind) out.emplace_back(row.name);
+  return out;
 }
 
 void SetSweptParameter(ExperimentScene* s, const std::string& name, double value) {
+  const SweepParameter p = ParseEnum<SweepParameter>(name, "sweep parameter");
   if (!std::isfinite(value)) throw Error("sweep " + name + ": " + FormatNumber(value) + " is not finite");
-  if (name == "psi_deg") {
-    if (s->kind != ExperimentKind::ROD_DRAG)
-      throw Error("sweep psi_deg: only a rod_drag scene has psi_deg (this is " +
-                  ExperimentKindToString(s->kind) + ")");
-    if (!InRange(value, 0.0, 90.0)) throw Error(OutsideRange("sweep psi_deg", value, "[0, 90] deg"));
-    s->intruder.psi_deg = value;
-  } else if (name == "alpha_deg") {
-    if (s->kind != ExperimentKind::PLATE_DRAG)
-      throw Error("sweep alpha_deg: only a plate_drag scene has alpha_deg (this is " +
-                  ExperimentKindToString(s->kind) + ")");
-    if (!InRange(value, 0.0, 180.0))
-      throw Error(OutsideRange("sweep alpha_deg", value, "[0, 180] deg"));
-    s->intruder.alpha_deg = value;
-  } else if (name == "beta_deg" || name == "gamma_deg") {
-    if (s->kind != ExperimentKind::PLATE_INTRUSION)
-      throw Error("sweep " + name + ": only a plate_intrusion scene has " + name + " (this is " +
-                  ExperimentKindToString(s->kind) + ")");
-    if (!InRange(value, -90.0, 90.0))
-      throw Error(OutsideRange("sweep " + name, value, "[-90, 90] deg"));
-    (name == "beta_deg" ? s->intruder.beta_deg : s->motion.gamma_deg) = value;
-  } else if (name == "depth_m") {
-    if (!InRange(value, 0.0, 10.0)) throw Error(OutsideRange("sweep depth_m", value, "[0, 10] m"));
-    s->intruder.depth_m = value;
-  } else if (name == "speed_m_s") {
-    if (!InRange(value, 1e-4, 10.0))
-      throw Error(OutsideRange("sweep speed_m_s", value, "[1e-4, 10] m/s"));
-    s->motion.speed_m_s = value;
-  } else {
-    throw Error("sweep parameter '" + name + "': allowed: psi_deg, alpha_deg, depth_m, speed_m_s, beta_deg, gamma_deg");
-  }
+  if (const auto only = OnlyKindOf(p); only && s->kind != *only)
+    throw Error("sweep " + name + ": only a " + ExperimentKindToString(*only) + " scene has " + name +
+                " (this is " + ExperimentKindToString(s->kind) + ")");
+  const schema::Spec& spec = SceneSpec(SceneKeyOf(p));  // the scene key's declared range
+  if (!InRange(value, spec.lo, spec.hi))
+    throw Error(OutsideRange("sweep " + name, value, schema::RangeText(spec) + " " + UnitOf(name)));
+  SweptField(*s, p) = value;
 }
 
 double GetSweptParameter(const ExperimentScene& s, const std::string& name) {
-  if (name == "psi_deg") return s.intruder.psi_deg;
-  if (name == "alpha_deg") return s.intruder.alpha_deg;
-  if (name == "depth_m") return s.intruder.depth_m;
-  if (name == "speed_m_s") return s.motion.speed_m_s;
-  if (name == "beta_deg") return s.intruder.beta_deg;
-  if (name == "gamma_deg") return s.motion.gamma_deg;
-  throw Error("sweep parameter '" + name + "': allowed: psi_deg, alpha_deg, depth_m, speed_m_s, beta_deg, gamma_deg");
+  return SweptField(s, ParseEnum<SweepParameter>(name, "sweep parameter"));
 }
 
 Simulation LoadOrPrepareBed(const ExperimentScene& scene, const SetUpOptions& o, std::string* path) {
@@ -572,7 +494,7 @@ Simulation LoadOrPrepareBed(const ExperimentScene& scene, const SetUpOptions& o,
     throw Error("bed preparation for " + scene.name + " was interrupted; nothing was cached");
   SaveState(sim, StateKind::BED, file);  // atomic
   if (o.progress) std::fprintf(stderr, "[%s] bed: %s; cached as %s\n", scene.name.c_str(),
-                               BedStatusToString(br.status).c_str(), file.string().c_str());
+                               std::string(EnumName(br.status)).c_str(), file.string().c_str());
   return sim;
 }
 
@@ -697,7 +619,7 @@ bool ExperimentResult::Has(const std::string& name) const {
 
 std::string ExperimentResult::BriefReport() const {
   std::ostringstream os;
-  os << ExperimentStatusToString(status) << ": " << message;
+  os << EnumName(status) << ": " << message;
   for (const auto& [k, v] : quantities)
     os << "\n  " << k << " = " << FormatNumber(v.mean) << " +- " << FormatNumber(v.standard_error);
   return os.str();

@@ -4,62 +4,17 @@
 // intruder and reduces the force time series to steady-state means with
 // block-averaging standard errors (averaging.hpp).
 //
-// Scene TOML (every key is checked; unknown keys are errors with file:line):
-//
-//   [experiment]
-//   kind = "rod_drag"          # rod_drag | plate_drag | broadside | plate_intrusion
-//   name = "rod-drag-6mm-ci"   # optional (default: the file stem)
-//   description = "..."        # optional
-//
-//   [bed]                      # either a saved bed ...
-//   file = "beds/x.grftbed"    #   (relative to the scene file)
-//                              # ... or a bed prepared on first use and cached:
-//   medium = "../media/plastic-6mm.toml"   # (relative to the scene file)
-//   box_m = [0.20, 0.12, 0.08] # lx, ly, fill height
-//   packing = "loose"          # loose | close
-//   seed = 7
-//   ke_threshold = 1e-4        # optional, BedOptions
-//   max_settle_time_s = 2.0    # optional, BedOptions
-//   steps_per_contact = 40     # optional, BedOptions
-//
-//   [intruder]
-//   shape = "box"              # box | cylinder | half_cylinder | plate
-//   width_m = 0.016            # box: side along body x; plate: width w
-//   height_m = 0.016           # box: side along body z (default width_m)
-//   length_m = 0.07            # extent along the body axis (body y)
-//   radius_m = 0.008           # cylinder, half_cylinder
-//   thickness_m = 0.0006       # plate
-//   segments = 48              # half_cylinder: edges on the arc
-//   mu_body = 0.27             # optional: default the medium's mu_body
-//   psi_deg = 90               # rod_drag: angle between axis and velocity
-//   alpha_deg = 90             # plate_drag: tangent angle (docs/lift.md)
-//   beta_deg = 0               # plate_intrusion: attack angle β in [-90, 90]
-//   depth_m = 0.035            # depth of the body's vertical mid-point
-//                              # below the bed surface (Sec. 3.2.3);
-//                              # plate_intrusion: of the plate's centre at
-//                              # the middle of the averaging window
-//   clearance_m = 0.02         # optional: gap between the x- wall and the
-//                              # body's trailing extent at the start;
-//                              # plate_intrusion: the least gap between the
-//                              # plate (over its whole travel) and any wall
-//                              # or the floor (default 2 grain diameters)
-//
-//   [motion]
-//   speed_m_s = 0.10           # along lab +x (plate_intrusion: along v̂(γ))
-//   gamma_deg = 90             # plate_intrusion only: direction of motion γ
-//   travel_m = 0.08            # distance dragged
-//   average_from_m = 0.03      # optional: the steady window starts here
-//                              # (default 0.4 x travel_m) and ends at travel_m
-//   relax_s = 0.05             # optional: settling after insertion, body fixed
-//
-//   [run]                      # all optional
-//   threads = 1
-//   steps_per_contact = 12     # dt = Hertz contact time / this
-//   max_impact_speed_m_s = 0.5
-//   sample_every = 20          # steps per force sample (the sample is the
-//                              # mean over those steps)
-//   blocks = 10                # block averaging
-//   insert_margin_m = 0.0      # RemoveOverlappingParticles margin
+// Scene TOML: sections [experiment] (kind, name, description), [bed] (a
+// saved `file`, or the medium, box_m, packing, seed and settling keys of a
+// bed prepared on first use and cached), [intruder] (shape, its sizes, the
+// kind's angle, depth_m, clearance_m), [motion] (speed, travel, steady
+// window, relaxation) and [run] (time step, sampling, averaging). Each key
+// is declared once, with its default (the struct member's initialiser), doc
+// and range, in the Describe members below; the reader, the listing
+// (schema::ListFields<ExperimentScene>) and the JSON record derive from
+// them. An unknown key is an error with file:line and the closest known key;
+// the keys a shape or kind needs or refuses are checked by
+// ExperimentSceneFromToml (docs/dem-experiments.md, "Scenes").
 //
 // Conventions (lab frame: z up, motion along +x; docs/dem-experiments.md):
 //  * rod_drag: the rod axis t = (cos ψ, sin ψ, 0) is the body y axis, the
@@ -104,10 +59,13 @@
 #include <utility>
 #include <vector>
 
+#include "grft/core/enum_table.hpp"
+#include "grft/core/schema.hpp"
 #include "grft/dem/averaging.hpp"
 #include "grft/dem/bed.hpp"
 #include "grft/dem/intruder.hpp"
 #include "grft/dem/medium.hpp"
+#include "grft/dem/schema_util.hpp"
 #include "grft/dem/system.hpp"
 
 namespace grft {
@@ -117,28 +75,77 @@ class TomlDoc;
 namespace grft::dem {
 
 enum class ExperimentKind { ROD_DRAG, PLATE_DRAG, BROADSIDE, PLATE_INTRUSION };
-std::string ExperimentKindToString(ExperimentKind k);  ///< "rod_drag", ...
-ExperimentKind ExperimentKindFromString(const std::string& s, const std::string& field);
+inline constexpr EnumTable<ExperimentKind, 4> kExperimentKindNames{
+    {{{ExperimentKind::ROD_DRAG, "rod_drag"},
+      {ExperimentKind::PLATE_DRAG, "plate_drag"},
+      {ExperimentKind::BROADSIDE, "broadside"},
+      {ExperimentKind::PLATE_INTRUSION, "plate_intrusion"}}}};
+constexpr const auto& EnumNames(ExperimentKind) { return kExperimentKindNames; }
+/// EnumName / ParseEnum as std::string (kept for the table and LAMMPS code).
+inline std::string ExperimentKindToString(ExperimentKind k) { return std::string(EnumName(k)); }
+inline ExperimentKind ExperimentKindFromString(const std::string& s, const std::string& field) {
+  return ParseEnum<ExperimentKind>(s, field);
+}
+
+/// The scene's intruder.shape (IntruderSpec::shape holds its name).
+enum class IntruderShape { BOX, CYLINDER, HALF_CYLINDER, PLATE };
+inline constexpr EnumTable<IntruderShape, 4> kIntruderShapeNames{
+    {{{IntruderShape::BOX, "box"},
+      {IntruderShape::CYLINDER, "cylinder"},
+      {IntruderShape::HALF_CYLINDER, "half_cylinder"},
+      {IntruderShape::PLATE, "plate"}}}};
+constexpr const auto& EnumNames(IntruderShape) { return kIntruderShapeNames; }
+
+/// The parameters SetSweptParameter sets (grft dem table --sweep, --set).
+enum class SweepParameter { PSI_DEG, ALPHA_DEG, DEPTH_M, SPEED_M_S, BETA_DEG, GAMMA_DEG };
+inline constexpr EnumTable<SweepParameter, 6> kSweepParameterNames{
+    {{{SweepParameter::PSI_DEG, "psi_deg"},
+      {SweepParameter::ALPHA_DEG, "alpha_deg"},
+      {SweepParameter::DEPTH_M, "depth_m"},
+      {SweepParameter::SPEED_M_S, "speed_m_s"},
+      {SweepParameter::BETA_DEG, "beta_deg"},
+      {SweepParameter::GAMMA_DEG, "gamma_deg"}}}};
+constexpr const auto& EnumNames(SweepParameter) { return kSweepParameterNames; }
 
 struct BedSpec {
   std::string file;            ///< saved bed (absolute or resolved); empty: prepared
   std::string medium_file;     ///< prepared: the medium TOML (resolved path)
-  Medium medium;               ///< prepared: loaded from medium_file
-  double lx_m = 0, ly_m = 0, height_m = 0;
+  Medium medium;               ///< prepared: loaded from medium_file (not a key)
+  double lx_m = 0, ly_m = 0, height_m = 0;  ///< key box_m = [lx, ly, height]
   Packing packing = Packing::LOOSE;
   std::uint64_t seed = 1;
-  double ke_threshold = 1e-4;
-  double max_settle_time_s = 2.0;
-  double steps_per_contact = 40.0;
+  double ke_threshold = BedOptions{}.ke_threshold;  ///< settling defaults: BedOptions's
+  double max_settle_time_s = BedOptions{}.max_settle_time_s;
+  double steps_per_contact = BedOptions{}.steps_per_contact;
   bool prepared() const { return file.empty(); }
   /// The BedOptions a prepared bed is made with (threads from the caller).
   BedOptions ToBedOptions(int threads, bool progress) const;
   /// Fingerprint of everything that determines a prepared bed (cache key).
   std::string CacheKey() const;
+
+  /// The [bed] keys. Either `file` or the keys of a prepared bed (medium
+  /// and box_m required then); ExperimentSceneFromToml enforces that.
+  template <class Archive>
+  void Describe(Archive& a) {
+    using schema::Doc;
+    a.Visit("file", file, Doc("a saved bed (.grftbed, relative to the scene file); or the keys of a prepared bed"));
+    a.Visit("medium", medium_file,
+            Doc("prepared bed (required): the medium TOML, relative to the scene file"));
+    std::vector<double> box{lx_m, ly_m, height_m};  // view: the file's one array
+    a.Visit("box_m", box, Doc("prepared bed (required): [lx, ly, fill height] in m").Range(1e-3, 10.0));
+    if (box.size() == 3) {
+      lx_m = box[0];
+      ly_m = box[1];
+      height_m = box[2];
+    }
+    a.Visit("packing", packing, Doc("prepared bed: settling friction, loose or close"));
+    a.Visit("seed", seed, Doc("prepared bed: random seed").Range(0.0, 9007199254740992.0));
+    DescribeSettling(a, ke_threshold, max_settle_time_s, steps_per_contact);
+  }
 };
 
 struct IntruderSpec {
-  std::string shape = "box";   ///< box | cylinder | half_cylinder | plate
+  std::string shape = "box";   ///< an IntruderShape name: box | cylinder | half_cylinder | plate
   double width_m = 0.016, height_m = -1.0, length_m = 0.04;
   double radius_m = 0.008, thickness_m = 6e-4;
   int segments = 48;
@@ -148,11 +155,44 @@ struct IntruderSpec {
   double beta_deg = 0.0;       ///< plate_intrusion: attack angle β [deg]
   double depth_m = 0.03;
   double clearance_m = 0.02;   ///< plate_intrusion: negative = 2 grain diameters
+  /// The shape as its enum; throws grft::Error ("intruder.shape = 'x':
+  /// allowed: ...") for a name not in kIntruderShapeNames.
+  IntruderShape Kind() const { return ParseEnum<IntruderShape>(shape, "intruder.shape"); }
   /// The body shape (body frame, docs in intruder.hpp). For a plate the
   /// body y extent is length_m and the body z extent width_m (plate_drag:
   /// width along the tangent; plate_intrusion's pose puts body y along the
   /// tangent, so there length_m lies along t and width_m along lab y).
   Shape MakeShape() const;
+
+  /// The [intruder] keys. Which shape or kind needs or refuses a key is
+  /// ExperimentSceneFromToml's (experiment.cpp, "Keys by shape and kind").
+  template <class Archive>
+  void Describe(Archive& a) {
+    using schema::Doc;
+    const auto known = kIntruderShapeNames.Find(shape);
+    IntruderShape kind = known.value_or(IntruderShape::BOX);  // view: the name as its enum
+    a.Visit("shape", kind, Doc("the body's cross-section").Required());
+    shape = std::string(EnumName(kind));
+    a.Visit("width_m", width_m, Doc("box: side along body x; plate: width w [m] (box, plate: required)").Range(1e-4, 10.0));
+    a.Visit("height_m", height_m, Doc("box: side along body z [m] (default width_m)").Range(1e-4, 10.0));
+    a.Visit("length_m", length_m, Doc("extent along the body axis, body y [m]").Range(1e-4, 10.0).Required());
+    a.Visit("radius_m", radius_m, Doc("cylinder, half_cylinder: radius [m] (required)").Range(1e-4, 10.0));
+    a.Visit("thickness_m", thickness_m, Doc("plate: thickness [m] (required)").Range(1e-5, 1.0));
+    a.Visit("segments", segments, Doc("half_cylinder: edges on the arc").Range(3, 4096));
+    a.Visit("mu_body", mu_body, Doc("grain-body friction (default: the medium's mu_body)").Range(0.0, 10.0));
+    a.Visit("psi_deg", psi_deg, Doc("rod_drag (required): angle between the rod axis and the velocity [deg]").Range(0.0, 90.0));
+    a.Visit("alpha_deg", alpha_deg, Doc("plate_drag (required): the plate's tangent angle [deg] (docs/lift.md)").Range(0.0, 180.0));
+    a.Visit("beta_deg", beta_deg, Doc("plate_intrusion (required): attack angle beta [deg]").Range(-90.0, 90.0));
+    a.Visit("depth_m", depth_m,
+            Doc("depth of the body's vertical mid-point below the surface [m] (plate_intrusion: of "
+                "the plate's centre at the middle of the averaging window)")
+                .Range(0.0, 10.0)
+                .Required());
+    a.Visit("clearance_m", clearance_m,
+            Doc("gap between the x- wall and the body's trailing extent at the start [m] "
+                "(plate_intrusion: the least gap to any wall or the floor, default 2 grain diameters)")
+                .Range(0.0, 10.0));
+  }
 };
 
 struct MotionSpec {
@@ -162,6 +202,19 @@ struct MotionSpec {
   double relax_s = 0.05;
   double gamma_deg = 0.0;        ///< plate_intrusion: direction of motion γ [deg]
   double AverageFrom() const { return average_from_m < 0 ? 0.4 * travel_m : average_from_m; }
+
+  template <class Archive>
+  void Describe(Archive& a) {
+    using schema::Doc;
+    a.Visit("speed_m_s", speed_m_s, Doc("speed along lab +x [m/s] (plate_intrusion: along the direction gamma)").Range(1e-4, 10.0).Required());
+    a.Visit("travel_m", travel_m, Doc("distance dragged [m]").Range(1e-4, 100.0).Required());
+    a.Visit("average_from_m", average_from_m,
+            Doc("the steady window starts at this travel [m] and ends at travel_m (default 0.4 x "
+                "travel_m; at most 0.95 x travel_m)")
+                .Range(0.0, 100.0));
+    a.Visit("relax_s", relax_s, Doc("settling after the insertion, body held [s]").Range(0.0, 100.0));
+    a.Visit("gamma_deg", gamma_deg, Doc("plate_intrusion (required): direction of motion gamma [deg]").Range(-90.0, 90.0));
+  }
 };
 
 struct ExperimentRunSpec {
@@ -171,6 +224,22 @@ struct ExperimentRunSpec {
   long sample_every = 20;
   int blocks = 10;
   double insert_margin_m = 0.0;
+
+  template <class Archive>
+  void Describe(Archive& a) {
+    using schema::Doc;
+    a.Visit("threads", threads, Doc("OpenMP threads (results do not depend on it)").Range(1, 256));
+    a.Visit("steps_per_contact", steps_per_contact,
+            Doc("dt = Hertz contact time at v_max / this, v_max = max(max_impact_speed_m_s, 2 x speed)")
+                .Range(10.0, 1e4));
+    a.Visit("max_impact_speed_m_s", max_impact_speed_m_s,
+            Doc("the largest grain impact speed the time step is chosen for [m/s]").Range(1e-3, 100.0));
+    schema_util::VisitLong(a, "sample_every", sample_every,
+                            Doc("steps per force sample (the sample is the mean over them)").Range(1, 1e6));
+    a.Visit("blocks", blocks, Doc("blocks of the block-averaging standard error").Range(2, 1000));
+    a.Visit("insert_margin_m", insert_margin_m,
+            Doc("grains closer than this to the body are removed at the insertion [m]").Range(0.0, 1.0));
+  }
 };
 
 struct ExperimentScene {
@@ -184,6 +253,24 @@ struct ExperimentScene {
   MotionSpec motion;
   ExperimentRunSpec run;
   bool IsValid(std::string* error) const;
+
+  /// The scene file's schema: every key once, with its doc and range (the
+  /// struct defaults are the file's defaults). source and text_hash are
+  /// not keys.
+  template <class Archive>
+  void Describe(Archive& a) {
+    using schema::Doc;
+    schema_util::InlineSection header{[this](auto& s) {
+      s.Visit("kind", kind, Doc("the experiment").Required());
+      s.Visit("name", name, Doc("name in tables and progress lines (default: the file stem)"));
+      s.Visit("description", description, Doc("free text"));
+    }};
+    a.Section("experiment", header);
+    a.Section("bed", bed);
+    a.Section("intruder", intruder);
+    a.Section("motion", motion);
+    a.Section("run", run);
+  }
 };
 
 /// Reads a scene; relative paths are resolved against the scene's folder.
@@ -191,8 +278,8 @@ struct ExperimentScene {
 ExperimentScene LoadExperimentScene(const std::filesystem::path& path);
 ExperimentScene ExperimentSceneFromToml(const TomlDoc& doc);
 
-/// Names accepted by SetSweptParameter: psi_deg, alpha_deg, depth_m,
-/// speed_m_s, beta_deg, gamma_deg.
+/// Names accepted by SetSweptParameter (kSweepParameterNames): psi_deg,
+/// alpha_deg, depth_m, speed_m_s, beta_deg, gamma_deg.
 const std::vector<std::string>& SweepableParameters();
 /// Whether a scene of this kind has the parameter (psi_deg: rod_drag only,
 /// alpha_deg: plate_drag only, beta_deg and gamma_deg: plate_intrusion only).
@@ -238,7 +325,14 @@ struct SetUpOptions {
   /// $GRFT_DEM_CACHE, else ./.grft-cache.
   std::string cache_dir;
   int threads = -1;        ///< negative: scene.run.threads
-  bool progress = false;
+  bool progress = false;   ///< (not declared: no part of the result)
+
+  template <class Archive>
+  void Describe(Archive& a) {
+    using schema::Doc;
+    a.Visit("cache_dir", cache_dir, Doc("folder of cached prepared beds (empty: $GRFT_DEM_CACHE or ./.grft-cache)"));
+    a.Visit("threads", threads, Doc("OpenMP threads (negative: the scene's run.threads)").Range(-1, 256));
+  }
 };
 
 /// The fully set-up state right before the motion starts: the bed with the
@@ -278,7 +372,11 @@ struct ForceSeries {
 };
 
 enum class ExperimentStatus { NOT_RUN, COMPLETED, INTERRUPTED };
-std::string ExperimentStatusToString(ExperimentStatus s);
+inline constexpr EnumTable<ExperimentStatus, 3> kExperimentStatusNames{
+    {{{ExperimentStatus::NOT_RUN, "NOT_RUN"},
+      {ExperimentStatus::COMPLETED, "COMPLETED"},
+      {ExperimentStatus::INTERRUPTED, "INTERRUPTED"}}}};
+constexpr const auto& EnumNames(ExperimentStatus) { return kExperimentStatusNames; }
 
 struct ExperimentResult {
   ExperimentStatus status = ExperimentStatus::NOT_RUN;

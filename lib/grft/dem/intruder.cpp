@@ -3,16 +3,14 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <numbers>
 #include <sstream>
 
 #include "grft/core/error.hpp"
+#include "grft/core/units.hpp"
 
 namespace grft::dem {
 
 namespace {
-
-constexpr double kPi = std::numbers::pi;
 
 bool Positive(double v) { return std::isfinite(v) && v > 0.0; }
 
@@ -130,26 +128,6 @@ int CapFace(const Shape& s, bool plus) {
 }
 
 }  // namespace
-
-std::string ShapeKindToString(ShapeKind k) {
-  switch (k) {
-    case ShapeKind::BOX: return "box";
-    case ShapeKind::CYLINDER: return "cylinder";
-    case ShapeKind::PLATE: return "plate";
-    case ShapeKind::PRISM: return "prism";
-    case ShapeKind::SPHERE: return "sphere";
-  }
-  return "?";
-}
-
-ShapeKind ShapeKindFromString(const std::string& s, const std::string& field) {
-  if (s == "box") return ShapeKind::BOX;
-  if (s == "cylinder") return ShapeKind::CYLINDER;
-  if (s == "plate") return ShapeKind::PLATE;
-  if (s == "prism") return ShapeKind::PRISM;
-  if (s == "sphere") return ShapeKind::SPHERE;
-  throw Error(field + " = '" + s + "' is not a shape (allowed: box, cylinder, plate, prism, sphere)");
-}
 
 // ---------------------------------------------------------------------------
 // Shape

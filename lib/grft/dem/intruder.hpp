@@ -58,6 +58,8 @@
 #include <string>
 #include <vector>
 
+#include "grft/core/enum_table.hpp"
+#include "grft/core/units.hpp"
 #include "grft/dem/contact.hpp"
 #include "grft/dem/system.hpp"
 #include "grft/dem/vec3.hpp"
@@ -65,9 +67,14 @@
 namespace grft::dem {
 
 enum class ShapeKind { BOX, CYLINDER, PLATE, PRISM, SPHERE };
-std::string ShapeKindToString(ShapeKind k);
-/// "box", "cylinder", "plate", "prism", "sphere"; throws grft::Error naming `field`.
-ShapeKind ShapeKindFromString(const std::string& s, const std::string& field);
+inline constexpr EnumTable<ShapeKind, 5> kShapeKindNames{{{{ShapeKind::BOX, "box"},
+                                                           {ShapeKind::CYLINDER, "cylinder"},
+                                                           {ShapeKind::PLATE, "plate"},
+                                                           {ShapeKind::PRISM, "prism"},
+                                                           {ShapeKind::SPHERE, "sphere"}}}};
+constexpr const auto& EnumNames(ShapeKind) { return kShapeKindNames; }
+/// EnumName(k) as a std::string (kept for the LAMMPS deck writer's messages).
+inline std::string ShapeKindToString(ShapeKind k) { return std::string(EnumName(k)); }
 
 /// A 2-D point of a prism's cross-section in the body (x, z) plane.
 struct Vec2 {
@@ -132,9 +139,13 @@ struct Motion {
   double start_time_s = 0.0; ///< PRESCRIBED: motion begins here
   double mass_kg = 0.0;      ///< FREE
   Vec3 initial_velocity_m_s; ///< FREE
-  Vec3 gravity_m_s2{0, 0, -9.81};  ///< FREE
+  Vec3 gravity_m_s2{0, 0, -kStandardGravity};  ///< FREE
   bool IsValid(std::string* error) const;
 };
+inline constexpr EnumTable<Motion::Kind, 3> kMotionKindNames{{{{Motion::Kind::FIXED, "fixed"},
+                                                               {Motion::Kind::PRESCRIBED, "prescribed"},
+                                                               {Motion::Kind::FREE, "free"}}}};
+constexpr const auto& EnumNames(Motion::Kind) { return kMotionKindNames; }
 
 /// A rigid intruder: shape + pose + motion + contact parameters. Records the
 /// force on the body per face at every step (the reaction of the Eq. 29

@@ -20,6 +20,7 @@
 #include <filesystem>
 #include <string>
 
+#include "grft/core/enum_table.hpp"
 #include "grft/dem/system.hpp"
 
 namespace grft::dem {
@@ -27,6 +28,9 @@ namespace grft::dem {
 inline constexpr std::uint32_t kStateFormatVersion = 1;
 
 enum class StateKind : std::uint32_t { BED = 0, CHECKPOINT = 1 };
+inline constexpr EnumTable<StateKind, 2> kStateKindNames{
+    {{{StateKind::BED, "bed"}, {StateKind::CHECKPOINT, "checkpoint"}}}};
+constexpr const auto& EnumNames(StateKind) { return kStateKindNames; }
 
 /// Serialises the simulation (scene, options, full dynamic state).
 std::string SerializeState(const Simulation& sim, StateKind kind);

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <string>
 
+#include "grft/core/schema.hpp"
 #include "grft/dem/contact.hpp"
 
 namespace grft {
@@ -14,8 +15,9 @@ class TomlDoc;
 namespace grft::dem {
 
 struct Medium {
-  std::string name;                        ///< e.g. "plastic-6mm"
-  std::string source;                      ///< file it came from (for messages)
+  std::string name = "medium";             ///< e.g. "plastic-6mm"
+  std::string description;                 ///< free text
+  std::string source;                      ///< file it came from (for messages; not a key)
   double hardness_k = 0.0;                 ///< k of Eq. 29 [kg s^-2 m^-1/2]
   double damping_gn = 0.0;                 ///< G_n of Eq. 29 [kg m^-1/2 s^-1]
   double mu_pp = 0.0;                      ///< particle–particle friction μ_pp
@@ -30,6 +32,29 @@ struct Medium {
 
   bool IsValid(std::string* error) const;
 
+  /// The keys of a medium file (data/media/*.toml), one line each; besides
+  /// them a file may hold a free-form `provenance` (string or table).
+  template <class Archive>
+  void Describe(Archive& a) {
+    using schema::Doc;
+    a.Visit("name", name, Doc("the medium's name"));
+    a.Visit("description", description, Doc("free text"));
+    a.Visit("hardness_k", hardness_k, Doc("k of Eq. 29 [kg s^-2 m^-1/2]").Range(1e-12, 1e15).Required());
+    a.Visit("damping_gn", damping_gn, Doc("G_n of Eq. 29 [kg m^-1/2 s^-1]").Range(0.0, 1e12).Required());
+    a.Visit("mu_pp", mu_pp, Doc("particle-particle friction").Range(0.0, 10.0).Required());
+    a.Visit("mu_body", mu_body, Doc("particle-intruder friction").Range(0.0, 10.0));
+    a.Visit("mu_wall", mu_wall, Doc("particle-wall friction (thesis: frictionless walls)").Range(0.0, 10.0));
+    a.Visit("tangential_damping_ratio", tangential_damping_ratio,
+            Doc("x_t of the friction regularisation (docs/dem.md)").Range(0.0, 1e6));
+    a.Visit("density_kg_m3", density_kg_m3, Doc("grain density [kg/m^3]").Range(1.0, 1e5).Required());
+    a.Visit("diameter_small_m", diameter_small_m, Doc("small grain diameter [m]").Range(1e-7, 1.0).Required());
+    a.Visit("diameter_large_m", diameter_large_m,
+            Doc("large grain diameter [m], diameter_small_m to 4x it").Range(1e-7, 4.0).Required());
+    a.Visit("fraction_large", fraction_large, Doc("number fraction of the large grains").Range(0.0, 1.0));
+    a.Visit("restitution_thesis", restitution_thesis,
+            Doc("the thesis's simulated restitution e (reference only; -1: none)").Range(-1.0, 1.0));
+  }
+
   double MassOf(double diameter_m) const;
   double MeanParticleVolume() const;
   ContactParams ParticleParticle() const {
@@ -43,9 +68,10 @@ struct Medium {
   }
 };
 
-/// Reads a medium; every key is checked (unknown keys are an error, so a
-/// typo cannot silently fall back to a default). Throws grft::Error with
-/// file:line, key, value and allowed range.
+/// Reads a medium through its declared schema (Medium::Describe); every key
+/// is checked (an unknown key is an error with file:line and the closest
+/// known key, so a typo cannot silently fall back to a default). Throws
+/// grft::Error with file:line, key, value and allowed range.
 Medium LoadMedium(const std::filesystem::path& path);
 Medium MediumFromToml(const TomlDoc& doc);
 

@@ -5,12 +5,12 @@
 #include <sstream>
 
 #include "grft/core/error.hpp"
+#include "grft/core/units.hpp"
 
 namespace grft::dem {
 
 namespace {
-constexpr double kDeg = M_PI / 180.0;
-constexpr double kG = 9.81;
+constexpr double kG = kStandardGravity;
 
 bool Finite(double v) { return std::isfinite(v); }
 }  // namespace

@@ -21,6 +21,7 @@
 #pragma once
 
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -44,7 +45,30 @@ struct ReposeOptions {
   /// bed is always prepared with the medium's own. < 0: the medium's. Large
   /// x_t approaches Eq. 29's literal F_s = μ F_n (docs/dem.md, "Angle of repose").
   double tilt_tangential_damping_ratio = -1.0;
+  /// The strict bounds ((0, 90), > 0, ...) are IsValid's; the declared
+  /// ranges below are their closures (the flags' and the docs' ranges).
   bool IsValid(std::string* error) const;
+
+  template <class Archive>
+  void Describe(Archive& a) {
+    using schema::Doc;
+    constexpr double inf = std::numeric_limits<double>::infinity();
+    a.Section("bed", bed);
+    a.Visit("tilt_deg", tilt_deg, Doc("final tilt of the container [deg], in (0, 90)").Range(0.0, 90.0));
+    a.Visit("rate_deg_s", rate_deg_s, Doc("tilting rate [deg/s], > 0").Range(0.0, inf));
+    a.Visit("hold_s", hold_s, Doc("simulated seconds held at the final tilt, > 0").Range(0.0, inf));
+    a.Visit("sample_every_s", sample_every_s, Doc("surface fit and kinetic energy interval [s], in (0, hold_s]").Range(0.0, inf));
+    a.Visit("ke_avalanche", ke_avalanche, Doc("avalanche seen: kinetic energy per grain > this x m g d (> ke_stop)").Range(0.0, inf));
+    a.Visit("ke_stop", ke_stop, Doc("flow over: kinetic energy per grain < this x m g d, > 0").Range(0.0, inf));
+    a.Visit("still_deg", still_deg,
+            Doc("post-avalanche rule: the angle must move less than this [deg] over still_window_s, > 0")
+                .Range(0.0, inf));
+    a.Visit("still_window_s", still_window_s,
+            Doc("post-avalanche rule: the angle must move less than still_deg over this [s]").Range(0.0, inf));
+    a.Visit("fit_fraction", fit_fraction, Doc("middle part of the length used in the surface fit, in (0, 1]").Range(0.0, 1.0));
+    a.Visit("tilt_tangential_damping_ratio", tilt_tangential_damping_ratio,
+            Doc("friction regularisation x_t during the tilt and hold (< 0: the medium's)").Range(-inf, 1e6));
+  }
 };
 
 struct ReposeSample {

@@ -45,19 +45,9 @@ bool RunOptions::IsValid(std::string* error) const {
   return true;
 }
 
-std::string RunStatusToString(RunStatus s) {
-  switch (s) {
-    case RunStatus::NOT_RUN: return "NOT_RUN";
-    case RunStatus::COMPLETED: return "COMPLETED";
-    case RunStatus::KINETIC_ENERGY_REACHED: return "KINETIC_ENERGY_REACHED";
-    case RunStatus::INTERRUPTED: return "INTERRUPTED";
-  }
-  return "UNKNOWN";
-}
-
 std::string RunResult::BriefReport() const {
   std::ostringstream os;
-  os << RunStatusToString(status) << ": " << message << " (" << steps_done << " steps, "
+  os << EnumName(status) << ": " << message << " (" << steps_done << " steps, "
      << wall_seconds << " s, " << particle_steps_per_second << " particle-steps/s)";
   return os.str();
 }

@@ -5,6 +5,8 @@
 
 #include <string>
 
+#include "grft/core/enum_table.hpp"
+#include "grft/dem/schema_util.hpp"
 #include "grft/dem/system.hpp"
 
 namespace grft::dem {
@@ -22,10 +24,32 @@ struct RunOptions {
   bool progress = false;                ///< progress line on stderr
   std::string label = "dem";            ///< prefix of the progress line
   bool IsValid(std::string* error) const;
+
+  /// The options of the result (progress and label are not); the counters
+  /// are `long`, visited as unsigned integers (schema_util.hpp: so not for
+  /// cli::BindFlags; grft dem run binds its flags by hand).
+  template <class Archive>
+  void Describe(Archive& a) {
+    using schema::Doc;
+    schema_util::VisitLong(a, "steps", steps, Doc("steps to advance"));
+    a.Visit("stop_kinetic_energy_per_particle_J", stop_kinetic_energy_per_particle_J,
+            Doc("stop early once the kinetic energy per particle is below this [J] (negative: never)"));
+    schema_util::VisitLong(a, "check_every", check_every, Doc("steps between kinetic-energy checks"));
+    a.Visit("checkpoint_path", checkpoint_path, Doc("checkpoint file (empty: none)"));
+    schema_util::VisitLong(a, "checkpoint_every", checkpoint_every,
+                           Doc("steps between checkpoints (0: only at the end or an interrupt)"));
+    a.Visit("vtk_prefix", vtk_prefix, Doc("snapshots PREFIX_<step>.vtk (empty: none)"));
+    schema_util::VisitLong(a, "vtk_every", vtk_every, Doc("steps between snapshots"));
+  }
 };
 
 enum class RunStatus { NOT_RUN, COMPLETED, KINETIC_ENERGY_REACHED, INTERRUPTED };
-std::string RunStatusToString(RunStatus s);
+inline constexpr EnumTable<RunStatus, 4> kRunStatusNames{{{{RunStatus::NOT_RUN, "NOT_RUN"},
+                                                           {RunStatus::COMPLETED, "COMPLETED"},
+                                                           {RunStatus::KINETIC_ENERGY_REACHED,
+                                                            "KINETIC_ENERGY_REACHED"},
+                                                           {RunStatus::INTERRUPTED, "INTERRUPTED"}}}};
+constexpr const auto& EnumNames(RunStatus) { return kRunStatusNames; }
 
 struct RunResult {
   RunStatus status = RunStatus::NOT_RUN;

@@ -24,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "grft/core/units.hpp"
 #include "grft/dem/contact.hpp"
 #include "grft/dem/medium.hpp"
 #include "grft/dem/neighbor.hpp"
@@ -94,7 +95,7 @@ struct Scene {
   Medium medium;
   std::vector<Species> species;  ///< at most 255
   std::vector<PlaneWall> walls;
-  Vec3 gravity{0, 0, -9.81};     ///< [m/s²]
+  Vec3 gravity{0, 0, -kStandardGravity};  ///< [m/s²]
   /// Box the container spans (x, y) and its nominal height (z); informative.
   Vec3 box_m{0, 0, 0};
   /// Background viscous drag −c m v, for bed preparation only (0 in runs).
