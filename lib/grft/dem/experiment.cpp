@@ -23,13 +23,15 @@ namespace fs = std::filesystem;
 namespace {
 int LineOf(const toml::node& n) { return static_cast<int>(n.source().begin.line); }
 
-// The sections of a scene: each present one must be a table, the first
-// four must be present (their keys are ExperimentScene::Describe's).
-void CheckSections(const TomlDoc& doc) {
+// The sections of a scene (their keys are ExperimentScene::Describe's):
+// each one present must be a table; the first four must be present.
+void CheckSectionsAreTables(const TomlDoc& doc) {
   for (const auto& [key, node] : doc.root())
     if (!node.is_table())
       throw Error(Located(doc.source(), LineOf(node),
                           "'" + std::string(key.str()) + "' must be a table [" + std::string(key.str()) + "]"));
+}
+void CheckRequiredSections(const TomlDoc& doc) {
   for (const char* req : {"experiment", "bed", "intruder", "motion"})
     if (!doc.root().contains(req))  // (not doc.Has: that would declare the whole table)
       throw Error(Located(doc.source(), 0, std::string("missing section [") + req + "]"));
@@ -349,13 +351,16 @@ bool ExperimentScene::IsValid(std::string* error) const {
 }
 
 ExperimentScene ExperimentSceneFromToml(const TomlDoc& doc) {
-  CheckSections(doc);
+  CheckSectionsAreTables(doc);
   ExperimentScene s;
   s.source = doc.source();
-  // Every key of ExperimentScene::Describe: types, ranges, enum names and
-  // the always-required keys; absent keys keep the structs' defaults.
+  // Unknown keys first (a misspelled key is named as such, with the key
+  // meant); then every key of ExperimentScene::Describe: types, ranges,
+  // enum names and the always-required keys, absent keys keeping the
+  // structs' defaults.
   schema_util::DeclareKeys(doc, "", s);
   doc.RefuseUnknownKeys();
+  CheckRequiredSections(doc);
   schema::ReadToml(doc, "", s);
   if (!doc.Has("experiment.name"))
     s.name = doc.source().empty() ? std::string("experiment") : fs::path(doc.source()).stem().string();
