@@ -49,7 +49,8 @@ namespace grft::dem {
 inline constexpr int kBedPreparationVersion = 2;
 
 enum class Packing { LOOSE, CLOSE };
-inline constexpr EnumTable<Packing, 2> kPackingNames{{{{Packing::LOOSE, "loose"}, {Packing::CLOSE, "close"}}}};
+inline constexpr EnumTable<Packing, 2> kPackingNames{
+    {{{Packing::LOOSE, "loose"}, {Packing::CLOSE, "close"}}}};
 constexpr const auto& EnumNames(Packing) { return kPackingNames; }
 /// EnumName(p) as a std::string (kept for the table and LAMMPS metadata writers).
 inline std::string PackingToString(Packing p) { return std::string(EnumName(p)); }
@@ -104,19 +105,24 @@ struct BedOptions {
     a.Section("medium", medium);
     a.Visit("lx_m", lx_m, Doc("container length along x [m] (at least 4 grain diameters)").Range(0.0, 100.0));
     a.Visit("ly_m", ly_m, Doc("container width along y [m] (at least 4 grain diameters)").Range(0.0, 100.0));
-    a.Visit("height_m", height_m, Doc("nominal fill height [m] (at least 2 grain diameters)").Range(0.0, 100.0));
+    a.Visit("height_m", height_m,
+            Doc("nominal fill height [m] (at least 2 grain diameters)").Range(0.0, 100.0));
     a.Visit("packing", packing, Doc("settling friction: loose (phi ~ 0.59) or close (phi ~ 0.62)"));
     a.Visit("seed", seed, Doc("random seed (same seed: same bed, bit for bit)"));
-    a.Visit("place_fraction", place_fraction, Doc("volume fraction during random placement").Range(0.01, 0.45));
-    a.Visit("mu_settle_loose", mu_settle_loose, Doc("settling friction of a loose bed (negative: the medium's mu_pp)"));
-    a.Visit("mu_settle_close", mu_settle_close, Doc("settling friction of a close bed (negative: the medium's mu_pp)"));
+    a.Visit("place_fraction", place_fraction,
+            Doc("volume fraction during random placement").Range(0.01, 0.45));
+    a.Visit("mu_settle_loose", mu_settle_loose,
+            Doc("settling friction of a loose bed (negative: the medium's mu_pp)"));
+    a.Visit("mu_settle_close", mu_settle_close,
+            Doc("settling friction of a close bed (negative: the medium's mu_pp)"));
     a.Visit("background_damping_per_s", background_damping_per_s,
             Doc("background drag -c m v during settling [1/s]").Range(0.0, 1e4));
     a.Visit("settle_spring_ratio", settle_spring_ratio,
             Doc("tangential-spring stiffness during settling / the medium's k (0: Eq. 29's friction only)")
                 .Range(0.0, 10.0));
     a.Visit("relax_with_medium_law", relax_with_medium_law,
-            Doc("after settling, relax in the medium's own Eq. 29 law (a bed at rest for runs)"));
+            Doc("after the static-friction settling, relax in the medium's own Eq. 29 law (a bed at "
+                "rest for runs; a loose bed compacts to phi ~ 0.61, docs/dem.md)"));
     DescribeSettling(a, ke_threshold, max_settle_time_s, steps_per_contact);
     a.Visit("threads", threads, Doc("OpenMP threads (results do not depend on it)").Range(1, 256));
     a.Visit("min_rows_per_thread", min_rows_per_thread,

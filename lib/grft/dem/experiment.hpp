@@ -128,7 +128,8 @@ struct BedSpec {
   template <class Archive>
   void Describe(Archive& a) {
     using schema::Doc;
-    a.Visit("file", file, Doc("a saved bed (.grftbed, relative to the scene file); or the keys of a prepared bed"));
+    a.Visit("file", file,
+            Doc("a saved bed (.grftbed, relative to the scene file); or the keys of a prepared bed"));
     a.Visit("medium", medium_file,
             Doc("prepared bed (required): the medium TOML, relative to the scene file"));
     std::vector<double> box{lx_m, ly_m, height_m};  // view: the file's one array
@@ -173,16 +174,20 @@ struct IntruderSpec {
     IntruderShape kind = known.value_or(IntruderShape::BOX);  // view: the name as its enum
     a.Visit("shape", kind, Doc("the body's cross-section").Required());
     shape = std::string(EnumName(kind));
-    a.Visit("width_m", width_m, Doc("box: side along body x; plate: width w [m] (box, plate: required)").Range(1e-4, 10.0));
+    a.Visit("width_m", width_m,
+            Doc("box: side along body x; plate: width w [m] (box, plate: required)").Range(1e-4, 10.0));
     a.Visit("height_m", height_m, Doc("box: side along body z [m] (default width_m)").Range(1e-4, 10.0));
     a.Visit("length_m", length_m, Doc("extent along the body axis, body y [m]").Range(1e-4, 10.0).Required());
     a.Visit("radius_m", radius_m, Doc("cylinder, half_cylinder: radius [m] (required)").Range(1e-4, 10.0));
     a.Visit("thickness_m", thickness_m, Doc("plate: thickness [m] (required)").Range(1e-5, 1.0));
     a.Visit("segments", segments, Doc("half_cylinder: edges on the arc").Range(3, 4096));
     a.Visit("mu_body", mu_body, Doc("grain-body friction (default: the medium's mu_body)").Range(0.0, 10.0));
-    a.Visit("psi_deg", psi_deg, Doc("rod_drag (required): angle between the rod axis and the velocity [deg]").Range(0.0, 90.0));
-    a.Visit("alpha_deg", alpha_deg, Doc("plate_drag (required): the plate's tangent angle [deg] (docs/lift.md)").Range(0.0, 180.0));
-    a.Visit("beta_deg", beta_deg, Doc("plate_intrusion (required): attack angle beta [deg]").Range(-90.0, 90.0));
+    a.Visit("psi_deg", psi_deg,
+            Doc("rod_drag (required): angle between the rod axis and the velocity [deg]").Range(0.0, 90.0));
+    a.Visit("alpha_deg", alpha_deg,
+            Doc("plate_drag (required): the plate's tangent angle [deg] (docs/lift.md)").Range(0.0, 180.0));
+    a.Visit("beta_deg", beta_deg,
+            Doc("plate_intrusion (required): attack angle beta [deg]").Range(-90.0, 90.0));
     a.Visit("depth_m", depth_m,
             Doc("depth of the body's vertical mid-point below the surface [m] (plate_intrusion: of "
                 "the plate's centre at the middle of the averaging window)")
@@ -206,14 +211,18 @@ struct MotionSpec {
   template <class Archive>
   void Describe(Archive& a) {
     using schema::Doc;
-    a.Visit("speed_m_s", speed_m_s, Doc("speed along lab +x [m/s] (plate_intrusion: along the direction gamma)").Range(1e-4, 10.0).Required());
+    a.Visit("speed_m_s", speed_m_s,
+            Doc("speed along lab +x [m/s] (plate_intrusion: along the direction gamma)")
+                .Range(1e-4, 10.0)
+                .Required());
     a.Visit("travel_m", travel_m, Doc("distance dragged [m]").Range(1e-4, 100.0).Required());
     a.Visit("average_from_m", average_from_m,
             Doc("the steady window starts at this travel [m] and ends at travel_m (default 0.4 x "
                 "travel_m; at most 0.95 x travel_m)")
                 .Range(0.0, 100.0));
     a.Visit("relax_s", relax_s, Doc("settling after the insertion, body held [s]").Range(0.0, 100.0));
-    a.Visit("gamma_deg", gamma_deg, Doc("plate_intrusion (required): direction of motion gamma [deg]").Range(-90.0, 90.0));
+    a.Visit("gamma_deg", gamma_deg,
+            Doc("plate_intrusion (required): direction of motion gamma [deg]").Range(-90.0, 90.0));
   }
 };
 
@@ -330,7 +339,8 @@ struct SetUpOptions {
   template <class Archive>
   void Describe(Archive& a) {
     using schema::Doc;
-    a.Visit("cache_dir", cache_dir, Doc("folder of cached prepared beds (empty: $GRFT_DEM_CACHE or ./.grft-cache)"));
+    a.Visit("cache_dir", cache_dir,
+            Doc("folder of cached prepared beds (empty: $GRFT_DEM_CACHE or ./.grft-cache)"));
     a.Visit("threads", threads, Doc("OpenMP threads (negative: the scene's run.threads)").Range(-1, 256));
   }
 };

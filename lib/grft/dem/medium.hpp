@@ -47,7 +47,8 @@ struct Medium {
     a.Visit("tangential_damping_ratio", tangential_damping_ratio,
             Doc("x_t of the friction regularisation (docs/dem.md)").Range(0.0, 1e6));
     a.Visit("density_kg_m3", density_kg_m3, Doc("grain density [kg/m^3]").Range(1.0, 1e5).Required());
-    a.Visit("diameter_small_m", diameter_small_m, Doc("small grain diameter [m]").Range(1e-7, 1.0).Required());
+    a.Visit("diameter_small_m", diameter_small_m,
+            Doc("small grain diameter [m]").Range(1e-7, 1.0).Required());
     a.Visit("diameter_large_m", diameter_large_m,
             Doc("large grain diameter [m], diameter_small_m to 4x it").Range(1e-7, 4.0).Required());
     a.Visit("fraction_large", fraction_large, Doc("number fraction of the large grains").Range(0.0, 1.0));

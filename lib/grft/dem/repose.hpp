@@ -57,15 +57,20 @@ struct ReposeOptions {
     a.Visit("tilt_deg", tilt_deg, Doc("final tilt of the container [deg], in (0, 90)").Range(0.0, 90.0));
     a.Visit("rate_deg_s", rate_deg_s, Doc("tilting rate [deg/s], > 0").Range(0.0, inf));
     a.Visit("hold_s", hold_s, Doc("simulated seconds held at the final tilt, > 0").Range(0.0, inf));
-    a.Visit("sample_every_s", sample_every_s, Doc("surface fit and kinetic energy interval [s], in (0, hold_s]").Range(0.0, inf));
-    a.Visit("ke_avalanche", ke_avalanche, Doc("avalanche seen: kinetic energy per grain > this x m g d (> ke_stop)").Range(0.0, inf));
-    a.Visit("ke_stop", ke_stop, Doc("flow over: kinetic energy per grain < this x m g d, > 0").Range(0.0, inf));
+    a.Visit("sample_every_s", sample_every_s,
+            Doc("surface fit and kinetic energy interval [s], in (0, hold_s]").Range(0.0, inf));
+    a.Visit("ke_avalanche", ke_avalanche,
+            Doc("avalanche seen: kinetic energy per grain > this x m g d (> ke_stop)").Range(0.0, inf));
+    a.Visit("ke_stop", ke_stop,
+            Doc("flow over: kinetic energy per grain < this x m g d, > 0").Range(0.0, inf));
     a.Visit("still_deg", still_deg,
             Doc("post-avalanche rule: the angle must move less than this [deg] over still_window_s, > 0")
                 .Range(0.0, inf));
     a.Visit("still_window_s", still_window_s,
-            Doc("post-avalanche rule: the angle must move less than still_deg over this [s]").Range(0.0, inf));
-    a.Visit("fit_fraction", fit_fraction, Doc("middle part of the length used in the surface fit, in (0, 1]").Range(0.0, 1.0));
+            Doc("post-avalanche rule: the angle must move less than still_deg over this [s]")
+                .Range(0.0, inf));
+    a.Visit("fit_fraction", fit_fraction,
+            Doc("middle part of the length used in the surface fit, in (0, 1]").Range(0.0, 1.0));
     a.Visit("tilt_tangential_damping_ratio", tilt_tangential_damping_ratio,
             Doc("friction regularisation x_t during the tilt and hold (< 0: the medium's)").Range(-inf, 1e6));
   }
