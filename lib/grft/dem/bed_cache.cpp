@@ -63,7 +63,7 @@ Simulation LoadOrPrepareCachedBed(const BedOptions& options, const fs::path& dir
   SaveState(sim, StateKind::BED, file);  // atomic
   if (options.progress)
     std::fprintf(stderr, "[%s] bed: %s; cached as %s\n", label.c_str(),
-                 BedStatusToString(br.status).c_str(), file.string().c_str());
+                 std::string(EnumName(br.status)).c_str(), file.string().c_str());
   return sim;
 }
 
