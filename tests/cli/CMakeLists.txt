@@ -4,3 +4,8 @@ target_include_directories(test_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 add_dependencies(test_cli grft_exe)
 # The command's flag binding from declared schemas (unit test of grft_cli).
 add_grft_test(test_schema_cli SOURCES schema_cli_test.cpp DEPENDS grft_cli)
+# The shared swimmer flags of predict, sweep, swim and optimize (rft/swimmer.hpp).
+add_grft_test(test_swimmer_cli SOURCES swimmer_cli_test.cpp DEPENDS grft::core nlohmann_json::nlohmann_json)
+target_compile_definitions(test_swimmer_cli PRIVATE GRFT_EXE="$<TARGET_FILE:grft_exe>")
+target_include_directories(test_swimmer_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+add_dependencies(test_swimmer_cli grft_exe)

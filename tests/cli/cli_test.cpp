@@ -56,11 +56,11 @@ TEST(CliPredict, BadInputExitsTwoWithOneLine) {
     const char* message;
   } cases[] = {
       {"predict --law fits/glass-3mm-lp.toml --amplitude-ratio 11",
-       "grft: error: --amplitude-ratio = 11 is outside [0, 10]\n"},
+       "grft: error: --amplitude-ratio: 11 is outside [0, 10] (see --help)\n"},
       {"predict --law fits/glass-3mm-lp.toml --amplitude-ratio nan",
-       "grft: error: --amplitude-ratio = nan is outside [0, 10]\n"},
+       "grft: error: --amplitude-ratio: 'nan' is not a finite number (see --help)\n"},
       {"predict --law fits/glass-3mm-lp.toml --head round",
-       "grft: error: unknown head model 'round' (allowed: none, flat, flat-constant)\n"},
+       "grft: error: --head: 'round': allowed: none | flat | flat-constant (see --help)\n"},
       {"predict --law fits/viscous-ratio-2.toml --head flat",
        "grft: error: --head flat: the law in fits/viscous-ratio-2.toml (eq10) has no head-cap "
        "forces; use --head none\n"},
@@ -114,7 +114,8 @@ TEST(CliPredict, AnalyticMethodReportsRegionFormulaAndBand) {
             "--thrust-scale 1 only (the setting of Sec. 2.5)\n");
   const auto unknown = RunGrft("predict --law fits/glass-3mm-lp.toml --method guess", d);
   EXPECT_EQ(unknown.exit_code, 2);
-  EXPECT_EQ(unknown.err, "grft: error: --method guess: unknown (allowed: numerical, analytic)\n");
+  EXPECT_EQ(unknown.err,
+            "grft: error: --method: 'guess': allowed: numerical | analytic (see --help)\n");
 }
 
 TEST(CliPredict, UncertaintyFromAFittedSetsCovariance) {

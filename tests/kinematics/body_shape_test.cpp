@@ -3,11 +3,11 @@
 // sinusoid, finite differences of positions, the formulas of Eq. 31-32 and
 // the serpenoid's Struve/Bessel amplitude.
 #include "grft/kinematics/body_shape.hpp"
+#include "grft/core/units.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <numbers>
 
 #include "grft/core/error.hpp"
 #include "grft/core/quadrature.hpp"
@@ -16,7 +16,6 @@
 namespace grft::kinematics {
 namespace {
 
-using std::numbers::pi;
 
 // Chord direction (tail to head) and the lateral extent across it of the
 // joint points of a state.
@@ -112,7 +111,7 @@ TEST(BodyShape, VelocitiesAreTimeDerivativesOfPositions) {
     }
     const double fdhx = (c.head.x - b.head.x) / (2 * h);
     worst = std::max(worst, std::fabs(fdhx - a.head.vx));
-    EXPECT_LT(worst / o.body_length_m, 1e-7) << BodyKindToString(kind);
+    EXPECT_LT(worst / o.body_length_m, 1e-7) << EnumName(kind);
     for (std::size_t m = 0; m < a.link_angle.size(); ++m)
       EXPECT_NEAR((c.link_angle[m] - b.link_angle[m]) / (2 * h), a.link_rate[m], 1e-6);
   }
@@ -126,13 +125,13 @@ TEST(BodyShape, SegmentedJointAnglesAreEq31) {
   o.segments = 10;
   const BodyShape shape(o);
   std::vector<double> ang(10), rate(10);
-  const double tau = 0.2, a = 2 * pi * 0.22, N = 10;
+  const double tau = 0.2, a = 2 * kPi * 0.22, N = 10;
   shape.LinkAngles(tau, ang.data(), rate.data());
   for (int i = 0; i + 1 < 10; ++i) {
     // Eq. 31 with x_i = −(i + ½)ξλ/N: 2πx_i/λ = −2πξ(i+½)/N.
-    const double xi1 = -2 * pi * (i + 1.5) / N, xi0 = -2 * pi * (i + 0.5) / N;
-    const double beta = std::atan(a * std::cos(xi1 + 2 * pi * tau)) -
-                        std::atan(a * std::cos(xi0 + 2 * pi * tau));
+    const double xi1 = -2 * kPi * (i + 1.5) / N, xi0 = -2 * kPi * (i + 0.5) / N;
+    const double beta = std::atan(a * std::cos(xi1 + 2 * kPi * tau)) -
+                        std::atan(a * std::cos(xi0 + 2 * kPi * tau));
     EXPECT_NEAR(ang[i + 1] - ang[i], beta, 1e-15);
   }
 }
@@ -159,7 +158,7 @@ TEST(BodyShape, RobotDrivesEvery48OverNthActuatorWithEq32) {
     const double beta = ang[j + 1] - ang[j];
     if ((j + 1) % 8 == 0) {
       const int k = (j + 1) / 8;
-      EXPECT_NEAR(beta, 0.3 * std::sin(2 * pi * k / 6.0 - 2 * pi * tau), 1e-15);  // Eq. 32
+      EXPECT_NEAR(beta, 0.3 * std::sin(2 * kPi * k / 6.0 - 2 * kPi * tau), 1e-15);  // Eq. 32
     } else {
       EXPECT_EQ(beta, 0.0);
     }
@@ -168,7 +167,7 @@ TEST(BodyShape, RobotDrivesEvery48OverNthActuatorWithEq32) {
 
 TEST(BodyShape, SerpenoidAmplitudeMatchesStruveAndManyActuatorRobot) {
   // Small angles: A/λ → θ_m/(2π) (the sinusoid limit).
-  EXPECT_NEAR(SerpenoidAmplitudeRatio(1e-4) / (1e-4 / (2 * pi)), 1.0, 1e-8);
+  EXPECT_NEAR(SerpenoidAmplitudeRatio(1e-4) / (1e-4 / (2 * kPi)), 1.0, 1e-8);
   // H₀(1) = 0.5686566270482879 (Abramowitz & Stegun Table 12.1), J₀(1) = 0.7651976865579666.
   EXPECT_NEAR(SerpenoidAmplitudeRatio(1.0), 0.5686566270482879 / (4 * 0.7651976865579666), 1e-13);
   EXPECT_NEAR(SerpenoidAngleAmplitude(SerpenoidAmplitudeRatio(0.8)), 0.8, 1e-12);
@@ -205,14 +204,15 @@ TEST(BodyShape, InvalidOptionsNameFieldAndRange) {
   EXPECT_FALSE(o.IsValid(&err));
   EXPECT_EQ(err, "segments (driven actuators) = 49 is outside [1, 48]");
   o = {};
-  o.amplitude_ratio = 3;
+  o.amplitude_ratio = 11;
   try {
     BodyShape s(o);
     FAIL() << "expected grft::Error";
   } catch (const Error& e) {
-    EXPECT_STREQ(e.what(), "amplitude_ratio = 3 is outside [0, 2]");
+    EXPECT_STREQ(e.what(), "amplitude_ratio = 11 is outside [0, 10]");
   }
-  EXPECT_THROW(StringToBodyKind("snake"), Error);
+  EXPECT_THROW(ParseEnum<BodyKind>("snake", "body"), Error);
+  EXPECT_EQ(ParseEnum<BodyKind>("segmented", "body"), BodyKind::SEGMENTED_EQ31);
 }
 
 }  // namespace

@@ -1,15 +1,14 @@
 #include "grft/kinematics/sinusoid.hpp"
+#include "grft/core/units.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <numbers>
 
 #include "grft/core/error.hpp"
 
 namespace grft::kinematics {
 namespace {
-using std::numbers::pi;
 
 TEST(ArcLength, EllipticClosedFormMatchesQuadrature) {
   for (double q : {0.0, 0.01, 0.05, 0.1, 0.2, 0.25, 0.4, 0.8, 2.0}) {
@@ -20,7 +19,7 @@ TEST(ArcLength, EllipticClosedFormMatchesQuadrature) {
 
 TEST(ArcLength, SmallAmplitudeExpansion) {
   // Λ/λ = 1 + a²/4 − 3a⁴/64 + O(a⁶), a = 2πA/λ.
-  const double q = 0.005, a = 2 * pi * q;
+  const double q = 0.005, a = 2 * kPi * q;
   EXPECT_NEAR(ArcLengthPerWavelength(q), 1 + a * a / 4 - 3 * std::pow(a, 4) / 64, 1e-10);
 }
 

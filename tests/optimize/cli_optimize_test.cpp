@@ -67,8 +67,7 @@ TEST(CliOptimize, BadInputIsRejectedBeforeComputing) {
       << r.err;
   r = RunGrft("optimize --law fits/glass-3mm-lp.toml --vars amplitude,periods", dir);
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("variable 'amplitude' is unknown; allowed: amplitude_ratio, periods"),
-            std::string::npos)
+  EXPECT_NE(r.err.find("--vars = 'amplitude': allowed: amplitude_ratio | periods"), std::string::npos)
       << r.err;
   r = RunGrft("optimize --law fits/glass-3mm-lp.toml --bounds amplitude_ratio=0.5:0.1", dir);
   EXPECT_EQ(r.exit_code, 2);
@@ -82,7 +81,7 @@ TEST(CliOptimize, BadInputIsRejectedBeforeComputing) {
       << r.err;
   r = RunGrft("optimize --law fits/glass-3mm-lp.toml --objective fast", dir);
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("objective 'fast' is unknown"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--objective: 'fast': allowed: speed | efficiency"), std::string::npos) << r.err;
   r = RunGrft("optimize --law fits/glass-3mm-lp.toml --plot out.jpg", dir);
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("must end in .png or .svg"), std::string::npos) << r.err;

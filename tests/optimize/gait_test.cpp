@@ -1,11 +1,11 @@
 // Gait optimization (gait.hpp) against independent searches of the models.
 #include <cmath>
-#include <numbers>
 #include <string>
 
 #include <gtest/gtest.h>
 
 #include "grft/core/error.hpp"
+#include "grft/core/units.hpp"
 #include "grft/core/roots.hpp"
 #include "grft/forcelaw/parameter_set.hpp"
 #include "grft/kinematics/sinusoid.hpp"
@@ -14,7 +14,6 @@
 namespace grft::optimize {
 namespace {
 
-using std::numbers::pi;
 
 forcelaw::ParameterSet Load(const std::string& name) {
   return forcelaw::LoadParameterSet(std::string(GRFT_SOURCE_DIR) + "/fits/" + name + ".toml");
@@ -204,7 +203,7 @@ TEST(Gait, TorqueConstraintsAreActiveAndRespected) {
     const double cap = 0.7 * free.metrics.Constraint(kind);
     p.constraints = {{kind, cap}};
     const GaitResult r = OptimizeGait(set.law, p, o);
-    SCOPED_TRACE(ConstraintKindToString(kind));
+    SCOPED_TRACE(std::string(EnumName(kind)));
     ASSERT_TRUE(r.result.IsUsable()) << r.BriefReport();
     EXPECT_TRUE(r.result.constraints[0].active) << r.BriefReport();
     EXPECT_LE(r.metrics.Constraint(kind), cap * (1 + o.feasibility_tol));
@@ -327,11 +326,11 @@ TEST(Gait, BadProblemsGetClearErrors) {
   EXPECT_EQ(ErrorOf([&] { OptimizeGait(set.law, p, Options{}); }),
             "objective cost-of-transport needs actuator power, which only the time-resolved "
             "model computes (model time-resolved)");
-  EXPECT_EQ(ErrorOf([] { StringToVariable("wavelength"); }),
-            "variable 'wavelength' is unknown; allowed: amplitude_ratio, periods, beta0, "
-            "segments, head_scale");
-  EXPECT_EQ(ErrorOf([] { StringToObjective("fastest"); }),
-            "objective 'fastest' is unknown; allowed: speed, efficiency, speed-per-power, "
+  EXPECT_EQ(ErrorOf([] { ParseEnum<Variable>("wavelength", "variable"); }),
+            "variable = 'wavelength': allowed: amplitude_ratio | periods | beta0 | segments | "
+            "head_scale");
+  EXPECT_EQ(ErrorOf([] { ParseEnum<Objective>("fastest", "objective"); }),
+            "objective = 'fastest': allowed: speed | efficiency | speed-per-power | "
             "cost-of-transport");
   p = SpeedOverAmplitude(set, rft::HeadModel::NONE);
   p.constraints = {{ConstraintKind::MAX_LATERAL_EXCURSION, -0.01}};

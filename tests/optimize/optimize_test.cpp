@@ -1,18 +1,17 @@
 // The generic global-then-local optimizer (optimize.hpp) on problems with
 // known answers.
 #include <cmath>
-#include <numbers>
 #include <string>
 
 #include <gtest/gtest.h>
 
 #include "grft/core/error.hpp"
+#include "grft/core/units.hpp"
 #include "grft/optimize/optimize.hpp"
 
 namespace grft::optimize {
 namespace {
 
-using std::numbers::pi;
 
 // Shifted 2-D Rastrigin on [-5.12, 5.12]²:
 //   f(x) = 20 + Σ_i [z_i² − 10 cos(2π z_i)],  z = x − s,
@@ -29,7 +28,7 @@ Problem Rastrigin() {
   p.objective_name = "rastrigin";
   p.evaluate = [](const std::vector<double>& x, Evaluation* e) {
     const double z0 = x[0] - kS0, z1 = x[1] - kS1;
-    e->objective = 20 + z0 * z0 - 10 * std::cos(2 * pi * z0) + z1 * z1 - 10 * std::cos(2 * pi * z1);
+    e->objective = 20 + z0 * z0 - 10 * std::cos(2 * kPi * z0) + z1 * z1 - 10 * std::cos(2 * kPi * z1);
   };
   return p;
 }
@@ -79,7 +78,7 @@ TEST(Optimize, Crs2AndMlslAreSeededAndReproducible) {
     o.seed = 7;
     const Result r1 = Optimize(Rastrigin(), o);
     const Result r2 = Optimize(Rastrigin(), o);
-    EXPECT_EQ(r1.x, r2.x) << GlobalAlgorithmToString(a);
+    EXPECT_EQ(r1.x, r2.x) << EnumName(a);
     EXPECT_EQ(r1.evaluations, r2.evaluations);
     EXPECT_EQ(r1.seed, 7u);
     EXPECT_NEAR(r1.x[0], kS0, 1e-5) << r1.BriefReport();
@@ -188,8 +187,9 @@ TEST(Optimize, BadInputGetsClearErrors) {
   o.local_initial_step = 0.7;
   EXPECT_EQ(ErrorOf([&] { Optimize(Rastrigin(), o); }),
             "Options.local_initial_step = 0.7 is outside (0, 0.5]");
-  EXPECT_EQ(ErrorOf([] { StringToGlobalAlgorithm("simplex"); }),
-            "global algorithm 'simplex' is unknown; allowed: direct-l, crs2, mlsl, none");
+  EXPECT_EQ(ErrorOf([] { ParseEnum<GlobalAlgorithm>("simplex", "global"); }),
+            "global = 'simplex': allowed: direct-l | crs2 | mlsl | none");
+  EXPECT_EQ(ParseEnum<LocalAlgorithm>("cobyla", "local"), LocalAlgorithm::COBYLA);
   // Infeasible: x0² + x1² <= −… cannot be met; a limit that no point meets.
   p = Rastrigin();
   p.constraint_names = {"radius2"};

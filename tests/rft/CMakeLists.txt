@@ -7,3 +7,4 @@ add_grft_test(test_rft_time_resolved SOURCES time_resolved_test.cpp DEPENDS grft
 add_grft_test(test_rft_swim_cli SOURCES swim_cli_test.cpp DEPENDS nlohmann_json::nlohmann_json)
 target_compile_definitions(test_rft_swim_cli PRIVATE GRFT_EXE="$<TARGET_FILE:grft_exe>")
 add_dependencies(test_rft_swim_cli grft_exe)
+add_grft_test(test_rft_swimmer SOURCES swimmer_test.cpp DEPENDS grft::rft)

@@ -2,11 +2,11 @@
 // of the exact asymptotes derived in docs/analytic.md, each against the
 // numerical solve of Eq. 9.
 #include "grft/rft/analytic_regions.hpp"
+#include "grft/core/units.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <numbers>
 #include <string>
 #include <vector>
 
@@ -17,7 +17,6 @@
 namespace grft::rft {
 namespace {
 
-using std::numbers::pi;
 
 const std::vector<std::string> kGranularSets = {"glass-3mm-lp", "glass-3mm-cp", "glass-0.3mm-lp",
                                                 "glass-0.3mm-cp", "plastic-6mm"};
@@ -61,18 +60,18 @@ TEST(StressSolve, AgreesWithRftSolveForShippedLaws) {
 
 TEST(StressSolve, MeanAbsPsiFallsWithAmplitudeAsInFig15Inset) {
   const auto law = BodyStressOf(Load("glass-3mm-lp").law);
-  double prev = pi / 2;
+  double prev = kPi / 2;
   for (double q : {1e-4, 0.01, 0.05, 0.1, 0.2, 0.4, 1.0}) {
     const double m = SolveStress(law, q).mean_abs_psi;
     EXPECT_LT(m, prev) << q;
     prev = m;
   }
-  EXPECT_GT(SolveStress(law, 1e-4).mean_abs_psi, 89.9 * pi / 180);
+  EXPECT_GT(SolveStress(law, 1e-4).mean_abs_psi, 89.9 * kPi / 180);
 }
 
 TEST(AnalyticRegions, FitsRecoverTheCoefficientsOfAPiecewiseLinearLaw) {
   const RegionCoefficients c = Known();
-  const double psi12 = 50 * pi / 180, psi23 = 15 * pi / 180;
+  const double psi12 = 50 * kPi / 180, psi23 = 15 * kPi / 180;
   RegionOptions o;
   o.split = RegionSplit::FIXED_BOTH;
   o.boundary_12_psi = psi12;
@@ -102,7 +101,7 @@ TEST(AnalyticRegions, FitResidualIsTheRmsDistanceToTheForm) {
     return forcelaw::Components<double>{1000 + 300 * std::sin(4 * psi), 0.0};
   };
   RegionCoefficients c;
-  const FitResidual r = FitRegion1(law, 0.0, pi / 2, &c);
+  const FitResidual r = FitRegion1(law, 0.0, kPi / 2, &c);
   EXPECT_NEAR(c.C1_S_perp, 1000, 1e-9);
   EXPECT_NEAR(r.rms_perp_Pa, 300 / std::sqrt(2.0), 1e-9);
 }
@@ -129,7 +128,7 @@ TEST(AnalyticRegions, Region1ExactLawApproachesTheDerivedAsymptote) {
   EXPECT_LT(prev_err, 1e-6);
   // η/(A/λ)² is not constant: it falls like 1/ln(1/(A/λ)), so Eq. 18's
   // constant 2π²(C¹_S⊥/C¹_∥ − 1) is not the limit even for this law.
-  const double k18 = 2 * pi * pi * (c.C1_S_perp / c.C1_par - 1);
+  const double k18 = 2 * kPi * kPi * (c.C1_S_perp / c.C1_par - 1);
   const double r3 = SolveStress(law, 1e-3).wave_efficiency / 1e-6 / k18;
   const double r5 = SolveStress(law, 1e-5).wave_efficiency / 1e-10 / k18;
   // Measured: 0.354, 0.240, 0.183, 0.149 of Eq. 18's constant at
@@ -147,7 +146,7 @@ TEST(AnalyticRegions, Eq18IsTheExactSmallAmplitudeLimitOfTheViscousLaw) {
   Waveform w;
   w.amplitude_ratio = 1e-3;
   const double eta = Solve(law, w, o).wave_efficiency;
-  EXPECT_NEAR(eta / (2 * pi * pi * (2.0 - 1.0) * 1e-6), 1, 1e-4);
+  EXPECT_NEAR(eta / (2 * kPi * kPi * (2.0 - 1.0) * 1e-6), 1, 1e-4);
 }
 
 TEST(AnalyticRegions, ViscousClosedFormMatchesRftSolve) {
@@ -173,7 +172,7 @@ TEST(AnalyticRegions, Region3ExactLawApproachesEq28Limit) {
   // The Eq. 23 form everywhere (ψ₂₃ = π/2): P⊥ = C³_⊥ψ, P∥ = C³_S∥ + C³_∥ψ.
   // η → 1 − C³_S∥/C³_⊥ (Eq. 28 at A/λ → ∞) as A/λ → ∞.
   const RegionCoefficients c = Known();
-  const StressFunction law = PiecewiseLinearLaw(c, pi / 2, pi / 2);
+  const StressFunction law = PiecewiseLinearLaw(c, kPi / 2, kPi / 2);
   const LargeAmplitudeAsymptote l = ComputeLargeAmplitudeAsymptote(law);
   ASSERT_TRUE(l.applicable) << l.reason;
   const double limit = 1 - c.C3_S_par / c.C3_perp;
@@ -244,7 +243,7 @@ TEST(AnalyticRegions, ShippedSetsStayWithinTheirErrorBands) {
         const AnalyticResult r = PredictAnalytic(m, w, b);
         EXPECT_LE(std::fabs(r.wave_efficiency - eta), r.expected_abs_error)
             << name << " A/lambda " << q << " region " << r.region << " "
-            << AnalyticBranchToString(b);
+            << EnumName(b);
       }
     }
   }
@@ -316,7 +315,8 @@ TEST(AnalyticRegions, InvalidInputNamesFieldValueAndRange) {
   }
   RegionCoefficients c;
   EXPECT_THROW(FitRegion2(BodyStressOf(set.law), 1.0, 0.5, &c), Error);
-  EXPECT_THROW(StringToRegionSplit("middle"), Error);
+  EXPECT_THROW(ParseEnum<RegionSplit>("middle", "split"), Error);
+  EXPECT_EQ(EnumName(RegionSplit::FIXED_BOTH), "fixed-both");
 }
 
 }  // namespace

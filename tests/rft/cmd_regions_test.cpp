@@ -48,7 +48,8 @@ TEST(CmdRegions, BadInputExitsTwoNamingTheFlag) {
       << r.out;
   r = Grft("regions --law " + kLaw + " --split middle");
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.out.find("unknown region split 'middle'"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("--split: 'middle': allowed: mean-psi | fixed-psi | fixed-both"), std::string::npos)
+      << r.out;
   r = Grft("regions --law " + kLaw + " --plot out.jpg");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.out.find("must end in .png or .svg"), std::string::npos) << r.out;

@@ -1,10 +1,10 @@
 #include "grft/rft/cycle_averaged.hpp"
+#include "grft/core/units.hpp"
 
 #include <gsl/gsl_sf_ellint.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <numbers>
 #include <string>
 
 #include "grft/core/error.hpp"
@@ -14,7 +14,6 @@
 
 namespace grft::rft {
 namespace {
-using std::numbers::pi;
 
 const std::string kFits = std::string(GRFT_SOURCE_DIR) + "/fits/";
 const char* kGranular[] = {"glass-3mm-lp.toml", "glass-3mm-cp.toml", "plastic-6mm.toml",
@@ -37,12 +36,12 @@ Waveform WaveFor(const forcelaw::ParameterSet& p, double q) {
 //   η = (r − 1) S / (r S + C),
 // the same for lateral and inextensible kinematics.
 double ViscousEta(double r, double q) {
-  const double a = 2 * pi * q;
+  const double a = 2 * kPi * q;
   const double k = a / std::sqrt(1 + a * a);
   const double K = gsl_sf_ellint_Kcomp(k, GSL_PREC_DOUBLE);
   const double E = gsl_sf_ellint_Ecomp(k, GSL_PREC_DOUBLE);
-  const double S = 2 / pi * (std::sqrt(1 + a * a) * E - K / std::sqrt(1 + a * a));
-  const double C = 2 / pi * K / std::sqrt(1 + a * a);
+  const double S = 2 / kPi * (std::sqrt(1 + a * a) * E - K / std::sqrt(1 + a * a));
+  const double C = 2 / kPi * K / std::sqrt(1 + a * a);
   return (r - 1) * S / (r * S + C);
 }
 
@@ -55,7 +54,7 @@ TEST(CycleAveragedRft, ViscousLawMatchesExactClosedForm) {
       const Result r = Solve(p.law, WaveFor(p, q), o);
       ASSERT_EQ(r.status, Status::CONVERGED) << r.message;
       EXPECT_NEAR(r.wave_efficiency / ViscousEta(2.0, q), 1.0, 1e-9)
-          << "A/lambda = " << q << ", " << KinematicsToString(kin);
+          << "A/lambda = " << q << ", " << EnumName(kin);
     }
   }
 }
@@ -66,9 +65,9 @@ TEST(CycleAveragedRft, ViscousLawTendsToGrayHancockAtSmallAmplitude) {
   double prev_dev = 1.0;
   for (double q : {0.02, 0.01, 0.005}) {
     const double eta = Solve(p.law, WaveFor(p, q), Options{}).wave_efficiency;
-    const double gh = 0.5 * (2.0 - 1.0) * std::pow(2 * pi * q, 2);
+    const double gh = 0.5 * (2.0 - 1.0) * std::pow(2 * kPi * q, 2);
     const double dev = std::fabs(eta / gh - 1);
-    EXPECT_LT(dev, 3.0 * std::pow(2 * pi * q, 2));  // next term is O(a²)
+    EXPECT_LT(dev, 3.0 * std::pow(2 * kPi * q, 2));  // next term is O(a²)
     EXPECT_LT(dev, prev_dev / 3.5);                 // and shrinks like q²
     prev_dev = dev;
   }
@@ -212,10 +211,9 @@ TEST(CycleAveragedRft, ThrustScaleModes) {
   const auto p = Load("glass-3mm-lp.toml");
   const Waveform w = WaveFor(p, 0.2);
   Options base, elem, normal, elem_fh, base_fh;
-  elem.thrust_scale = normal.thrust_scale = elem_fh.thrust_scale = 0.5;
-  elem.thrust_scale_mode = elem_fh.thrust_scale_mode = ThrustScaleMode::ELEMENT_FORCE;
-  normal.thrust_scale_mode = ThrustScaleMode::NORMAL_FORCE;
-  EXPECT_EQ(Options{}.thrust_scale_mode, ThrustScaleMode::ELEMENT_FORCE);  // Fig. 15 caption
+  elem.body_force = elem_fh.body_force = {0.5, ThrustScaleMode::ELEMENT_FORCE};
+  normal.body_force = {0.5, ThrustScaleMode::NORMAL_FORCE};
+  EXPECT_EQ(Options{}.body_force.mode, ThrustScaleMode::ELEMENT_FORCE);  // Fig. 15 caption
   elem_fh.head = base_fh.head = HeadModel::FLAT;
   const double e0 = Solve(p.law, w, base).wave_efficiency;
   // Scaling the whole element force without a head changes nothing...
@@ -250,7 +248,16 @@ TEST(CycleAveragedRft, RejectsBadInputWithClearMessages) {
   std::string err;
   EXPECT_FALSE(bad.IsValid(&err));
   EXPECT_EQ(err, "rel_tol = 0.5 is outside [1e-15, 1e-2]");
-  EXPECT_THROW(StringToHeadModel("round"), Error);
+  try {
+    ParseEnum<HeadModel>("round", "head");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), "head = 'round': allowed: none | flat | flat-constant");
+  }
+  bad = Options{};
+  bad.body_force.scale = -1;
+  EXPECT_FALSE(bad.IsValid(&err));
+  EXPECT_EQ(err, "thrust_scale = -1 is outside [0, 1000]");
 }
 
 TEST(CycleAveragedRft, EfficiencyDependsOnPeriodsOnlyThroughTheHead) {

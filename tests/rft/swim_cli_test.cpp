@@ -74,7 +74,8 @@ TEST(SwimCli, BadInputIsRejectedBeforeComputing) {
   EXPECT_NE(r.out.find("periods = 50 is outside [0.05, 20]"), std::string::npos) << r.out;
   r = Exec("swim --law " + Law("glass-3mm-lp") + " --body sinusoid --segments 5");
   EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.out.find("--segments applies to --body segmented or robot"), std::string::npos);
+  EXPECT_NE(r.out.find("segments applies to body segmented or robot, not sinusoid"), std::string::npos)
+      << r.out;
   r = Exec("swim --law " + Law("glass-3mm-lp") + " --plot out.txt");
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.out.find("must end in .png or .svg"), std::string::npos) << r.out;

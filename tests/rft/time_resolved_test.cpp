@@ -3,11 +3,11 @@
 // invariance, the cycle-averaged solver (no-recoil limit), and the
 // small-amplitude theory of a finite viscous swimmer with recoil.
 #include "grft/rft/time_resolved.hpp"
+#include "grft/core/units.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <numbers>
 #include <random>
 
 #include "grft/core/error.hpp"
@@ -21,7 +21,6 @@ namespace {
 using kinematics::BodyKind;
 using kinematics::BodyShape;
 using kinematics::BodyShapeOptions;
-using std::numbers::pi;
 
 forcelaw::ParameterSet Load(const std::string& name) {
   return forcelaw::LoadParameterSet(std::string(GRFT_SOURCE_DIR) + "/fits/" + name + ".toml");
@@ -29,7 +28,7 @@ forcelaw::ParameterSet Load(const std::string& name) {
 
 TEST(ElementLaw, TableMatchesExactLawAndItsDerivative) {
   std::mt19937_64 rng(12345);
-  std::uniform_real_distribution<double> psi_dist(0.0, pi / 2);
+  std::uniform_real_distribution<double> psi_dist(0.0, kPi / 2);
   for (const char* name : {"glass-3mm-lp", "glass-3mm-cp", "plastic-6mm", "glass-0.3mm-lp"}) {
     const auto set = Load(name);
     const ElementLaw table(set.law);
@@ -39,7 +38,7 @@ TEST(ElementLaw, TableMatchesExactLawAndItsDerivative) {
       forcelaw::Components<double> p, dp;
       table.Body(psi, &p, &dp);
       const auto e = set.law.BodyStress(psi, 0.1);
-      const double scale = std::fabs(set.law.BodyStress(pi / 2, 0.1).perp);
+      const double scale = std::fabs(set.law.BodyStress(kPi / 2, 0.1).perp);
       worst = std::max({worst, std::fabs(p.perp - e.perp) / scale, std::fabs(p.par - e.par) / scale});
       const double h = 1e-6;
       const auto ep = set.law.BodyStress(psi + h, 0.1), em = set.law.BodyStress(psi - h, 0.1);
@@ -94,7 +93,7 @@ TEST(Swim, ForceAndTorqueBalanceAtEveryInstantWithTheExactLaw) {
           std::max({std::fabs(b.fx_N), std::fabs(b.fy_N), std::fabs(b.mz_Nm) / (0.5 * so.body_length_m)});
       worst = std::max(worst, res / b.force_scale_N);
     }
-    EXPECT_LT(worst, 1e-10) << c.law << " " << kinematics::BodyKindToString(c.kind);
+    EXPECT_LT(worst, 1e-10) << c.law << " " << EnumName(c.kind);
   }
 }
 
@@ -163,7 +162,7 @@ TEST(Swim, MirrorSymmetryShortcutEqualsTheFullSolve) {
     SwimOptions b = a;
     b.use_symmetry = false;
     const SwimResult ra = Swim(set.law, so, a), rb = Swim(set.law, so, b);
-    const std::string k = kinematics::BodyKindToString(kind);
+    const std::string k(EnumName(kind));
     EXPECT_NEAR(ra.speed_per_cycle, rb.speed_per_cycle, 1e-9 * rb.speed_per_cycle) << k;
     EXPECT_NEAR(ra.yaw_amplitude_deg, rb.yaw_amplitude_deg, 1e-7) << k;
     EXPECT_NEAR(ra.wave_axis_yaw_amplitude_deg, rb.wave_axis_yaw_amplitude_deg, 1e-7) << k;
@@ -302,7 +301,7 @@ TEST(Swim, RecoilLowersEtaBelowTheCycleAveragedValueByAMeasuredAmount) {
 //     U = (C_N/C_L − 1) ⟨∫ ẏ y' dx⟩ / L.
 // Returns U/c divided by (kA)², by Gauss quadrature in x and t.
 double RecoilTheoryEtaOverKA2(double ratio, double xi) {
-  const double L = 2 * pi * xi;  // k = 1, ω = 1, A = 1
+  const double L = 2 * kPi * xi;  // k = 1, ω = 1, A = 1
   const GaussLegendre g(40);
   const int panels = std::max(4, static_cast<int>(std::ceil(4 * xi)));
   auto integrate_x = [&](auto&& f) {
@@ -313,8 +312,8 @@ double RecoilTheoryEtaOverKA2(double ratio, double xi) {
   };
   auto mean_t = [&](auto&& f) {
     double s = 0;
-    for (int p = 0; p < 8; ++p) s += g.Integrate(f, 2 * pi * p / 8, 2 * pi * (p + 1) / 8);
-    return s / (2 * pi);
+    for (int p = 0; p < 8; ++p) s += g.Integrate(f, 2 * kPi * p / 8, 2 * kPi * (p + 1) / 8);
+    return s / (2 * kPi);
   };
   return (ratio - 1) / L * mean_t([&](double t) {
            const double adot = integrate_x([&](double x) { return std::cos(x + t); }) / L;
@@ -331,10 +330,10 @@ double RecoilTheoryEtaOverKA2(double ratio, double xi) {
 TEST(Swim, ViscousSmallAmplitudeMatchesRecoilTheory) {
   // Closed form for integer ξ: η = (r − 1)(kA)²/2 · (1 − 3/(π²ξ²)); the
   // quadrature above reproduces it, and gives non-integer ξ.
-  EXPECT_NEAR(RecoilTheoryEtaOverKA2(2.0, 1.0), 0.5 * (1 - 3 / (pi * pi)), 1e-12);
-  EXPECT_NEAR(RecoilTheoryEtaOverKA2(2.0, 2.0), 0.5 * (1 - 3 / (4 * pi * pi)), 1e-12);
+  EXPECT_NEAR(RecoilTheoryEtaOverKA2(2.0, 1.0), 0.5 * (1 - 3 / (kPi * kPi)), 1e-12);
+  EXPECT_NEAR(RecoilTheoryEtaOverKA2(2.0, 2.0), 0.5 * (1 - 3 / (4 * kPi * kPi)), 1e-12);
   const auto set = Load("viscous-ratio-2");
-  const double q = 0.005, ka = 2 * pi * q;
+  const double q = 0.005, ka = 2 * kPi * q;
   for (double xi : {0.5, 1.0, 1.5, 2.0}) {
     BodyShapeOptions so;
     so.amplitude_ratio = q;

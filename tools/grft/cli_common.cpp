@@ -6,65 +6,35 @@
 
 #include "grft/core/error.hpp"
 #include "grft/core/files.hpp"
+#include "schema_cli.hpp"
 
 namespace grft::cli {
 
-void AddRftFlags(CLI::App* cmd, RftFlags& f) {
-  cmd->add_option("--law", f.law, "parameter set (TOML), e.g. fits/glass-3mm-lp.toml")
-      ->required();
-  cmd->add_option("--periods", f.periods, "xi, wavelengths along the body (default 1)");
-  cmd->add_option("--head", f.head, "head model: none | flat | flat-constant (default none)");
-  cmd->add_option("--head-scale", f.head_scale, "factor on the head-cap forces (default 1)");
-  cmd->add_option("--thrust-scale", f.thrust_scale,
-                  "factor on the body force, 0.5 for transient weakening (default 1)");
-  cmd->add_option("--thrust-scale-mode", f.thrust_scale_mode,
-                  "what --thrust-scale multiplies: element (whole body-element force, default) | normal (P_perp only)");
-  cmd->add_option("--kinematics", f.kinematics,
-                  "lateral (thesis, elements at fixed x) | inextensible (default lateral)");
-  cmd->add_option_function<double>(
-      "--body-length-m",
-      [&f](double v) {
-        f.body_length_m = v;
-        f.body_length_given = true;
-      },
-      "body arc length L in m (default: the parameter set's body)");
-  cmd->add_option_function<double>(
-      "--body-height-m",
-      [&f](double v) {
-        f.body_height_m = v;
-        f.body_height_given = true;
-      },
-      "body height h in m (default: the parameter set's body)");
+void AddRftFlags(CLI::App* cmd, RftFlags& f, const std::set<std::string, std::less<>>& skip) {
+  BindSelection sel;
+  sel.skip = skip;
+  BindFlags(cmd, f, sel);
   cmd->add_flag("--json", f.json, "print JSON instead of a table");
   cmd->add_option("--plot", f.plot, "write a plot (FILE.png or FILE.svg) drawn by gnuplot");
 }
 
-RftSetup MakeRftSetup(const RftFlags& f, double amplitude_ratio) {
-  RftSetup s;
-  RequireInRange(amplitude_ratio, 0.0, 10.0, "--amplitude-ratio");
-  RequireInRange(f.periods, 1e-6, 1000.0, "--periods");
-  RequireInRange(f.head_scale, 0.0, 1000.0, "--head-scale");
-  RequireInRange(f.thrust_scale, 0.0, 1000.0, "--thrust-scale");
-  s.options.head = rft::StringToHeadModel(f.head);
-  s.options.kinematics = rft::StringToKinematics(f.kinematics);
-  s.options.thrust_scale_mode = rft::StringToThrustScaleMode(f.thrust_scale_mode);
-  s.options.head_scale = f.head_scale;
-  s.options.thrust_scale = f.thrust_scale;
-  if (f.body_length_given) RequireInRange(f.body_length_m, 1e-6, 100.0, "--body-length-m");
-  if (f.body_height_given) RequireInRange(f.body_height_m, 1e-6, 100.0, "--body-height-m");
-  s.set = forcelaw::LoadParameterSet(f.law);
-  s.wave.amplitude_ratio = amplitude_ratio;
-  s.wave.periods = f.periods;
-  s.wave.body_length_m = f.body_length_given ? f.body_length_m : s.set.body.length_m;
-  s.wave.body_height_m = f.body_height_given ? f.body_height_m : s.set.body.height_m;
-  if (s.options.head != rft::HeadModel::NONE && !s.set.law.has_head_cap()) {
-    throw Error("--head " + f.head + ": the law in " + f.law + " (" +
-                forcelaw::ModelToString(s.set.law.model()) + ") has no head-cap forces; use --head none");
+void CheckHeadCap(rft::HeadModel head, const forcelaw::ParameterSet& set, const std::string& law_path) {
+  if (head != rft::HeadModel::NONE && !set.law.has_head_cap()) {
+    throw Error("--head " + std::string(EnumName(head)) + ": the law in " + law_path + " (" +
+                forcelaw::ModelToString(set.law.model()) + ") has no head-cap forces; use --head none");
   }
-  std::string err;
-  if (!s.options.IsValid(&err)) throw Error(err);
-  if (!rft::IsValid(s.wave, &err)) throw Error(err);
-  return s;
+}
+
+RftSetup MakeRftSetup(const RftFlags& f, double amplitude_ratio) {
+  RequireInRange(amplitude_ratio, kinematics::kMinAmplitudeRatio, kinematics::kMaxAmplitudeRatio,
+                 "--amplitude-ratio");
+  rft::SwimmerOptions swimmer = f.swimmer;
+  swimmer.amplitude_ratio = amplitude_ratio;
+  const forcelaw::ParameterSet set = forcelaw::LoadParameterSet(f.law);
+  CheckHeadCap(swimmer.head, set, f.law);
+  rft::Options base;
+  base.kinematics = f.kinematics;
+  return rft::MakeCycleAveragedSetup(set, swimmer, base);
 }
 
 nlohmann::json JsonNumber(double v) {
@@ -73,7 +43,7 @@ nlohmann::json JsonNumber(double v) {
 }
 
 nlohmann::json ResultToJson(const rft::Result& r) {
-  return {{"status", rft::StatusToString(r.status)},
+  return {{"status", std::string(EnumName(r.status))},
           {"message", r.message},
           {"wave_efficiency", JsonNumber(r.wave_efficiency)},
           {"speed_per_cycle", JsonNumber(r.speed_per_cycle)},

@@ -2,47 +2,64 @@
 #pragma once
 
 #include <limits>
+#include <set>
 #include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "grft/core/schema.hpp"
+#include "grft/core/schema_json.hpp"
 #include "grft/forcelaw/parameter_set.hpp"
 #include "grft/rft/cycle_averaged.hpp"
+#include "grft/rft/swimmer.hpp"
 
 namespace grft::cli {
 
+/// The parameter-set flag every RFT command takes (--law).
+inline constexpr schema::Spec kLawSpec =
+    schema::Doc("parameter set (TOML), e.g. fits/glass-3mm-lp.toml").Required();
+
+/// The flags of the cycle-averaged commands (predict, sweep): the parameter
+/// set, the shared swimmer (rft/swimmer.hpp) and the element kinematics.
 struct RftFlags {
   std::string law;
-  double periods = 1.0;
-  std::string head = "none";
-  double head_scale = 1.0;
-  double thrust_scale = 1.0;
-  std::string thrust_scale_mode = "element";
-  std::string kinematics = "lateral";
-  double body_length_m = std::numeric_limits<double>::quiet_NaN();
-  double body_height_m = std::numeric_limits<double>::quiet_NaN();
-  bool body_length_given = false;
-  bool body_height_given = false;
+  rft::SwimmerOptions swimmer;
+  rft::Kinematics kinematics = rft::Kinematics::LATERAL;
   bool json = false;
   std::string plot;
+
+  template <class Archive>
+  void Describe(Archive& a) {
+    a.Visit("law", law, kLawSpec);
+    swimmer.Describe(a);
+    a.Visit("kinematics", kinematics,
+            schema::Doc("element velocities: lateral (the thesis, elements at fixed x) | "
+                        "inextensible (material points slide along the curve)"));
+  }
 };
 
-/// Adds --law, --periods, --head, --head-scale, --thrust-scale,
-/// --thrust-scale-mode, --kinematics, --body-length-m, --body-height-m,
-/// --json, --plot.
-void AddRftFlags(CLI::App* cmd, RftFlags& f);
+/// Binds RftFlags' declared fields (less `skip`) and --json, --plot.
+void AddRftFlags(CLI::App* cmd, RftFlags& f, const std::set<std::string, std::less<>>& skip = {});
 
-struct RftSetup {
-  forcelaw::ParameterSet set;
-  rft::Waveform wave;
-  rft::Options options;
-};
+/// The cycle-averaged inputs of a command (rft::MakeCycleAveragedSetup).
+using RftSetup = rft::CycleAveragedSetup;
 
-/// Loads the law and builds waveform and options; throws grft::Error naming
-/// the flag for any bad value. amplitude_ratio is range-checked here.
+/// Loads the law and builds waveform and options at A/λ = amplitude_ratio;
+/// throws grft::Error naming the flag for any bad value.
 RftSetup MakeRftSetup(const RftFlags& f, double amplitude_ratio);
+
+/// Refuses a head model the law has no cap for, naming the flags:
+/// "--head flat: the law in FILE (eq10) has no head-cap forces; use --head none".
+void CheckHeadCap(rft::HeadModel head, const forcelaw::ParameterSet& set, const std::string& law_path);
+
+/// The record of the options used, from a declared struct (schema::ToJson),
+/// for the "options" key of every JSON result.
+template <class S>
+nlohmann::json OptionsJson(const S& s) {
+  return schema::ToJson(s);
+}
 
 /// A number for JSON output: the value when finite, null otherwise (JSON has
 /// no NaN or infinity).

@@ -5,7 +5,6 @@
 #include <iostream>
 #include <map>
 #include <memory>
-#include <numbers>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -14,47 +13,91 @@
 #include "commands.hpp"
 #include "grft/core/error.hpp"
 #include "grft/core/files.hpp"
+#include "grft/core/units.hpp"
 #include "grft/forcelaw/parameter_set.hpp"
 #include "grft/optimize/gait.hpp"
 #include "plot.hpp"
+#include "schema_cli.hpp"
 
 namespace grft::cli {
 
 namespace {
-using std::numbers::pi;
 namespace opt = grft::optimize;
+
+// The --constraint names: the SI kinds in the CLI's units (degrees for the
+// joint angle).
+inline constexpr EnumTable<opt::ConstraintKind, 4> kCliConstraintNames{
+    {{{opt::ConstraintKind::MAX_JOINT_ANGLE, "max_joint_angle_deg"},
+      {opt::ConstraintKind::MAX_RMS_TORQUE, "max_rms_torque_Nm"},
+      {opt::ConstraintKind::MAX_PEAK_TORQUE, "max_peak_torque_Nm"},
+      {opt::ConstraintKind::MAX_LATERAL_EXCURSION, "max_lateral_excursion_m"}}}};
+
+void DefaultBounds(opt::Variable v, kinematics::BodyKind body, int robot_elements, double* lo,
+                   double* hi);
+
+// "amplitude_ratio=0.05:0.6, periods=0.5:2, ..." from DefaultBounds.
+const std::string& DefaultBoundsText() {
+  static const std::string text = [] {
+    std::string t;
+    for (const auto& row : opt::kVariableNames.rows) {
+      double lo = 0, hi = 0;
+      DefaultBounds(row.value, kinematics::BodyKind::SINUSOID, 49, &lo, &hi);
+      t += (t.empty() ? "" : ", ") + std::string(row.name) + "=" + FormatNumber(lo) + ":" + FormatNumber(hi);
+    }
+    return "NAME=LO:HI,... (defaults " + t + "; robot segments=1:24)";
+  }();
+  return text;
+}
+
+const std::string& VarsDoc() {
+  static const std::string text =
+      "decision variables, comma-separated: " + EnumAllowed<opt::Variable>() + " (beta0 in rad)";
+  return text;
+}
 
 struct OptimizeFlags {
   std::string law;
-  std::string objective = "speed";
+  opt::Objective objective = opt::Objective::SPEED;
   std::string vars = "amplitude_ratio";
   std::string bounds;
-  std::vector<std::string> constraints;
-  std::string model = "cycle-averaged";
-  std::string head = "none";
-  double head_scale = 1.0;
-  double thrust_scale = 1.0;
-  double amplitude_ratio = 0.2;
-  double periods = 1.0;
-  int segments = -1;
-  std::string body = "sinusoid";
-  int elements = 40;
-  int robot_elements = 49;
-  int steps = 40;
-  double frequency_hz = 1.0;
-  double body_length_m = std::nan("");
-  double body_height_m = std::nan("");
-  std::string global = "direct-l";
-  std::string local = "auto";
-  int max_evaluations = -1;
+  std::vector<std::string> constraints;  // --constraint, repeatable (not a declared field)
+  opt::Model model = opt::Model::CYCLE_AVERAGED;
+  rft::SwimmerOptions swimmer;
+  rft::TimeResolvedSettings body;
+  opt::GlobalAlgorithm global = opt::GlobalAlgorithm::DIRECT_L;
+  opt::LocalAlgorithm local = opt::LocalAlgorithm::AUTO;
+  std::optional<double> max_evaluations;
   int local_max_evaluations = 300;
-  unsigned long long seed = 1;
+  std::uint64_t seed = 1;
   bool json = false;
   std::string plot;
   std::string plot_grid = "";
   std::string landscape_csv;
-};
 
+  OptimizeFlags() {
+    // An optimization runs the time-resolved model hundreds of times: fewer
+    // force points and steps than grft swim (docs/cli.md, "Defaults").
+    body.elements = 40;
+    body.steps_per_cycle = 40;
+  }
+
+  template <class Archive>
+  void Describe(Archive& a) {
+    a.Visit("law", law, kLawSpec);
+    a.Visit("objective", objective, schema::Doc("what to optimize"));
+    a.Visit("vars", vars, schema::Doc(VarsDoc()));
+    a.Visit("bounds", bounds, schema::Doc(DefaultBoundsText()));
+    a.Visit("model", model, schema::Doc("RFT model"));
+    swimmer.Describe(a);
+    body.Describe(a);
+    a.Visit("global", global, schema::Doc("global phase (NLopt)"));
+    a.Visit("local", local, schema::Doc("local polish (NLopt; auto: BOBYQA, COBYLA with constraints)"));
+    a.Visit("max_evaluations", max_evaluations,
+            schema::Doc("global evaluation budget").Range(1, 1e7).DefaultDoc("60 per variable"));
+    a.Visit("local_max_evaluations", local_max_evaluations, schema::Doc("local budget").Range(1, 1e7));
+    a.Visit("seed", seed, schema::Doc("seed for crs2/mlsl"));
+  }
+};
 
 double ParseNumber(const std::string& s, const std::string& what) {
   double v = 0;
@@ -74,8 +117,8 @@ std::vector<std::string> Split(const std::string& s, char sep) {
 }
 
 // Default search ranges per variable.
-void DefaultBounds(opt::Variable v, opt::Model, kinematics::BodyKind body, int robot_elements,
-                   double* lo, double* hi) {
+void DefaultBounds(opt::Variable v, kinematics::BodyKind body, int robot_elements, double* lo,
+                   double* hi) {
   switch (v) {
     case opt::Variable::AMPLITUDE_RATIO: *lo = 0.05; *hi = 0.6; return;
     case opt::Variable::PERIODS: *lo = 0.5; *hi = 2.0; return;
@@ -100,20 +143,8 @@ CliConstraint ParseConstraint(const std::string& spec) {
     throw Error("--constraint '" + spec + "': expected NAME=VALUE, e.g. max_joint_angle_deg=60");
   const std::string name = spec.substr(0, eq);
   const double v = ParseNumber(spec.substr(eq + 1), "--constraint " + name);
-  CliConstraint c{name, v, {}};
-  if (name == "max_joint_angle_deg") {
-    c.c = {opt::ConstraintKind::MAX_JOINT_ANGLE, v * pi / 180};
-  } else if (name == "max_rms_torque_Nm") {
-    c.c = {opt::ConstraintKind::MAX_RMS_TORQUE, v};
-  } else if (name == "max_peak_torque_Nm") {
-    c.c = {opt::ConstraintKind::MAX_PEAK_TORQUE, v};
-  } else if (name == "max_lateral_excursion_m") {
-    c.c = {opt::ConstraintKind::MAX_LATERAL_EXCURSION, v};
-  } else {
-    throw Error("--constraint '" + spec + "': unknown constraint '" + name +
-                "'; allowed: max_joint_angle_deg, max_rms_torque_Nm, max_peak_torque_Nm, "
-                "max_lateral_excursion_m");
-  }
+  CliConstraint c{name, v, {kCliConstraintNames.Parse(name, "--constraint"), v}};
+  if (c.c.kind == opt::ConstraintKind::MAX_JOINT_ANGLE) c.c.limit = v * kPi / 180;
   if (!(v > 0))
     throw Error("--constraint " + name + "=" + FormatNumber(v) +
                 " is infeasible: the limit must be > 0");
@@ -128,7 +159,7 @@ std::string Fmt(double v, int precision = 6) {
 }
 
 double ToCliUnits(const CliConstraint& c, double si) {
-  return c.c.kind == opt::ConstraintKind::MAX_JOINT_ANGLE ? si * 180 / pi : si;
+  return c.c.kind == opt::ConstraintKind::MAX_JOINT_ANGLE ? RadToDeg(si) : si;
 }
 
 void PlotLandscape(const std::string& path, const std::string& csv, const std::string& title,
@@ -196,7 +227,7 @@ void RunOptimize(const OptimizeFlags& f) {
   if (!f.plot.empty()) CheckPlotPath(f.plot);
   int nq = 0, nxi = 0;
   opt::GaitProblem p;
-  p.model = opt::StringToModel(f.model);
+  p.model = f.model;
   if (f.plot_grid.empty()) {
     nq = p.model == opt::Model::TIME_RESOLVED ? 23 : 56;
     nxi = p.model == opt::Model::TIME_RESOLVED ? 16 : 31;
@@ -208,34 +239,23 @@ void RunOptimize(const OptimizeFlags& f) {
     if (nq < 2 || nq > 1000 || nxi < 2 || nxi > 1000)
       throw Error("--plot-grid " + f.plot_grid + ": each count must be in [2, 1000]");
   }
-  p.objective = opt::StringToObjective(f.objective);
-  p.head = rft::StringToHeadModel(f.head);
-  p.body = kinematics::StringToBodyKind(f.body);
-  p.thrust_scale = f.thrust_scale;
-  p.elements = f.elements;
-  p.robot_elements = f.robot_elements;
-  p.steps_per_cycle = f.steps;
-  p.frequency_hz = f.frequency_hz;
-  p.fixed.amplitude_ratio = f.amplitude_ratio;
-  p.fixed.periods = f.periods;
-  p.fixed.head_scale = f.head_scale;
-  p.fixed.segments = f.segments > 0 ? f.segments : (p.body == kinematics::BodyKind::ROBOT_EQ32 ? 7 : 12);
+  p.objective = f.objective;
   const auto names = Split(f.vars, ',');
-  if (names.empty()) throw Error("--vars: give at least one of amplitude_ratio, periods, beta0, segments, head_scale");
+  if (names.empty()) throw Error("--vars: give at least one of " + EnumAllowed<opt::Variable>());
   std::map<std::string, std::pair<double, double>> given;
   for (const std::string& item : Split(f.bounds, ',')) {
     const auto eq = item.find('='), colon = item.find(':');
     if (eq == std::string::npos || colon == std::string::npos || colon < eq)
       throw Error("--bounds '" + item + "': expected NAME=LO:HI, e.g. amplitude_ratio=0.05:0.6");
     const std::string name = item.substr(0, eq);
-    opt::StringToVariable(name);  // names the allowed values
+    ParseEnum<opt::Variable>(name, "--bounds");  // names the allowed values
     given[name] = {ParseNumber(item.substr(eq + 1, colon - eq - 1), "--bounds " + name),
                    ParseNumber(item.substr(colon + 1), "--bounds " + name)};
   }
   for (const std::string& n : names) {
     opt::VariableBound b;
-    b.variable = opt::StringToVariable(n);
-    DefaultBounds(b.variable, p.model, p.body, p.robot_elements, &b.lower, &b.upper);
+    b.variable = ParseEnum<opt::Variable>(n, "--vars");
+    DefaultBounds(b.variable, f.body.body, f.body.robot_elements, &b.lower, &b.upper);
     if (auto it = given.find(n); it != given.end()) {
       b.lower = it->second.first;
       b.upper = it->second.second;
@@ -251,48 +271,52 @@ void RunOptimize(const OptimizeFlags& f) {
       cons.push_back(ParseConstraint(item));
       p.constraints.push_back(cons.back().c);
     }
+  if (f.max_evaluations && *f.max_evaluations != std::floor(*f.max_evaluations))
+    throw Error("--max-evaluations = " + FormatNumber(*f.max_evaluations) + " is not an integer");
   const forcelaw::ParameterSet set = forcelaw::LoadParameterSet(f.law);
-  p.body_length_m = std::isnan(f.body_length_m) ? set.body.length_m : f.body_length_m;
-  p.body_height_m = std::isnan(f.body_height_m) ? set.body.height_m : f.body_height_m;
+  CheckHeadCap(f.swimmer.head, set, f.law);
+  opt::SetSwimmer(f.swimmer, f.body, set.body, &p);
   std::string err;
   if (!p.IsValid(&err)) throw Error(err);
   opt::Options o;
-  o.global_algorithm = opt::StringToGlobalAlgorithm(f.global);
-  o.local_algorithm = opt::StringToLocalAlgorithm(f.local);
-  o.global_max_evaluations =
-      f.max_evaluations > 0 ? f.max_evaluations : static_cast<int>(60 * p.variables.size());
+  o.global_algorithm = f.global;
+  o.local_algorithm = f.local;
+  o.global_max_evaluations = f.max_evaluations ? static_cast<int>(*f.max_evaluations)
+                                               : static_cast<int>(60 * p.variables.size());
   o.local_max_evaluations = f.local_max_evaluations;
   if (p.model == opt::Model::TIME_RESOLVED) o.local_xtol = 1e-5;
   o.seed = f.seed;
   if (!o.IsValid(&err)) throw Error(err);
+  const std::string model(EnumName(p.model)), objective(EnumName(p.objective)),
+      head(EnumName(p.head)), body(EnumName(p.body));
 
   const opt::GaitResult r = opt::OptimizeGait(set.law, p, o);
   const opt::Result& res = r.result;
 
   if (!f.plot.empty() || !f.landscape_csv.empty()) {
     std::ostringstream t;
-    t << set.name << ", " << f.model;
+    t << set.name << ", " << model;
     if (p.model == opt::Model::TIME_RESOLVED) {
-      t << ", " << f.body;
+      t << ", " << body;
       if (p.body != kinematics::BodyKind::SINUSOID) t << " N = " << r.optimum.segments;
     }
-    t << ", head " << f.head << ": " << f.objective;
+    t << ", head " << head << ": " << objective;
     for (const auto& c : cons) t << ", " << c.flag_name << " <= " << Fmt(c.flag_value);
     PlotLandscape(f.plot, f.landscape_csv, t.str(), set.law, p, r, nq, nxi);
   }
   const std::string qty = opt::ObjectiveQuantity(p.objective);
   if (f.json) {
     nlohmann::json j;
-    j["status"] = opt::StatusToString(res.status);
+    j["status"] = std::string(EnumName(res.status));
     j["message"] = res.message;
     j["law"] = f.law;
-    j["model"] = f.model;
-    j["objective"] = f.objective;
+    j["model"] = model;
+    j["objective"] = objective;
     j["objective_quantity"] = qty;
     j["objective_value"] = JsonNumber(res.objective);
-    j["sense"] = opt::ObjectiveSense(p.objective) == opt::Sense::MAXIMIZE ? "maximize" : "minimize";
-    j["head"] = f.head;
-    j["body"] = p.model == opt::Model::TIME_RESOLVED ? nlohmann::json(f.body) : nlohmann::json(nullptr);
+    j["sense"] = std::string(EnumName(opt::ObjectiveSense(p.objective)));
+    j["head"] = head;
+    j["body"] = p.model == opt::Model::TIME_RESOLVED ? nlohmann::json(body) : nlohmann::json(nullptr);
     j["body_length_m"] = p.body_length_m;
     j["body_height_m"] = p.body_height_m;
     nlohmann::json vars = nlohmann::json::object(), bounds = nlohmann::json::object();
@@ -317,7 +341,7 @@ void RunOptimize(const OptimizeFlags& f) {
                     {"actuator_power_W", JsonNumber(m.actuator_power_W)},
                     {"cost_of_transport_J_per_m", JsonNumber(m.cost_of_transport_J_per_m)},
                     {"speed_per_power_m_per_J", JsonNumber(m.speed_per_power_m_per_J)},
-                    {"max_joint_angle_deg", JsonNumber(m.max_joint_angle_rad * 180 / pi)},
+                    {"max_joint_angle_deg", JsonNumber(RadToDeg(m.max_joint_angle_rad))},
                     {"max_rms_torque_Nm", JsonNumber(m.max_rms_torque_Nm)},
                     {"max_peak_torque_Nm", JsonNumber(m.max_peak_torque_Nm)},
                     {"max_lateral_excursion_m", JsonNumber(m.max_lateral_excursion_m)},
@@ -352,7 +376,7 @@ void RunOptimize(const OptimizeFlags& f) {
       nlohmann::json x = nlohmann::json::object();
       for (std::size_t i = 0; i < s.x.size(); ++i) x[res.variable_names[i]] = s.x[i];
       path.push_back({{"evaluation", s.evaluation},
-                      {"phase", opt::PhaseToString(s.phase)},
+                      {"phase", std::string(EnumName(s.phase))},
                       {"objective", s.objective},
                       {"x", x}});
     }
@@ -362,14 +386,21 @@ void RunOptimize(const OptimizeFlags& f) {
       trials.push_back({{"segments", t.segments}, {"objective", JsonNumber(t.objective)}, {"feasible", t.feasible}});
     j["segment_trials"] = trials;
     if (!f.plot.empty()) j["plot"] = f.plot;
+    OptimizeFlags used = f;
+    used.swimmer = f.swimmer.Resolved(set.body);
+    if (p.body != kinematics::BodyKind::SINUSOID) used.body.segments = p.fixed.segments;
+    used.max_evaluations = o.global_max_evaluations;
+    j["options"] = OptionsJson(used);
+    j["options"].erase("joint_amplitude_deg");  // not a flag here
+    j["options"]["constraint"] = f.constraints;
     std::cout << j.dump(2) << "\n";
   } else {
     std::ostringstream os;
     os << "law                  " << f.law << " (" << set.name << ")\n"
-       << "model                " << f.model << ", head " << f.head;
-    if (p.model == opt::Model::TIME_RESOLVED) os << ", body " << f.body;
+       << "model                " << model << ", head " << head;
+    if (p.model == opt::Model::TIME_RESOLVED) os << ", body " << body;
     os << ", L = " << p.body_length_m << " m\n"
-       << "objective            " << f.objective << " ("
+       << "objective            " << objective << " ("
        << (opt::ObjectiveSense(p.objective) == opt::Sense::MAXIMIZE ? "maximize " : "minimize ")
        << qty << ")\n"
        << "optimum             ";
@@ -390,7 +421,7 @@ void RunOptimize(const OptimizeFlags& f) {
          << ": " << Fmt(ToCliUnits(cons[i], c.value)) << (c.active ? " (active)" : " (inactive)")
          << (c.satisfied ? "" : " VIOLATED") << "\n";
     }
-    os << "status               " << opt::StatusToString(res.status) << " (" << res.message << ")\n"
+    os << "status               " << EnumName(res.status) << " (" << res.message << ")\n"
        << "evaluations          " << res.evaluations << " (" << res.global_algorithm << " "
        << res.global_evaluations << " " << res.global_nlopt_status_string << ", "
        << res.local_algorithm << " " << res.local_evaluations << " "
@@ -404,41 +435,12 @@ void AddOptimizeCommand(CLI::App& app) {
   auto f = std::make_shared<OptimizeFlags>();
   CLI::App* cmd = app.add_subcommand(
       "optimize", "gait optimization (NLopt, global then local) over A/lambda, xi, beta0, N, head scale");
-  cmd->add_option("--law", f->law, "parameter set (TOML), e.g. fits/glass-3mm-lp.toml")->required();
-  cmd->add_option("--objective", f->objective,
-                  "speed | efficiency | speed-per-power | cost-of-transport (default speed)");
-  cmd->add_option("--vars", f->vars,
-                  "decision variables, comma-separated: amplitude_ratio, periods, beta0 [rad], "
-                  "segments, head_scale (default amplitude_ratio)");
-  cmd->add_option("--bounds", f->bounds,
-                  "NAME=LO:HI,... (defaults amplitude_ratio=0.05:0.6, periods=0.5:2, "
-                  "beta0=0.05:1, segments=2:16, head_scale=0:1)");
+  BindSelection sel;
+  sel.skip = {"joint_amplitude_deg"};  // the robot's beta0 is a variable here (--vars beta0)
+  BindFlags(cmd, *f, sel);
   cmd->add_option("--constraint", f->constraints,
-                  "NAME=LIMIT, repeatable or comma-separated: max_joint_angle_deg, "
-                  "max_rms_torque_Nm, max_peak_torque_Nm, max_lateral_excursion_m");
-  cmd->add_option("--model", f->model, "cycle-averaged | time-resolved (default cycle-averaged)");
-  cmd->add_option("--head", f->head, "none | flat (default none)");
-  cmd->add_option("--head-scale", f->head_scale, "fixed head-cap factor (default 1)");
-  cmd->add_option("--thrust-scale", f->thrust_scale, "factor on the body thrust (default 1)");
-  cmd->add_option("--amplitude-ratio", f->amplitude_ratio, "fixed A/lambda when not a variable (default 0.2)");
-  cmd->add_option("--periods", f->periods, "fixed xi when not a variable (default 1)");
-  cmd->add_option("--segments", f->segments, "fixed N when not a variable (segmented 12, robot 7)")
-      ->check(CLI::Range(1, 1000));
-  cmd->add_option("--body", f->body, "time-resolved body: sinusoid | segmented | robot (default sinusoid)");
-  cmd->add_option("--elements", f->elements, "time-resolved force points (default 40)");
-  cmd->add_option("--robot-elements", f->robot_elements, "robot elements (default 49)");
-  cmd->add_option("--steps-per-cycle", f->steps, "time-resolved steps per cycle (default 40)");
-  cmd->add_option("--frequency-hz", f->frequency_hz, "undulation frequency (default 1)");
-  cmd->add_option("--body-length-m", f->body_length_m, "fixed L in m (default: the parameter set's)");
-  cmd->add_option("--body-height-m", f->body_height_m, "h in m (default: the parameter set's)");
-  cmd->add_option("--global", f->global, "direct-l | crs2 | mlsl | none (default direct-l)");
-  cmd->add_option("--local", f->local, "auto | bobyqa | cobyla | none (default auto)");
-  cmd->add_option("--max-evaluations", f->max_evaluations,
-                  "global evaluation budget (default 60 per variable)")
-      ->check(CLI::Range(1, 10000000));
-  cmd->add_option("--local-max-evaluations", f->local_max_evaluations, "local budget (default 300)")
-      ->check(CLI::Range(1, 10000000));
-  cmd->add_option("--seed", f->seed, "seed for crs2/mlsl (default 1)");
+                  "NAME=LIMIT, repeatable or comma-separated: " +
+                      kCliConstraintNames.Allowed());
   cmd->add_flag("--json", f->json, "print JSON instead of a table");
   cmd->add_option("--plot", f->plot, "landscape heat map over A/lambda and xi (FILE.png|svg)");
   cmd->add_option("--landscape-csv", f->landscape_csv,

@@ -10,36 +10,62 @@
 #include "grft/core/error.hpp"
 #include "grft/rft/analytic_regions.hpp"
 #include "plot.hpp"
+#include "schema_cli.hpp"
 #include "uncertainty.hpp"
 
 namespace grft::cli {
 
 namespace {
+enum class Method { NUMERICAL, ANALYTIC };
+inline constexpr EnumTable<Method, 2> kMethodNames{
+    {{{Method::NUMERICAL, "numerical"}, {Method::ANALYTIC, "analytic"}}}};
+constexpr const auto& EnumNames(Method) { return kMethodNames; }
+
 struct PredictFlags {
   RftFlags rft;
-  double amplitude_ratio = 0.2;
-  std::string method = "numerical";
-  std::string branch = "best";
+  Method method = Method::NUMERICAL;
+  rft::AnalyticBranch branch = rft::AnalyticBranch::BEST;
   bool uncertainty = false;
   int uncertainty_mc = 0;
   std::uint64_t seed = 1;
+
+  template <class Archive>
+  void Describe(Archive& a) {
+    rft.Describe(a);
+    a.Visit("method", method,
+            schema::Doc("numerical (Eq. 9) | analytic (region formulas, Eq. 15-28)"));
+    a.Visit("analytic_branch", branch,
+            schema::Doc("with --method analytic: best (asymptotes where sharper) | printed"));
+    a.Visit("uncertainty", uncertainty,
+            schema::Doc("standard error of eta from the set's [covariance] (linearised; see docs/fit.md)"));
+    a.Visit("uncertainty_mc", uncertainty_mc,
+            schema::Doc("with --uncertainty: also N Monte Carlo samples of the parameters").Range(0, 1000000));
+    a.Visit("seed", seed, schema::Doc("seed of the Monte Carlo sampling"));
+  }
 };
+
+// The options used, with the set's body filled in.
+nlohmann::json Used(const PredictFlags& f, const RftSetup& s) {
+  PredictFlags used = f;
+  used.rft.swimmer = f.rft.swimmer.Resolved(s.set.body);
+  return OptionsJson(used);
+}
 
 // --method analytic: the region formulas of Sec. 2.5 (docs/analytic.md).
 void RunAnalytic(const PredictFlags& f, const RftSetup& s) {
   if (s.options.head != rft::HeadModel::NONE || s.options.kinematics != rft::Kinematics::LATERAL ||
-      s.options.thrust_scale != 1.0) {
+      s.options.body_force.scale != 1.0) {
     throw Error("--method analytic supports --head none, --kinematics lateral and "
                 "--thrust-scale 1 only (the setting of Sec. 2.5)");
   }
   if (!f.rft.plot.empty()) throw Error("--plot is not available with --method analytic");
   rft::AnalyticOptions ao;
-  ao.branch = rft::StringToAnalyticBranch(f.branch);
+  ao.branch = f.branch;
   const rft::AnalyticResult a = rft::PredictAnalytic(s.set.law, s.wave, ao);
   if (a.status != rft::RegionStatus::OK) throw Error(a.message);
   if (f.rft.json) {
     nlohmann::json j{{"method", "analytic"},
-                     {"branch", f.branch},
+                     {"branch", std::string(EnumName(f.branch))},
                      {"law", f.rft.law},
                      {"amplitude_ratio", s.wave.amplitude_ratio},
                      {"periods", s.wave.periods},
@@ -49,13 +75,14 @@ void RunAnalytic(const PredictFlags& f, const RftSetup& s) {
                      {"expected_abs_error", JsonNumber(a.expected_abs_error)},
                      {"speed_per_cycle", JsonNumber(a.speed_per_cycle)},
                      {"message", a.message}};
+    j["options"] = Used(f, s);
     std::cout << j.dump(2) << "\n";
     return;
   }
   std::ostringstream os;
   os.precision(6);
   os << "law                       " << f.rft.law << " (" << s.set.name << ")\n"
-     << "method                    analytic, " << f.branch << " branch: " << a.formula
+     << "method                    analytic, " << EnumName(f.branch) << " branch: " << a.formula
      << " (region " << a.region << ")\n"
      << "waveform                  A/lambda = " << s.wave.amplitude_ratio << "\n"
      << "wave efficiency eta       " << a.wave_efficiency;
@@ -68,16 +95,11 @@ void RunAnalytic(const PredictFlags& f, const RftSetup& s) {
 
 void RunPredict(const PredictFlags& f) {
   if (!f.rft.plot.empty()) CheckPlotPath(f.rft.plot);
-  if (f.method != "numerical" && f.method != "analytic")
-    throw Error("--method " + f.method + ": unknown (allowed: numerical, analytic)");
-  const RftSetup s = MakeRftSetup(f.rft, f.amplitude_ratio);
-  if (f.method == "analytic") {
+  const RftSetup s = MakeRftSetup(f.rft, f.rft.swimmer.amplitude_ratio);
+  if (f.method == Method::ANALYTIC) {
     RunAnalytic(f, s);
     return;
   }
-  if (f.uncertainty_mc < 0 || f.uncertainty_mc > 1000000)
-    throw Error("--uncertainty-mc = " + std::to_string(f.uncertainty_mc) +
-                " is outside [0, 1000000]");
   if (f.uncertainty_mc > 0 && !f.uncertainty)
     throw Error("--uncertainty-mc needs --uncertainty");
   const rft::Result r = rft::Solve(s.set.law, s.wave, s.options);
@@ -88,8 +110,9 @@ void RunPredict(const PredictFlags& f) {
     for (int i = 0; i <= 60; ++i) ratios.push_back(0.01 * i);
     const auto curve = SweepAmplitude(s, ratios);
     PlotEfficiencyAndSpeed(f.rft.plot,
-                           s.set.name + " (" + f.rft.head + " head): eta and speed per cycle",
-                           ratios, curve, f.amplitude_ratio, &r);
+                           s.set.name + " (" + std::string(EnumName(s.options.head)) +
+                               " head): eta and speed per cycle",
+                           ratios, curve, s.wave.amplitude_ratio, &r);
   }
   if (f.rft.json) {
     nlohmann::json j = ResultToJson(r);
@@ -99,13 +122,14 @@ void RunPredict(const PredictFlags& f) {
     j["periods"] = s.wave.periods;
     j["body_length_m"] = s.wave.body_length_m;
     j["body_height_m"] = s.wave.body_height_m;
-    j["head"] = f.rft.head;
+    j["head"] = std::string(EnumName(s.options.head));
     j["head_scale"] = s.options.head_scale;
-    j["thrust_scale"] = s.options.thrust_scale;
-    j["thrust_scale_mode"] = f.rft.thrust_scale_mode;
-    j["kinematics"] = f.rft.kinematics;
+    j["thrust_scale"] = s.options.body_force.scale;
+    j["thrust_scale_mode"] = std::string(EnumName(s.options.body_force.mode));
+    j["kinematics"] = std::string(EnumName(s.options.kinematics));
     if (!f.rft.plot.empty()) j["plot"] = f.rft.plot;
     if (u) AddUncertaintyJson(*u, &j);
+    j["options"] = Used(f, s);
     std::cout << j.dump(2) << "\n";
   } else {
     std::ostringstream os;
@@ -114,9 +138,11 @@ void RunPredict(const PredictFlags& f) {
        << forcelaw::ModelToString(s.set.law.model()) << ")\n"
        << "waveform                  A/lambda = " << s.wave.amplitude_ratio
        << ", xi = " << s.wave.periods << ", L = " << s.wave.body_length_m
-       << " m, h = " << s.wave.body_height_m << " m, " << f.rft.kinematics << " kinematics\n"
-       << "head                      " << f.rft.head << " (scale " << s.options.head_scale
-       << "), thrust scale " << s.options.thrust_scale << " (" << f.rft.thrust_scale_mode << ")\n"
+       << " m, h = " << s.wave.body_height_m << " m, " << EnumName(s.options.kinematics)
+       << " kinematics\n"
+       << "head                      " << EnumName(s.options.head) << " (scale "
+       << s.options.head_scale << "), thrust scale " << s.options.body_force.scale << " ("
+       << EnumName(s.options.body_force.mode) << ")\n"
        << "wave efficiency eta       " << r.wave_efficiency << "\n"
        << "speed per cycle           " << r.speed_per_cycle << " body lengths per cycle\n"
        << "lambda / L                " << r.wavelength_over_length << "  (lambda = "
@@ -124,7 +150,7 @@ void RunPredict(const PredictFlags& f) {
        << "mean thrust               " << r.thrust_N << " N\n"
        << "mean body drag            " << r.body_drag_N << " N\n"
        << "mean head force           " << r.head_force_N << " N\n"
-       << "status                    " << rft::StatusToString(r.status) << " (" << r.message
+       << "status                    " << EnumName(r.status) << " (" << r.message
        << ")\n";
     if (u) os << UncertaintyText(*u);
     if (!f.rft.plot.empty()) os << "plot                      " << f.rft.plot << "\n";
@@ -138,17 +164,9 @@ void AddPredictCommand(CLI::App& app) {
   auto f = std::make_shared<PredictFlags>();
   CLI::App* cmd = app.add_subcommand(
       "predict", "wave efficiency and speed per cycle of one waveform (cycle-averaged RFT, Eq. 9)");
-  AddRftFlags(cmd, f->rft);
-  cmd->add_option("--amplitude-ratio", f->amplitude_ratio, "A/lambda (default 0.2)");
-  cmd->add_option("--method", f->method,
-                  "numerical (Eq. 9, default) | analytic (region formulas, Eq. 15-28)");
-  cmd->add_option("--analytic-branch", f->branch,
-                  "with --method analytic: best (asymptotes where sharper, default) | printed");
-  cmd->add_flag("--uncertainty", f->uncertainty,
-                "standard error of eta from the set's [covariance] (linearised; see docs/fit.md)");
-  cmd->add_option("--uncertainty-mc", f->uncertainty_mc,
-                  "with --uncertainty: also N Monte Carlo samples of the parameters");
-  cmd->add_option("--seed", f->seed, "seed of the Monte Carlo sampling (default 1)");
+  BindFlags(cmd, *f);
+  cmd->add_flag("--json", f->rft.json, "print JSON instead of a table");
+  cmd->add_option("--plot", f->rft.plot, "write a plot (FILE.png or FILE.svg) drawn by gnuplot");
   cmd->callback([f]() { RunPredict(*f); });
 }
 

@@ -6,25 +6,29 @@
 #include <cmath>
 #include <iostream>
 #include <memory>
-#include <numbers>
 #include <sstream>
 
 #include "cli_common.hpp"
 #include "commands.hpp"
 #include "grft/core/error.hpp"
+#include "grft/core/units.hpp"
 #include "grft/rft/analytic_regions.hpp"
 #include "plot.hpp"
+#include "schema_cli.hpp"
 
 namespace grft::cli {
 
 namespace {
-using std::numbers::pi;
-constexpr double kDeg = 180.0 / pi;
+// Degrees per radian, 180/π (rad * kDegPerRad is in degrees; grft::kDeg is
+// the inverse, radians per degree). The products and quotients below are
+// written with this constant, as before, so the printed degrees are
+// unchanged to the last digit.
+constexpr double kDegPerRad = 180.0 / kPi;
 
 struct RegionsFlags {
   std::string law;
   std::string range = "0.005:0.6:0.005";
-  std::string split = "mean-psi";
+  rft::RegionSplit split = rft::RegionSplit::MEAN_PSI;
   double boundary_12 = 0.05;
   double boundary_23 = 0.15;
   double psi_12_deg = 60;
@@ -32,6 +36,19 @@ struct RegionsFlags {
   bool json = false;
   std::string plot;
   std::string plot_law;
+
+  template <class Archive>
+  void Describe(Archive& a) {
+    a.Visit("law", law, kLawSpec);
+    a.Visit("amplitude_ratio", range, schema::Doc("A/lambda range FROM:TO:STEP"));
+    a.Visit("split", split,
+            schema::Doc("region split: mean-psi (A/lambda boundaries -> psi by the mean |psi| of "
+                        "the solution) | fixed-psi (psi boundaries -> A/lambda) | fixed-both"));
+    a.Visit("boundary_12", boundary_12, schema::Doc("region 1|2 boundary in A/lambda"));
+    a.Visit("boundary_23", boundary_23, schema::Doc("region 2|3 boundary in A/lambda"));
+    a.Visit("psi_12_deg", psi_12_deg, schema::Doc("region 1|2 boundary in psi, deg"));
+    a.Visit("psi_23_deg", psi_23_deg, schema::Doc("region 2|3 boundary in psi, deg"));
+  }
 };
 
 struct Row {
@@ -48,7 +65,7 @@ void PlotEta(const std::string& path, const std::string& title, const rft::Regio
   for (auto* o : {&num, &br[0], &br[1], &br[2], &small, &large, &psi}) o->precision(10);
   for (const Row& r : rows) {
     num << r.q << " " << r.numerical << "\n";
-    psi << r.q << " " << r.mean_psi * kDeg << "\n";
+    psi << r.q << " " << r.mean_psi * kDegPerRad << "\n";
     // Each printed branch inside its own region, as in Fig. 15.
     const double e = m.EtaPrinted(r.region, r.q);
     if (std::isfinite(e)) br[r.region - 1] << r.q << " " << e << "\n";
@@ -100,18 +117,18 @@ void PlotLaw(const std::string& path, const std::string& title, const rft::Stres
   std::ostringstream d;
   d.precision(10);
   for (int i = 0; i <= 300; ++i) {
-    const double psi = (pi / 2) * i / 300.0;
+    const double psi = (kPi / 2) * i / 300.0;
     const auto P = law(psi);
     const auto F = rft::PiecewiseLinearStress(m.coefficients, m.bounds.psi_12, m.bounds.psi_23, psi);
-    d << psi * kDeg << " " << P.perp << " " << P.par << " " << F.perp << " " << F.par << "\n";
+    d << psi * kDegPerRad << " " << P.perp << " " << P.par << " " << F.perp << " " << F.par << "\n";
   }
   std::ostringstream gp;
   gp << "set title \"" << title << "\" noenhanced\n"
      << "set xlabel '{/Symbol y} (deg)'\nset ylabel 'stress (Pa)'\nset xrange [0:90]\n"
      << "set grid\nset key top left\nset yrange [0:*]\n"
-     << "set arrow from " << m.bounds.psi_23 * kDeg << ", graph 0 to " << m.bounds.psi_23 * kDeg
+     << "set arrow from " << m.bounds.psi_23 * kDegPerRad << ", graph 0 to " << m.bounds.psi_23 * kDegPerRad
      << ", graph 1 nohead dt 2 lc rgb 'gray'\n"
-     << "set arrow from " << m.bounds.psi_12 * kDeg << ", graph 0 to " << m.bounds.psi_12 * kDeg
+     << "set arrow from " << m.bounds.psi_12 * kDegPerRad << ", graph 0 to " << m.bounds.psi_12 * kDegPerRad
      << ", graph 1 nohead dt 2 lc rgb 'gray'\n"
      << "plot $d0 using 1:2 with lines lw 3 lc rgb '#1f77b4' title 'P_{/Symbol \\136} (law)', "
      << "$d0 using 1:4 with lines lw 2 dt 2 lc rgb 'black' title 'P_{/Symbol \\136} (Eq. 15, 19, 23)', "
@@ -124,13 +141,14 @@ void RunRegions(const RegionsFlags& f) {
   if (!f.plot.empty()) CheckPlotPath(f.plot);
   if (!f.plot_law.empty()) CheckPlotPath(f.plot_law);
   const std::vector<double> ratios = ParseRange(f.range, "--amplitude-ratio");
-  for (double q : ratios) RequireInRange(q, 1e-6, 10.0, "--amplitude-ratio");
+  for (double q : ratios)
+    RequireInRange(q, 1e-6, kinematics::kMaxAmplitudeRatio, "--amplitude-ratio");
   rft::RegionOptions o;
-  o.split = rft::StringToRegionSplit(f.split);
+  o.split = f.split;
   o.boundary_12_amplitude_ratio = f.boundary_12;
   o.boundary_23_amplitude_ratio = f.boundary_23;
-  o.boundary_12_psi = f.psi_12_deg / kDeg;
-  o.boundary_23_psi = f.psi_23_deg / kDeg;
+  o.boundary_12_psi = f.psi_12_deg / kDegPerRad;
+  o.boundary_23_psi = f.psi_23_deg / kDegPerRad;
   std::string err;
   if (!o.IsValid(&err)) {
     // Name the flags, not the fields.
@@ -179,19 +197,19 @@ void RunRegions(const RegionsFlags& f) {
                      {"eta_numerical", Num(r.numerical)},
                      {"diff_printed", Num(r.printed - r.numerical)},
                      {"diff_best", Num(r.best - r.numerical)},
-                     {"mean_abs_psi_deg", Num(r.mean_psi * kDeg)}});
+                     {"mean_abs_psi_deg", Num(r.mean_psi * kDegPerRad)}});
     nlohmann::json res = nlohmann::json::array();
     for (const auto& r : m.residuals)
       res.push_back({{"rms_perp_Pa", Num(r.rms_perp_Pa)}, {"rms_par_Pa", Num(r.rms_par_Pa)}});
     nlohmann::json j{
         {"law", f.law},
         {"name", set.name},
-        {"split", rft::RegionSplitToString(m.split)},
+        {"split", std::string(EnumName(m.split))},
         {"bounds",
          {{"amplitude_12", m.bounds.amplitude_12},
           {"amplitude_23", m.bounds.amplitude_23},
-          {"psi_12_deg", m.bounds.psi_12 * kDeg},
-          {"psi_23_deg", m.bounds.psi_23 * kDeg}}},
+          {"psi_12_deg", m.bounds.psi_12 * kDegPerRad},
+          {"psi_23_deg", m.bounds.psi_23 * kDegPerRad}}},
         {"coefficients",
          {{"C1_S_perp_Pa", c.C1_S_perp},
           {"C1_par_Pa_per_rad", c.C1_par},
@@ -222,6 +240,7 @@ void RunRegions(const RegionsFlags& f) {
         {"points", pts}};
     if (!f.plot.empty()) j["plot"] = f.plot;
     if (!f.plot_law.empty()) j["plot_law"] = f.plot_law;
+    j["options"] = OptionsJson(f);
     std::cout << j.dump(2) << "\n";
     return;
   }
@@ -230,14 +249,14 @@ void RunRegions(const RegionsFlags& f) {
   os << "law      " << f.law << " (" << set.name << ")\n"
      << "regions  " << m.BriefReport() << "\n"
      << "coefficients [Pa, Pa/rad]\n"
-     << "  Eq. 15 (psi " << m.bounds.psi_12 * kDeg << "-90 deg): C1_S_perp " << c.C1_S_perp
+     << "  Eq. 15 (psi " << m.bounds.psi_12 * kDegPerRad << "-90 deg): C1_S_perp " << c.C1_S_perp
      << "  C1_par " << c.C1_par << "  (rms residual " << m.residuals[0].rms_perp_Pa << ", "
      << m.residuals[0].rms_par_Pa << ")\n"
-     << "  Eq. 19 (psi " << m.bounds.psi_23 * kDeg << "-" << m.bounds.psi_12 * kDeg
+     << "  Eq. 19 (psi " << m.bounds.psi_23 * kDegPerRad << "-" << m.bounds.psi_12 * kDegPerRad
      << " deg): C2_S_perp " << c.C2_S_perp << "  C2_perp " << c.C2_perp << "  C2_S_par "
      << c.C2_S_par << "  (rms " << m.residuals[1].rms_perp_Pa << ", "
      << m.residuals[1].rms_par_Pa << ")\n"
-     << "  Eq. 23 (psi 0-" << m.bounds.psi_23 * kDeg << " deg): C3_perp " << c.C3_perp
+     << "  Eq. 23 (psi 0-" << m.bounds.psi_23 * kDegPerRad << " deg): C3_perp " << c.C3_perp
      << "  C3_S_par " << c.C3_S_par << "  C3_par " << c.C3_par << "  (rms "
      << m.residuals[2].rms_perp_Pa << ", " << m.residuals[2].rms_par_Pa << ")\n";
   if (m.small.applicable)
@@ -256,7 +275,7 @@ void RunRegions(const RegionsFlags& f) {
   for (const Row& r : rows) {
     std::snprintf(line, sizeof line, "%10.4f  %6d  %11.5f  %9.5f  %13.5f  %12.5f  %10.5f  %13.2f\n",
                   r.q, r.region, r.printed, r.best, r.numerical, r.printed - r.numerical,
-                  r.best - r.numerical, r.mean_psi * kDeg);
+                  r.best - r.numerical, r.mean_psi * kDegPerRad);
     os << line;
   }
   os << "\nmax |diff| by region (1, 2, 3): printed " << max_err[0][1] << ", " << max_err[0][2]
@@ -272,17 +291,7 @@ void AddRegionsCommand(CLI::App& app) {
   auto f = std::make_shared<RegionsFlags>();
   CLI::App* cmd = app.add_subcommand(
       "regions", "analytic region solutions (Eq. 15-28) vs the numerical eta of Eq. 9");
-  cmd->add_option("--law", f->law, "parameter set (TOML), e.g. fits/glass-3mm-lp.toml")->required();
-  cmd->add_option("--amplitude-ratio", f->range,
-                  "A/lambda range FROM:TO:STEP (default 0.005:0.6:0.005)");
-  cmd->add_option("--split", f->split,
-                  "region split: mean-psi (A/lambda boundaries -> psi by the mean |psi| of the "
-                  "solution) | fixed-psi (psi boundaries -> A/lambda) | fixed-both (default "
-                  "mean-psi)");
-  cmd->add_option("--boundary-12", f->boundary_12, "region 1|2 boundary in A/lambda (default 0.05)");
-  cmd->add_option("--boundary-23", f->boundary_23, "region 2|3 boundary in A/lambda (default 0.15)");
-  cmd->add_option("--psi-12-deg", f->psi_12_deg, "region 1|2 boundary in psi, deg (default 60)");
-  cmd->add_option("--psi-23-deg", f->psi_23_deg, "region 2|3 boundary in psi, deg (default 20)");
+  BindFlags(cmd, *f);
   cmd->add_flag("--json", f->json, "print JSON instead of a table");
   cmd->add_option("--plot", f->plot, "eta vs A/lambda, Fig. 15 style (FILE.png or FILE.svg)");
   cmd->add_option("--plot-law", f->plot_law,

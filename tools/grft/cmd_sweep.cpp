@@ -8,20 +8,31 @@
 #include "grft/core/error.hpp"
 #include "grft/core/table.hpp"
 #include "plot.hpp"
+#include "schema_cli.hpp"
 
 namespace grft::cli {
 
 namespace {
 struct SweepFlags {
-  RftFlags rft;
+  RftFlags rft;  // all but the single amplitude_ratio, which the range replaces
   std::string range = "0.02:0.6:0.02";
   std::string out;
 };
 
+// The options used: the swimmer with the set's body, and the A/λ range.
+nlohmann::json Used(const SweepFlags& f, const RftSetup& s) {
+  RftFlags used = f.rft;
+  used.swimmer = f.rft.swimmer.Resolved(s.set.body);
+  nlohmann::json j = OptionsJson(used);
+  j["amplitude_ratio"] = f.range;
+  return j;
+}
+
 void RunSweep(const SweepFlags& f) {
   if (!f.rft.plot.empty()) CheckPlotPath(f.rft.plot);
   const std::vector<double> ratios = ParseRange(f.range, "--amplitude-ratio");
-  for (double q : ratios) RequireInRange(q, 0.0, 10.0, "--amplitude-ratio");
+  for (double q : ratios)
+    RequireInRange(q, kinematics::kMinAmplitudeRatio, kinematics::kMaxAmplitudeRatio, "--amplitude-ratio");
   const RftSetup s = MakeRftSetup(f.rft, ratios.front());
   const auto results = SweepAmplitude(s, ratios);
 
@@ -30,10 +41,11 @@ void RunSweep(const SweepFlags& f) {
   t.SetMeta("generator", "grft sweep " GRFT_VERSION);
   t.SetMeta("law", f.rft.law);
   t.SetMeta("model", forcelaw::ModelToString(s.set.law.model()));
-  t.SetMeta("head", f.rft.head + " (scale " + FormatNumber(s.options.head_scale) + ")");
-  t.SetMeta("thrust_scale", FormatNumber(s.options.thrust_scale) + " (" +
-                                f.rft.thrust_scale_mode + ")");
-  t.SetMeta("kinematics", f.rft.kinematics);
+  const std::string head(EnumName(s.options.head));
+  t.SetMeta("head", head + " (scale " + FormatNumber(s.options.head_scale) + ")");
+  t.SetMeta("thrust_scale", FormatNumber(s.options.body_force.scale) + " (" +
+                                std::string(EnumName(s.options.body_force.mode)) + ")");
+  t.SetMeta("kinematics", std::string(EnumName(s.options.kinematics)));
   t.SetMeta("periods", FormatNumber(s.wave.periods));
   t.SetMeta("body_length_m", FormatNumber(s.wave.body_length_m));
   t.SetMeta("body_height_m", FormatNumber(s.wave.body_height_m));
@@ -43,7 +55,7 @@ void RunSweep(const SweepFlags& f) {
               r.thrust_N, r.body_drag_N, r.head_force_N, r.IsUsable() ? 1.0 : 0.0});
   }
   if (!f.rft.plot.empty()) {
-    PlotEfficiencyAndSpeed(f.rft.plot, s.set.name + " (" + f.rft.head + " head)", ratios,
+    PlotEfficiencyAndSpeed(f.rft.plot, s.set.name + " (" + head + " head)", ratios,
                            results, std::nan(""), nullptr);
   }
   if (f.rft.json) {
@@ -53,9 +65,10 @@ void RunSweep(const SweepFlags& f) {
       j["amplitude_ratio"] = ratios[i];
       arr.push_back(j);
     }
-    nlohmann::json j{{"law", f.rft.law},         {"head", f.rft.head},
+    nlohmann::json j{{"law", f.rft.law},         {"head", head},
                      {"periods", s.wave.periods}, {"body_length_m", s.wave.body_length_m},
                      {"points", arr}};
+    j["options"] = Used(f, s);
     if (!f.out.empty()) WriteCsv(t, f.out);
     std::cout << j.dump(2) << "\n";
     return;
@@ -73,8 +86,9 @@ void AddSweepCommand(CLI::App& app) {
   auto f = std::make_shared<SweepFlags>();
   CLI::App* cmd =
       app.add_subcommand("sweep", "eta and speed per cycle over a range of A/lambda (CSV)");
-  AddRftFlags(cmd, f->rft);
-  cmd->add_option("--amplitude-ratio", f->range, "A/lambda range FROM:TO:STEP (default 0.02:0.6:0.02)");
+  AddRftFlags(cmd, f->rft, {"amplitude_ratio"});
+  cmd->add_option("--amplitude-ratio", f->range,
+                  FlagHelp(schema::Doc("A/lambda range FROM:TO:STEP"), f->range));
   cmd->add_option("--out", f->out, "write the CSV table here (default: stdout)");
   cmd->callback([f]() { RunSweep(*f); });
 }

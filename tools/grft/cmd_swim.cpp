@@ -3,7 +3,6 @@
 #include <cmath>
 #include <iostream>
 #include <memory>
-#include <numbers>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -12,58 +11,40 @@
 #include "commands.hpp"
 #include "grft/core/error.hpp"
 #include "grft/core/files.hpp"
+#include "grft/core/units.hpp"
 #include "grft/forcelaw/parameter_set.hpp"
 #include "grft/kinematics/body_shape.hpp"
+#include "grft/rft/swimmer.hpp"
 #include "grft/rft/time_resolved.hpp"
 #include "plot.hpp"
+#include "schema_cli.hpp"
 
 namespace grft::cli {
 
 namespace {
-using std::numbers::pi;
 
 struct SwimFlags {
   std::string law;
-  double amplitude_ratio = 0.2;
-  double periods = 1.0;
-  std::string head = "none";
-  double head_scale = 1.0;
-  double thrust_scale = 1.0;
-  std::string body;  // "" = sinusoid, or segmented when --segments is given
-  int segments = -1;
-  int elements = 60;
-  int robot_elements = 49;
-  double joint_amplitude_deg = std::nan("");
+  rft::SwimmerOptions swimmer;
+  rft::TimeResolvedSettings body;
   int cycles = 2;
-  int steps = 100;
-  double frequency_hz = 1.0;
-  std::string recoil = "free";
-  std::string track = "0.16,0.42,0.75";
-  double body_length_m = std::nan("");
-  double body_height_m = std::nan("");
+  rft::Recoil recoil = rft::Recoil::FREE;
+  std::vector<double> track{0.16, 0.42, 0.75};
   bool json = false;
   std::string csv, body_csv, plot;
-};
 
-
-std::vector<double> ParseList(const std::string& s, const std::string& flag) {
-  std::vector<double> out;
-  std::stringstream ss(s);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    try {
-      std::size_t pos = 0;
-      const double v = std::stod(item, &pos);
-      if (pos != item.size()) throw std::invalid_argument(item);
-      RequireInRange(v, 0.0, 1.0, flag);
-      out.push_back(v);
-    } catch (const std::logic_error&) {
-      throw Error(flag + " '" + s + "': '" + item + "' is not a number");
-    }
+  template <class Archive>
+  void Describe(Archive& a) {
+    a.Visit("law", law, kLawSpec);
+    swimmer.Describe(a);
+    body.Describe(a);
+    a.Visit("cycles", cycles, schema::Doc("cycles to integrate; results from the last").Range(1, 1000));
+    a.Visit("recoil", recoil,
+            schema::Doc("free (force and torque balance) | none (v_y = omega = 0: the "
+                        "cycle-averaged assumption)"));
+    a.Visit("track", track, schema::Doc("body points to trace, fractions of L from the head").Range(0, 1));
   }
-  if (out.empty()) throw Error(flag + " '" + s + "': give at least one fraction in [0, 1]");
-  return out;
-}
+};
 
 std::string Fmt(double v) {
   std::ostringstream os;
@@ -83,7 +64,7 @@ void WriteHistoryCsv(const std::string& path, const rft::SwimResult& r) {
   os << "\n";
   for (std::size_t k = 0; k < r.history.size(); ++k) {
     const auto& s = r.history[k];
-    os << s.time_s << ',' << s.x_m << ',' << s.y_m << ',' << s.heading_rad * 180 / pi << ','
+    os << s.time_s << ',' << s.x_m << ',' << s.y_m << ',' << RadToDeg(s.heading_rad) << ','
        << s.vx_m_s << ',' << s.vy_m_s << ',' << s.omega_rad_s << ',' << s.actuator_power_W << ','
        << s.dissipated_power_W << ',' << s.head_force_x_N << ',' << s.head_force_y_N << ','
        << s.residual;
@@ -151,43 +132,20 @@ void PlotSwim(const std::string& path, const std::string& title, const rft::Swim
 void RunSwim(const SwimFlags& f) {
   // Validate everything before computing.
   if (!f.plot.empty()) CheckPlotPath(f.plot);
-  kinematics::BodyShapeOptions so;
-  std::string body = f.body.empty() ? (f.segments > 0 ? "segmented" : "sinusoid") : f.body;
-  so.kind = kinematics::StringToBodyKind(body);
-  if (so.kind == kinematics::BodyKind::SINUSOID && f.segments > 0)
-    throw Error("--segments applies to --body segmented or robot, not sinusoid");
-  so.amplitude_ratio = f.amplitude_ratio;
-  so.periods = f.periods;
-  so.elements = f.elements;
-  so.segments = f.segments > 0 ? f.segments : (so.kind == kinematics::BodyKind::ROBOT_EQ32 ? 7 : 60);
-  so.robot_elements = f.robot_elements;
-  if (!std::isnan(f.joint_amplitude_deg)) {
-    if (so.kind != kinematics::BodyKind::ROBOT_EQ32)
-      throw Error("--joint-amplitude-deg applies to --body robot only");
-    RequireInRange(f.joint_amplitude_deg, 0.0, 90.0, "--joint-amplitude-deg");
-    so.joint_amplitude_rad = f.joint_amplitude_deg * pi / 180;
-  }
-  rft::SwimOptions opt;
-  opt.head = rft::StringToHeadModel(f.head);
-  opt.head_scale = f.head_scale;
-  opt.thrust_scale = f.thrust_scale;
-  opt.cycles = f.cycles;
-  opt.steps_per_cycle = f.steps;
-  opt.frequency_hz = f.frequency_hz;
-  opt.recoil = rft::StringToRecoil(f.recoil);
-  opt.tracked_points = ParseList(f.track, "--track");
-  opt.record_history = true;
-  if (!std::isnan(f.body_length_m)) RequireInRange(f.body_length_m, 1e-6, 100.0, "--body-length-m");
-  if (!std::isnan(f.body_height_m)) RequireInRange(f.body_height_m, 1e-6, 100.0, "--body-height-m");
+  if (f.track.empty()) throw Error("--track: give at least one fraction in [0, 1]");
   const forcelaw::ParameterSet set = forcelaw::LoadParameterSet(f.law);
-  so.body_length_m = std::isnan(f.body_length_m) ? set.body.length_m : f.body_length_m;
-  opt.body_height_m = std::isnan(f.body_height_m) ? set.body.height_m : f.body_height_m;
+  CheckHeadCap(f.swimmer.head, set, f.law);
+  const kinematics::BodyShapeOptions so = rft::MakeBodyShapeOptions(f.swimmer, f.body, set.body);
+  rft::SwimOptions base;
+  base.cycles = f.cycles;
+  base.recoil = f.recoil;
+  base.tracked_points = f.track;
+  base.record_history = true;
+  const rft::SwimOptions opt = rft::MakeSwimOptions(f.swimmer, f.body, set.body, base);
   std::string err;
   if (!so.IsValid(&err)) throw Error(err);
   if (!opt.IsValid(&err)) throw Error(err);
-  if (opt.head == rft::HeadModel::FLAT && !set.law.has_head_cap())
-    throw Error("--head flat: the law in " + f.law + " (" + forcelaw::ModelToString(set.law.model()) +
-                ") has no head-cap forces; use --head none");
+  const std::string body(EnumName(so.kind)), head(EnumName(opt.head));
 
   const kinematics::BodyShape shape(so);
   const rft::ElementLaw table(set.law);
@@ -198,12 +156,12 @@ void RunSwim(const SwimFlags& f) {
   if (!f.plot.empty()) {
     std::ostringstream t;
     t << set.name << ": " << body << ", A/lambda = " << Fmt(shape.options().amplitude_ratio)
-      << ", xi = " << Fmt(so.periods) << ", head " << f.head;
+      << ", xi = " << Fmt(so.periods) << ", head " << head;
     PlotSwim(f.plot, t.str(), r, so.body_length_m);
   }
   if (f.json) {
     nlohmann::json j;
-    j["status"] = rft::SwimStatusToString(r.status);
+    j["status"] = std::string(EnumName(r.status));
     j["message"] = r.message;
     j["law"] = f.law;
     j["model"] = forcelaw::ModelToString(set.law.model());
@@ -214,17 +172,17 @@ void RunSwim(const SwimFlags& f) {
                                                              : nlohmann::json(so.segments);
     j["links"] = shape.links();
     j["points"] = shape.points();
-    j["head"] = f.head;
+    j["head"] = head;
     j["head_scale"] = opt.head_scale;
-    j["thrust_scale"] = opt.thrust_scale;
-    j["recoil"] = f.recoil;
+    j["thrust_scale"] = opt.body_force.scale;
+    j["recoil"] = std::string(EnumName(opt.recoil));
     j["body_length_m"] = so.body_length_m;
     j["body_height_m"] = opt.body_height_m;
     j["frequency_hz"] = opt.frequency_hz;
     j["cycles"] = opt.cycles;
     j["steps_per_cycle"] = opt.steps_per_cycle;
     j["wavelength_m"] = JsonNumber(r.wavelength_m);
-    j["joint_amplitude_deg"] = JsonNumber(shape.joint_amplitude_rad() * 180 / pi);
+    j["joint_amplitude_deg"] = JsonNumber(RadToDeg(shape.joint_amplitude_rad()));
     j["max_joint_angle_deg"] = JsonNumber(r.max_joint_angle_deg);
     j["speed_per_cycle"] = JsonNumber(r.speed_per_cycle);
     j["wave_efficiency"] = JsonNumber(r.wave_efficiency);
@@ -261,6 +219,10 @@ void RunSwim(const SwimFlags& f) {
     if (!f.csv.empty()) j["csv"] = f.csv;
     if (!f.body_csv.empty()) j["body_csv"] = f.body_csv;
     if (!f.plot.empty()) j["plot"] = f.plot;
+    SwimFlags used = f;
+    used.swimmer = f.swimmer.Resolved(set.body);
+    if (so.kind != kinematics::BodyKind::SINUSOID) used.body.segments = so.segments;
+    j["options"] = OptionsJson(used);
     std::cout << j.dump(2) << "\n";
   } else {
     std::ostringstream os;
@@ -270,8 +232,9 @@ void RunSwim(const SwimFlags& f) {
        << shape.points() << " force points, L = " << so.body_length_m << " m\n"
        << "waveform               A/lambda = " << shape.options().amplitude_ratio
        << ", xi = " << so.periods << ", lambda = " << r.wavelength_m << " m\n"
-       << "head                   " << f.head << " (scale " << opt.head_scale << "), recoil "
-       << f.recoil << "\n"
+       << "head                   " << head << " (scale " << opt.head_scale << "), thrust scale "
+       << opt.body_force.scale << " (" << EnumName(opt.body_force.mode) << "), recoil "
+       << EnumName(opt.recoil) << "\n"
        << "speed per cycle        " << r.speed_per_cycle << " body lengths per cycle\n"
        << "wave efficiency eta    " << r.wave_efficiency << "\n"
        << "yaw amplitude          " << r.yaw_amplitude_deg << " deg (body), "
@@ -281,7 +244,7 @@ void RunSwim(const SwimFlags& f) {
        << " Hz (dissipated " << r.dissipated_power_W << " W, head " << r.head_power_W << " W)\n"
        << "cost of transport      " << r.cost_of_transport_J_per_m << " J/m\n"
        << "peak joint torque      " << r.peak_joint_torque_Nm << " N m\n"
-       << "status                 " << rft::SwimStatusToString(r.status) << " (" << r.message
+       << "status                 " << EnumName(r.status) << " (" << r.message
        << ")\n";
     std::cout << os.str();
   }
@@ -294,35 +257,17 @@ void AddSwimCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "swim",
       "time-resolved RFT of a finite swimmer: speed, yaw, lateral motion, torques, power, CoT");
-  cmd->add_option("--law", f->law, "parameter set (TOML), e.g. fits/glass-3mm-lp.toml")->required();
-  cmd->add_option("--amplitude-ratio", f->amplitude_ratio, "A/lambda in [0, 2] (default 0.2)");
-  cmd->add_option("--periods", f->periods, "xi, wavelengths along the body, [0.05, 20] (default 1)");
-  cmd->add_option("--head", f->head, "head model: none | flat (default none)");
-  cmd->add_option("--head-scale", f->head_scale, "factor on the head-cap forces (default 1)");
-  cmd->add_option("--thrust-scale", f->thrust_scale, "factor on P_perp of the body (default 1)");
-  cmd->add_option("--body", f->body,
-                  "sinusoid (continuous) | segmented (Eq. 31) | robot (Eq. 32); default "
-                  "sinusoid, or segmented when --segments is given");
-  cmd->add_option("--segments", f->segments,
-                  "N: segments (segmented, default 60) or driven actuators (robot, default 7)")
-      ->check(CLI::Range(1, 1000));
-  cmd->add_option("--elements", f->elements, "force points along the body (default 60)");
-  cmd->add_option("--robot-elements", f->robot_elements, "robot elements, actuators + 1 (default 49)");
-  cmd->add_option("--joint-amplitude-deg", f->joint_amplitude_deg,
-                  "robot: beta_0 of Eq. 32 in degrees (default: from --amplitude-ratio)")
-      ->check(FiniteIn(0.0, 90.0));
-  cmd->add_option("--cycles", f->cycles, "cycles to integrate (default 2)");
-  cmd->add_option("--steps-per-cycle", f->steps, "time steps per cycle (default 100)");
-  cmd->add_option("--frequency-hz", f->frequency_hz, "undulation frequency f (default 1)");
-  cmd->add_option("--recoil", f->recoil, "free | none (none: the cycle-averaged assumption)");
-  cmd->add_option("--track", f->track, "body points to trace, fractions of L (default 0.16,0.42,0.75)");
-  cmd->add_option("--body-length-m", f->body_length_m, "L in m (default: the parameter set's)");
-  cmd->add_option("--body-height-m", f->body_height_m, "h in m (default: the parameter set's)");
+  BindFlags(cmd, *f);
   cmd->add_flag("--json", f->json, "print JSON instead of a table");
   cmd->add_option("--csv", f->csv, "write the time history (CSV)");
   cmd->add_option("--body-csv", f->body_csv, "write torque and power along the body (CSV)");
   cmd->add_option("--plot", f->plot, "write trajectory and torque/power plots (FILE.png|svg)");
-  cmd->callback([f]() { RunSwim(*f); });
+  // --segments alone selects the segmented body.
+  cmd->callback([f, cmd]() {
+    if (cmd->count("--segments") > 0 && cmd->count("--body") == 0)
+      f->body.body = kinematics::BodyKind::SEGMENTED_EQ31;
+    RunSwim(*f);
+  });
 }
 
 GRFT_REGISTER_COMMAND(AddSwimCommand, 30)

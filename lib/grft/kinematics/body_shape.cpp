@@ -4,32 +4,15 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 
 #include "grft/core/error.hpp"
 #include "grft/core/quadrature.hpp"
 #include "grft/core/roots.hpp"
+#include "grft/core/units.hpp"
 #include "grft/kinematics/sinusoid.hpp"
 
 namespace grft::kinematics {
 
-using std::numbers::pi;
-
-std::string BodyKindToString(BodyKind k) {
-  switch (k) {
-    case BodyKind::SINUSOID: return "sinusoid";
-    case BodyKind::SEGMENTED_EQ31: return "segmented";
-    case BodyKind::ROBOT_EQ32: return "robot";
-  }
-  return "unknown";
-}
-
-BodyKind StringToBodyKind(const std::string& s) {
-  if (s == "sinusoid") return BodyKind::SINUSOID;
-  if (s == "segmented") return BodyKind::SEGMENTED_EQ31;
-  if (s == "robot") return BodyKind::ROBOT_EQ32;
-  throw Error("unknown body '" + s + "' (allowed: sinusoid, segmented, robot)");
-}
 
 namespace {
 std::string IntRangeMsg(const char* field, int v, int lo, int hi) {
@@ -47,8 +30,17 @@ const GaussLegendre& Rule4() {
 
 bool BodyShapeOptions::IsValid(std::string* error) const {
   const bool beta_given = !std::isnan(joint_amplitude_rad);
-  if (!(kind == BodyKind::ROBOT_EQ32 && beta_given) && !InRange(amplitude_ratio, 0.0, 2.0))
-    return ValidationFail(error, OutsideRange("amplitude_ratio", amplitude_ratio, "[0, 2]"));
+  if (!(kind == BodyKind::ROBOT_EQ32 && beta_given)) {
+    if (!InRange(amplitude_ratio, kMinAmplitudeRatio, kMaxAmplitudeRatio))
+      return ValidationFail(error, OutsideRange("amplitude_ratio", amplitude_ratio,
+                                                "[" + FormatNumber(kMinAmplitudeRatio) + ", " +
+                                                    FormatNumber(kMaxAmplitudeRatio) + "]"));
+    if (kind == BodyKind::ROBOT_EQ32 && !(amplitude_ratio <= SerpenoidMaxAmplitudeRatio()))
+      return ValidationFail(error, OutsideRange("amplitude_ratio", amplitude_ratio,
+                                                "[0, " + FormatNumber(SerpenoidMaxAmplitudeRatio()) +
+                                                    "] (the robot's serpenoid: tangent-angle "
+                                                    "amplitude below 2.35 rad)"));
+  }
   if (!InRange(periods, 0.05, 20.0)) return ValidationFail(error, OutsideRange("periods", periods, "[0.05, 20]"));
   if (!InRange(body_length_m, 1e-6, 100.0))
     return ValidationFail(error, OutsideRange("body_length_m", body_length_m, "(0, 100]"));
@@ -60,7 +52,7 @@ bool BodyShapeOptions::IsValid(std::string* error) const {
       return ValidationFail(error, IntRangeMsg("robot_elements", robot_elements, 3, 1000));
     if (segments < 1 || segments > robot_elements - 1)
       return ValidationFail(error, IntRangeMsg("segments (driven actuators)", segments, 1, robot_elements - 1));
-    if (beta_given && !InRange(joint_amplitude_rad, 0.0, pi / 2))
+    if (beta_given && !InRange(joint_amplitude_rad, 0.0, kPi / 2))
       return ValidationFail(error, OutsideRange("joint_amplitude_rad", joint_amplitude_rad, "[0, pi/2]"));
   }
   return true;
@@ -70,17 +62,22 @@ double SerpenoidAmplitudeRatio(double theta_m) {
   // A = (Λ/2π)∫_0^{π/2} sin(θ_m cos u) du = (Λ/2π)(π/2) H₀(θ_m), λ = Λ J₀(θ_m).
   const double h0_quarter =
       GaussLegendre(24).Integrate([theta_m](double u) { return std::sin(theta_m * std::cos(u)); },
-                                  0.0, pi / 2);  // = (π/2) H₀(θ_m)
-  return h0_quarter / (2 * pi * gsl_sf_bessel_J0(theta_m));
+                                  0.0, kPi / 2);  // = (π/2) H₀(θ_m)
+  return h0_quarter / (2 * kPi * gsl_sf_bessel_J0(theta_m));
 }
 
 double SerpenoidArcLengthPerWavelength(double theta_m) { return 1.0 / gsl_sf_bessel_J0(theta_m); }
 
+double SerpenoidMaxAmplitudeRatio() {
+  static const double q = SerpenoidAmplitudeRatio(kSerpenoidMaxAngleAmplitude);
+  return q;
+}
+
 double SerpenoidAngleAmplitude(double q) {
-  RequireInRange(q, 0.0, 2.0, "amplitude_ratio");
+  RequireInRange(q, 0.0, SerpenoidMaxAmplitudeRatio(), "amplitude_ratio");
   if (q == 0.0) return 0.0;
   auto f = [q](double t) { return SerpenoidAmplitudeRatio(t) - q; };
-  const double lo = 0.0, hi = 2.35;
+  const double lo = 0.0, hi = kSerpenoidMaxAngleAmplitude;
   const RootResult r = FindRootBracketed(f, lo, hi, f(lo), f(hi), 1e-14, 200);
   return r.root;
 }
@@ -112,11 +109,11 @@ BodyShape::BodyShape(const BodyShapeOptions& o) : opt_(o) {
     double theta_m;
     if (std::isnan(o.joint_amplitude_rad)) {
       theta_m = SerpenoidAngleAmplitude(o.amplitude_ratio);
-      beta0_ = 2 * std::sin(pi * o.periods / N) * theta_m / o.periods;
+      beta0_ = 2 * std::sin(kPi * o.periods / N) * theta_m / o.periods;
     } else {
       beta0_ = o.joint_amplitude_rad;
-      theta_m = beta0_ * o.periods / (2 * std::fabs(std::sin(pi * o.periods / N)));
-      if (!(theta_m < 2.35))
+      theta_m = beta0_ * o.periods / (2 * std::fabs(std::sin(kPi * o.periods / N)));
+      if (!(theta_m < kSerpenoidMaxAngleAmplitude))
         throw Error("joint_amplitude_rad = " + FormatNumber(beta0_) +
                     " gives a tangent-angle amplitude beyond 2.35 rad (J0 <= 0: no wavelength)");
       opt_.amplitude_ratio = SerpenoidAmplitudeRatio(theta_m);
@@ -147,7 +144,7 @@ BodyShape::BodyShape(const BodyShapeOptions& o) : opt_(o) {
     table_sigma_.assign(kTableSize + 1, 0.0);
     table_slope_.assign(kTableSize + 1, 0.0);
     const double a2 = slope_ * slope_;
-    const double h = 2 * pi / kTableSize;
+    const double h = 2 * kPi / kTableSize;
     auto g = [a2](double u) { return std::sqrt(1 + a2 * std::cos(u) * std::cos(u)); };
     for (int j = 0; j < kTableSize; ++j)
       table_sigma_[j + 1] = table_sigma_[j] + Rule4().Integrate(g, j * h, (j + 1) * h);
@@ -186,7 +183,7 @@ double BodyShape::InversePhase(double sigma, double* dphi_dsigma) const {
   int j = table_index_[u];
   while (j < kTableSize - 1 && table_sigma_[j + 1] <= s) ++j;
   while (j > 0 && table_sigma_[j] > s) --j;
-  const double h = 2 * pi / kTableSize;
+  const double h = 2 * kPi / kTableSize;
   const double s0 = table_sigma_[j], s1 = table_sigma_[j + 1];
   const double p0 = j * h, p1 = (j + 1) * h;
   const double d = s1 - s0;
@@ -200,7 +197,7 @@ double BodyShape::InversePhase(double sigma, double* dphi_dsigma) const {
     *dphi_dsigma = ((6 * t2 - 6 * t) * p0 + (3 * t2 - 4 * t + 1) * m0 + (-6 * t2 + 6 * t) * p1 +
                     (3 * t2 - 2 * t) * m1) / d;
   }
-  return phi + 2 * pi * period;
+  return phi + 2 * kPi * period;
 }
 
 void BodyShape::LinkAngles(double tau, double* angle, double* rate) const {
@@ -222,10 +219,10 @@ void BodyShape::LinkAngles(double tau, double* angle, double* rate) const {
       // Eq. 31: link i at phase 2π(τ − ξ(i+½)/N); β_i = θ_{i+1} − θ_i.
       const double a = slope_;
       for (int m = 0; m < links_; ++m) {
-        const double phi = 2 * pi * (tau - xi * (m + 0.5) / links_);
+        const double phi = 2 * kPi * (tau - xi * (m + 0.5) / links_);
         const double c = std::cos(phi);
         angle[m] = std::atan(a * c);
-        rate[m] = -a * std::sin(phi) * 2 * pi / (1 + a * a * c * c);
+        rate[m] = -a * std::sin(phi) * 2 * kPi / (1 + a * a * c * c);
       }
       break;
     }
@@ -235,20 +232,20 @@ void BodyShape::LinkAngles(double tau, double* angle, double* rate) const {
       // axis: Σ_{k'<=k} sin(k'δ − 2πτ) = [cos(δ/2 − 2πτ) − cos((k+½)δ − 2πτ)] / (2 sin(δ/2)),
       // δ = 2πξ/N, so θ_0 = −β₀ξ cos(δ/2 − 2πτ)/(2 sin(δ/2)) leaves the pure wave.
       const int N = opt_.segments;
-      const double half = pi * xi / N, sh = std::sin(half);
+      const double half = kPi * xi / N, sh = std::sin(half);
       angle[0] = 0.0;
       rate[0] = 0.0;
       if (std::fabs(sh) > 1e-9) {
-        angle[0] = -beta0_ * xi * std::cos(half - 2 * pi * tau) / (2 * sh);
-        rate[0] = -beta0_ * xi * 2 * pi * std::sin(half - 2 * pi * tau) / (2 * sh);
+        angle[0] = -beta0_ * xi * std::cos(half - 2 * kPi * tau) / (2 * sh);
+        rate[0] = -beta0_ * xi * 2 * kPi * std::sin(half - 2 * kPi * tau) / (2 * sh);
       }
       for (int m = 1; m < links_; ++m) {
         const int k = robot_wave_index_[m - 1];
         double beta = 0, dbeta = 0;
         if (k > 0) {
-          const double arg = 2 * pi * xi * k / N - 2 * pi * tau;
+          const double arg = 2 * kPi * xi * k / N - 2 * kPi * tau;
           beta = beta0_ * xi * std::sin(arg);
-          dbeta = -2 * pi * beta0_ * xi * std::cos(arg);
+          dbeta = -2 * kPi * beta0_ * xi * std::cos(arg);
         }
         angle[m] = angle[m - 1] + beta;
         rate[m] = rate[m - 1] + dbeta;

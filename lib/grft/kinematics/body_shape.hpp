@@ -49,6 +49,9 @@
 #include <string>
 #include <vector>
 
+#include "grft/core/enum_table.hpp"
+#include "grft/kinematics/sinusoid.hpp"
+
 namespace grft::kinematics {
 
 enum class BodyKind {
@@ -56,13 +59,16 @@ enum class BodyKind {
   SEGMENTED_EQ31,  ///< N rigid segments, Eq. 31
   ROBOT_EQ32,      ///< robot: 49 elements, N driven actuators, Eq. 32
 };
-std::string BodyKindToString(BodyKind k);          ///< "sinusoid" | "segmented" | "robot"
-BodyKind StringToBodyKind(const std::string& s);  ///< @throws grft::Error naming allowed values
+inline constexpr EnumTable<BodyKind, 3> kBodyKindNames{{{{BodyKind::SINUSOID, "sinusoid"},
+                                                        {BodyKind::SEGMENTED_EQ31, "segmented"},
+                                                        {BodyKind::ROBOT_EQ32, "robot"}}}};
+constexpr const auto& EnumNames(BodyKind) { return kBodyKindNames; }
 
 struct BodyShapeOptions {
   BodyKind kind = BodyKind::SINUSOID;
-  /// A/λ, in [0, 2] (ROBOT: A/λ of the equivalent continuous serpenoid,
-  /// at most 2; ignored when joint_amplitude_rad is set).
+  /// A/λ, in [kMinAmplitudeRatio, kMaxAmplitudeRatio] (sinusoid.hpp);
+  /// ROBOT: A/λ of the equivalent continuous serpenoid, at most
+  /// SerpenoidMaxAmplitudeRatio(); ignored when joint_amplitude_rad is set.
   double amplitude_ratio = 0.2;
   /// ξ, wavelengths along the body, in [0.05, 20].
   double periods = 1.0;
@@ -168,7 +174,14 @@ class BodyShape {
 double SerpenoidAmplitudeRatio(double theta_m);
 /// Its Λ/λ = 1/J₀(θ_m).
 double SerpenoidArcLengthPerWavelength(double theta_m);
-/// θ_m ∈ (0, 2.4) for a given A/λ ∈ [0, 2] (inverse of the above).
+/// The largest tangent-angle amplitude θ_m of the robot's serpenoid [rad]:
+/// J₀ vanishes at 2.405, where the wave has no wavelength left.
+inline constexpr double kSerpenoidMaxAngleAmplitude = 2.35;
+/// A/λ of the serpenoid at kSerpenoidMaxAngleAmplitude (≈ 2.7): the
+/// robot body's largest amplitude ratio.
+double SerpenoidMaxAmplitudeRatio();
+/// θ_m ∈ [0, kSerpenoidMaxAngleAmplitude) for a given A/λ ∈ [0,
+/// SerpenoidMaxAmplitudeRatio()] (inverse of the above).
 double SerpenoidAngleAmplitude(double amplitude_ratio);
 
 }  // namespace grft::kinematics

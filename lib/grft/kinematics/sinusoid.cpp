@@ -4,27 +4,26 @@
 #include <gsl/gsl_sf_ellint.h>
 
 #include <cmath>
-#include <numbers>
 
 #include "grft/core/error.hpp"
 #include "grft/core/quadrature.hpp"
+#include "grft/core/units.hpp"
 
 namespace grft::kinematics {
 
-using std::numbers::pi;
 
 double TravelingWave::Displacement(double x, double t) const {
-  return amplitude_m * std::sin(2 * pi / wavelength_m * (x + wave_speed_m_s * t));  // Eq. 1
+  return amplitude_m * std::sin(2 * kPi / wavelength_m * (x + wave_speed_m_s * t));  // Eq. 1
 }
 
 double TravelingWave::LateralVelocity(double x, double t) const {
-  return 2 * amplitude_m * pi * wave_speed_m_s / wavelength_m *
-         std::cos(2 * pi / wavelength_m * (x + wave_speed_m_s * t));  // Eq. 2
+  return 2 * amplitude_m * kPi * wave_speed_m_s / wavelength_m *
+         std::cos(2 * kPi / wavelength_m * (x + wave_speed_m_s * t));  // Eq. 2
 }
 
 double TravelingWave::Slope(double x, double t) const {
-  return 2 * amplitude_m * pi / wavelength_m *
-         std::cos(2 * pi / wavelength_m * (x + wave_speed_m_s * t));  // Eq. 3
+  return 2 * amplitude_m * kPi / wavelength_m *
+         std::cos(2 * kPi / wavelength_m * (x + wave_speed_m_s * t));  // Eq. 3
 }
 
 double TravelingWave::AttackAngle(double x, double t, double v_x) const {
@@ -37,22 +36,22 @@ double TravelingWave::AttackAngle(double x, double t, double v_x) const {
   return std::atan2(std::fabs(un), std::fabs(ut));
 }
 
-double MaxSlope(double amplitude_ratio) { return 2 * pi * amplitude_ratio; }
+double MaxSlope(double amplitude_ratio) { return 2 * kPi * amplitude_ratio; }
 
 double ArcLengthPerWavelength(double q) {
-  RequireInRange(q, 0.0, 10.0, "amplitude_ratio");
+  RequireInRange(q, kMinAmplitudeRatio, kMaxAmplitudeRatio, "amplitude_ratio");
   const double a = MaxSlope(q);
   const double k = a / std::sqrt(1 + a * a);  // modulus, k² = m
-  return 2 / pi * std::sqrt(1 + a * a) * gsl_sf_ellint_Ecomp(k, GSL_PREC_DOUBLE);
+  return 2 / kPi * std::sqrt(1 + a * a) * gsl_sf_ellint_Ecomp(k, GSL_PREC_DOUBLE);
 }
 
 double ArcLengthPerWavelengthByQuadrature(double q) {
-  RequireInRange(q, 0.0, 10.0, "amplitude_ratio");
+  RequireInRange(q, kMinAmplitudeRatio, kMaxAmplitudeRatio, "amplitude_ratio");
   const double a = MaxSlope(q);
   auto r = IntegrateAdaptive(
       [a](double phi) { return std::sqrt(1 + a * a * std::cos(phi) * std::cos(phi)); }, 0.0,
-      2 * pi, 1e-14, 1e-13);
-  return r.value / (2 * pi);
+      2 * kPi, 1e-14, 1e-13);
+  return r.value / (2 * kPi);
 }
 
 double WavelengthForBody(double L, double xi, double q) {

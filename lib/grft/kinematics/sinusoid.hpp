@@ -8,6 +8,14 @@
 
 namespace grft::kinematics {
 
+/// The range of the amplitude ratio A/λ accepted by every model and
+/// command (the cycle-averaged waveform, the time-resolved bodies, the
+/// gait bounds, the flags): [0, 10]. Beyond A/λ ~ 1 a body is a tight zigzag
+/// (Λ/λ ≈ 4A/λ); the upper end only keeps inputs finite. The robot body
+/// reaches less (SerpenoidMaxAmplitudeRatio, body_shape.hpp).
+inline constexpr double kMinAmplitudeRatio = 0.0;
+inline constexpr double kMaxAmplitudeRatio = 10.0;
+
 /// A traveling sinusoid y = A sin(2π(x + v_w t)/λ) (Eq. 1).
 struct TravelingWave {
   double amplitude_m = 0.0;     ///< A
@@ -40,7 +48,8 @@ double ArcLengthPerWavelengthByQuadrature(double amplitude_ratio);
 
 /// Wavelength λ [m] of a body of arc length L [m] carrying ξ periods at
 /// amplitude ratio A/λ: λ = L / (ξ Λ/λ).
-/// @throws grft::Error for L <= 0, ξ <= 0 or A/λ outside [0, 10].
+/// @throws grft::Error for L <= 0, ξ <= 0 or A/λ outside
+/// [kMinAmplitudeRatio, kMaxAmplitudeRatio].
 double WavelengthForBody(double body_length_m, double periods, double amplitude_ratio);
 
 }  // namespace grft::kinematics

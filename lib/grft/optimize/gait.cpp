@@ -2,88 +2,18 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 #include <set>
 #include <sstream>
 
 #include "grft/core/error.hpp"
+#include "grft/core/units.hpp"
 
 namespace grft::optimize {
 
 using kinematics::BodyKind;
 
-std::string ModelToString(Model m) {
-  return m == Model::CYCLE_AVERAGED ? "cycle-averaged" : "time-resolved";
-}
-
-Model StringToModel(const std::string& s) {
-  if (s == "cycle-averaged") return Model::CYCLE_AVERAGED;
-  if (s == "time-resolved") return Model::TIME_RESOLVED;
-  throw Error("model '" + s + "' is unknown; allowed: cycle-averaged, time-resolved");
-}
-
-std::string ObjectiveToString(Objective o) {
-  switch (o) {
-    case Objective::SPEED: return "speed";
-    case Objective::EFFICIENCY: return "efficiency";
-    case Objective::SPEED_PER_POWER: return "speed-per-power";
-    case Objective::COST_OF_TRANSPORT: return "cost-of-transport";
-  }
-  return "?";
-}
-
-Objective StringToObjective(const std::string& s) {
-  if (s == "speed") return Objective::SPEED;
-  if (s == "efficiency") return Objective::EFFICIENCY;
-  if (s == "speed-per-power") return Objective::SPEED_PER_POWER;
-  if (s == "cost-of-transport") return Objective::COST_OF_TRANSPORT;
-  throw Error("objective '" + s +
-              "' is unknown; allowed: speed, efficiency, speed-per-power, cost-of-transport");
-}
-
-std::string ObjectiveQuantity(Objective o) {
-  switch (o) {
-    case Objective::SPEED: return "speed_per_cycle";
-    case Objective::EFFICIENCY: return "wave_efficiency";
-    case Objective::SPEED_PER_POWER: return "speed_per_power_m_per_J";
-    case Objective::COST_OF_TRANSPORT: return "cost_of_transport_J_per_m";
-  }
-  return "?";
-}
-
 Sense ObjectiveSense(Objective o) {
   return o == Objective::COST_OF_TRANSPORT ? Sense::MINIMIZE : Sense::MAXIMIZE;
-}
-
-std::string VariableToString(Variable v) {
-  switch (v) {
-    case Variable::AMPLITUDE_RATIO: return "amplitude_ratio";
-    case Variable::PERIODS: return "periods";
-    case Variable::BETA0: return "beta0";
-    case Variable::SEGMENTS: return "segments";
-    case Variable::HEAD_SCALE: return "head_scale";
-  }
-  return "?";
-}
-
-Variable StringToVariable(const std::string& s) {
-  if (s == "amplitude_ratio") return Variable::AMPLITUDE_RATIO;
-  if (s == "periods") return Variable::PERIODS;
-  if (s == "beta0") return Variable::BETA0;
-  if (s == "segments") return Variable::SEGMENTS;
-  if (s == "head_scale") return Variable::HEAD_SCALE;
-  throw Error("variable '" + s +
-              "' is unknown; allowed: amplitude_ratio, periods, beta0, segments, head_scale");
-}
-
-std::string ConstraintKindToString(ConstraintKind c) {
-  switch (c) {
-    case ConstraintKind::MAX_JOINT_ANGLE: return "max_joint_angle_rad";
-    case ConstraintKind::MAX_RMS_TORQUE: return "max_rms_torque_Nm";
-    case ConstraintKind::MAX_PEAK_TORQUE: return "max_peak_torque_Nm";
-    case ConstraintKind::MAX_LATERAL_EXCURSION: return "max_lateral_excursion_m";
-  }
-  return "?";
 }
 
 double GaitPoint::Get(Variable v) const {
@@ -130,9 +60,15 @@ double GaitMetrics::Constraint(ConstraintKind c) const {
 void VariableRange(const GaitProblem& p, Variable v, double* lo, double* hi) {
   const bool tr = p.model == Model::TIME_RESOLVED;
   switch (v) {
-    case Variable::AMPLITUDE_RATIO: *lo = 1e-6; *hi = tr ? 2.0 : 10.0; return;
+    case Variable::AMPLITUDE_RATIO: {
+      // The one A/λ range of every model; the robot's serpenoid reaches less.
+      *lo = 1e-6;
+      *hi = tr && p.body == BodyKind::ROBOT_EQ32 ? kinematics::SerpenoidMaxAmplitudeRatio()
+                                                 : kinematics::kMaxAmplitudeRatio;
+      return;
+    }
     case Variable::PERIODS: *lo = 0.05; *hi = 20.0; return;
-    case Variable::BETA0: *lo = 1e-6; *hi = std::numbers::pi / 2; return;
+    case Variable::BETA0: *lo = 1e-6; *hi = kPi / 2; return;
     case Variable::SEGMENTS:
       if (p.body == BodyKind::ROBOT_EQ32) {
         *lo = 1;
@@ -151,7 +87,11 @@ namespace {
 
 constexpr int kJointAngleSamples = 128;
 
-std::string BodyName(BodyKind k) { return kinematics::BodyKindToString(k); }
+std::string BodyName(BodyKind k) { return std::string(EnumName(k)); }
+std::string Name(Objective o) { return std::string(EnumName(o)); }
+std::string Name(Variable v) { return std::string(EnumName(v)); }
+std::string Name(ConstraintKind c) { return std::string(EnumName(c)); }
+std::string Name(Model m) { return std::string(EnumName(m)); }
 
 // The fixed point with every variable at the middle of its bounds: a
 // representative gait to validate the model settings on.
@@ -182,7 +122,7 @@ rft::SwimOptions SwimOpts(const GaitProblem& p, const GaitPoint& g, bool history
   rft::SwimOptions o;
   o.head = p.head;
   o.head_scale = g.head_scale;
-  o.thrust_scale = p.thrust_scale;
+  o.body_force = p.body_force;
   o.body_height_m = p.body_height_m;
   o.frequency_hz = p.frequency_hz;
   o.steps_per_cycle = p.steps_per_cycle;
@@ -196,7 +136,7 @@ rft::Options CycleOpts(const GaitProblem& p, const GaitPoint& g) {
   rft::Options o;
   o.head = p.head;
   o.head_scale = g.head_scale;
-  o.thrust_scale = p.thrust_scale;
+  o.body_force = p.body_force;
   o.rel_tol = p.rel_tol;
   o.points_per_panel = p.points_per_panel;
   return o;
@@ -212,13 +152,13 @@ bool Has(const GaitProblem& p, Variable v) {
 bool GaitProblem::IsValid(std::string* error) const {
   const bool tr = model == Model::TIME_RESOLVED;
   if (!tr && (objective == Objective::SPEED_PER_POWER || objective == Objective::COST_OF_TRANSPORT))
-    return ValidationFail(error, "objective " + ObjectiveToString(objective) +
+    return ValidationFail(error, "objective " + Name(objective) +
                            " needs actuator power, which only the time-resolved model computes "
                            "(model time-resolved)");
   if (variables.empty()) return ValidationFail(error, "variables: give at least one decision variable");
   std::set<Variable> seen;
   for (const auto& b : variables) {
-    const std::string name = VariableToString(b.variable);
+    const std::string name = Name(b.variable);
     if (!seen.insert(b.variable).second)
       return ValidationFail(error, "variables: " + name + " appears twice");
     if (!std::isfinite(b.lower) || !std::isfinite(b.upper) || !(b.lower < b.upper))
@@ -230,7 +170,7 @@ bool GaitProblem::IsValid(std::string* error) const {
       return ValidationFail(error, "bounds " + name + "=" + FormatNumber(b.lower) + ":" +
                              FormatNumber(b.upper) + " are outside the allowed range [" +
                              FormatNumber(lo) + ", " + FormatNumber(hi) + "] for the " +
-                             ModelToString(model) + " model" +
+                             Name(model) + " model" +
                              (tr ? " (" + BodyName(body) + " body)" : ""));
     switch (b.variable) {
       case Variable::PERIODS:
@@ -278,7 +218,7 @@ bool GaitProblem::IsValid(std::string* error) const {
     return ValidationFail(error, "segment_radius = " + std::to_string(segment_radius) + " is outside [0, 100]");
   std::set<ConstraintKind> kinds;
   for (const auto& c : constraints) {
-    const std::string name = ConstraintKindToString(c.kind);
+    const std::string name = Name(c.kind);
     if (!kinds.insert(c.kind).second) return ValidationFail(error, "constraint " + name + " appears twice");
     if (!std::isfinite(c.limit) || !(c.limit > 0))
       return ValidationFail(error, "constraint " + name + " = " + FormatNumber(c.limit) +
@@ -290,7 +230,7 @@ bool GaitProblem::IsValid(std::string* error) const {
     if ((c.kind == ConstraintKind::MAX_RMS_TORQUE || c.kind == ConstraintKind::MAX_PEAK_TORQUE) &&
         !tr)
       return ValidationFail(error, "constraint " + name + " needs model time-resolved (joint torques)");
-    if (c.kind == ConstraintKind::MAX_JOINT_ANGLE && c.limit > std::numbers::pi)
+    if (c.kind == ConstraintKind::MAX_JOINT_ANGLE && c.limit > kPi)
       return ValidationFail(error, "constraint " + name + " = " + FormatNumber(c.limit) +
                              " is outside (0, pi]");
   }
@@ -319,7 +259,7 @@ GaitEvaluator::GaitEvaluator(const forcelaw::ForceLaw& law, const GaitProblem& p
   std::string err;
   if (!problem_.IsValid(&err)) throw Error(err);
   if (problem_.head != rft::HeadModel::NONE && !law_.has_head_cap())
-    throw Error("head " + rft::HeadModelToString(problem_.head) + ": the law (" +
+    throw Error("head " + std::string(EnumName(problem_.head)) + ": the law (" +
                 forcelaw::ModelToString(law_.model()) + ") has no head-cap forces; use head none");
   if (problem_.model == Model::TIME_RESOLVED) impl_->table = std::make_unique<rft::ElementLaw>(law_);
 }
@@ -365,7 +305,7 @@ GaitMetrics GaitEvaluator::Evaluate(const GaitPoint& g) {
         return c.kind == ConstraintKind::MAX_JOINT_ANGLE;
       }) || full_metrics_;
   m.max_joint_angle_rad = need_angle ? shape.MaxJointAngle(kJointAngleSamples)
-                                     : r.max_joint_angle_deg * std::numbers::pi / 180;
+                                     : r.max_joint_angle_deg * kPi / 180;
   double rms = 0;
   for (std::size_t j = 0; j < r.joint_torque_rms_Nm.size(); ++j)
     if (r.joint_driven[j]) rms = std::max(rms, r.joint_torque_rms_Nm[j]);
@@ -380,7 +320,7 @@ GaitMetrics GaitEvaluator::Evaluate(const GaitPoint& g) {
     const std::size_t first = r.history.size() - static_cast<std::size_t>(S);
     double hsum = 0;
     for (std::size_t k = first; k < r.history.size(); ++k) hsum += r.history[k].heading_rad;
-    const double dir = hsum / S + r.travel_direction_deg * std::numbers::pi / 180;
+    const double dir = hsum / S + r.travel_direction_deg * kPi / 180;
     const double dx = std::cos(dir), dy = std::sin(dir);
     shape.Prepare(&impl_->state);
     double lo = 1e300, hi = -1e300;
@@ -406,12 +346,12 @@ Problem MakeProblem(const GaitProblem& gp, GaitEvaluator* ev) {
   p.sense = ObjectiveSense(gp.objective);
   p.objective_name = ObjectiveQuantity(gp.objective);
   for (const auto& b : gp.variables) {
-    p.variable_names.push_back(VariableToString(b.variable));
+    p.variable_names.push_back(Name(b.variable));
     p.lower.push_back(b.lower);
     p.upper.push_back(b.upper);
   }
   for (const auto& c : gp.constraints) {
-    p.constraint_names.push_back(ConstraintKindToString(c.kind));
+    p.constraint_names.push_back(Name(c.kind));
     p.constraint_limits.push_back(c.limit);
   }
   p.evaluate = [gp, ev](const std::vector<double>& x, Evaluation* e) {
@@ -488,7 +428,7 @@ GaitResult OptimizeGait(const forcelaw::ForceLaw& law, const GaitProblem& proble
         bool feasible = m.ok && std::isfinite(r.objective);
         for (const auto& c : problem.constraints) {
           ConstraintReport cr;
-          cr.name = ConstraintKindToString(c.kind);
+          cr.name = Name(c.kind);
           cr.limit = c.limit;
           cr.value = m.Constraint(c.kind);
           const double rel = (cr.value - cr.limit) / cr.limit;
@@ -549,6 +489,23 @@ GaitResult OptimizeGait(const forcelaw::ForceLaw& law, const GaitProblem& proble
   ev.SetFullMetrics(true);
   out.metrics = ev.Evaluate(best);
   return out;
+}
+
+void SetSwimmer(const rft::SwimmerOptions& swimmer, const rft::TimeResolvedSettings& body,
+                const forcelaw::BodyDefaults& set_body, GaitProblem* p) {
+  p->head = swimmer.head;
+  p->body_force = swimmer.body_force;
+  p->body_length_m = swimmer.BodyLength(set_body);
+  p->body_height_m = swimmer.BodyHeight(set_body);
+  p->fixed.amplitude_ratio = swimmer.amplitude_ratio;
+  p->fixed.periods = swimmer.periods;
+  p->fixed.head_scale = swimmer.head_scale;
+  p->body = body.body;
+  p->fixed.segments = rft::Segments(body);
+  p->elements = body.elements;
+  p->robot_elements = body.robot_elements;
+  p->steps_per_cycle = body.steps_per_cycle;
+  p->frequency_hz = body.frequency_hz;
 }
 
 }  // namespace grft::optimize

@@ -51,29 +51,50 @@
 #include "grft/kinematics/body_shape.hpp"
 #include "grft/optimize/optimize.hpp"
 #include "grft/rft/cycle_averaged.hpp"
+#include "grft/rft/swimmer.hpp"
 #include "grft/rft/time_resolved.hpp"
 
 namespace grft::optimize {
 
 enum class Model { CYCLE_AVERAGED, TIME_RESOLVED };
-std::string ModelToString(Model m);          ///< "cycle-averaged" | "time-resolved"
-Model StringToModel(const std::string& s);  ///< @throws grft::Error naming the allowed values
+inline constexpr EnumTable<Model, 2> kModelNames{
+    {{{Model::CYCLE_AVERAGED, "cycle-averaged"}, {Model::TIME_RESOLVED, "time-resolved"}}}};
+constexpr const auto& EnumNames(Model) { return kModelNames; }
 
 enum class Objective { SPEED, EFFICIENCY, SPEED_PER_POWER, COST_OF_TRANSPORT };
-std::string ObjectiveToString(Objective o);  ///< "speed" | "efficiency" | "speed-per-power" | "cost-of-transport"
-Objective StringToObjective(const std::string& s);  ///< @throws grft::Error
-/// The JSON/report name of the objective's quantity: "speed_per_cycle",
-/// "wave_efficiency", "speed_per_power_m_per_J", "cost_of_transport_J_per_m".
-std::string ObjectiveQuantity(Objective o);
+inline constexpr EnumTable<Objective, 4> kObjectiveNames{
+    {{{Objective::SPEED, "speed"},
+      {Objective::EFFICIENCY, "efficiency"},
+      {Objective::SPEED_PER_POWER, "speed-per-power"},
+      {Objective::COST_OF_TRANSPORT, "cost-of-transport"}}}};
+constexpr const auto& EnumNames(Objective) { return kObjectiveNames; }
+/// The JSON/report name of each objective's quantity.
+inline constexpr EnumTable<Objective, 4> kObjectiveQuantities{
+    {{{Objective::SPEED, "speed_per_cycle"},
+      {Objective::EFFICIENCY, "wave_efficiency"},
+      {Objective::SPEED_PER_POWER, "speed_per_power_m_per_J"},
+      {Objective::COST_OF_TRANSPORT, "cost_of_transport_J_per_m"}}}};
+inline std::string ObjectiveQuantity(Objective o) { return std::string(kObjectiveQuantities.Name(o)); }
 Sense ObjectiveSense(Objective o);
 
+/// Named as the GaitPoint fields they set (the CLI's --vars, --bounds).
 enum class Variable { AMPLITUDE_RATIO, PERIODS, BETA0, SEGMENTS, HEAD_SCALE };
-std::string VariableToString(Variable v);  ///< "amplitude_ratio" | "periods" | "beta0" | "segments" | "head_scale"
-Variable StringToVariable(const std::string& s);  ///< @throws grft::Error
+inline constexpr EnumTable<Variable, 5> kVariableNames{{{{Variable::AMPLITUDE_RATIO, "amplitude_ratio"},
+                                                        {Variable::PERIODS, "periods"},
+                                                        {Variable::BETA0, "beta0"},
+                                                        {Variable::SEGMENTS, "segments"},
+                                                        {Variable::HEAD_SCALE, "head_scale"}}}};
+constexpr const auto& EnumNames(Variable) { return kVariableNames; }
 
+/// Named with their SI unit (the CLI's --constraint names differ where the
+/// unit does: max_joint_angle_deg).
 enum class ConstraintKind { MAX_JOINT_ANGLE, MAX_RMS_TORQUE, MAX_PEAK_TORQUE, MAX_LATERAL_EXCURSION };
-/// "max_joint_angle_rad" | "max_rms_torque_Nm" | "max_peak_torque_Nm" | "max_lateral_excursion_m"
-std::string ConstraintKindToString(ConstraintKind c);
+inline constexpr EnumTable<ConstraintKind, 4> kConstraintKindNames{
+    {{{ConstraintKind::MAX_JOINT_ANGLE, "max_joint_angle_rad"},
+      {ConstraintKind::MAX_RMS_TORQUE, "max_rms_torque_Nm"},
+      {ConstraintKind::MAX_PEAK_TORQUE, "max_peak_torque_Nm"},
+      {ConstraintKind::MAX_LATERAL_EXCURSION, "max_lateral_excursion_m"}}}};
+constexpr const auto& EnumNames(ConstraintKind) { return kConstraintKindNames; }
 
 struct VariableBound {
   Variable variable = Variable::AMPLITUDE_RATIO;
@@ -106,7 +127,8 @@ struct GaitProblem {
   rft::HeadModel head = rft::HeadModel::NONE;  ///< NONE or FLAT
   double body_length_m = 0.12;   ///< L (fixed)
   double body_height_m = 0.016;  ///< h
-  double thrust_scale = 1.0;
+  /// The body-force scale of both models (rft::BodyForceScale, docs/models.md).
+  rft::BodyForceScale body_force;
   // Cycle-averaged model.
   double rel_tol = 1e-12;    ///< η root tolerance (tight: the optimizer differences f)
   int points_per_panel = 14;
@@ -192,7 +214,7 @@ struct GaitResult {
 
 /// The generic problem (Optimize's input) for a gait problem; the evaluator
 /// must outlive it. Constraint values are in SI, named by
-/// ConstraintKindToString.
+/// EnumName(ConstraintKind).
 Problem MakeProblem(const GaitProblem& problem, GaitEvaluator* evaluator);
 
 /// Global-then-local optimization of the gait, with the integer enumeration
@@ -203,5 +225,12 @@ GaitResult OptimizeGait(const forcelaw::ForceLaw& law, const GaitProblem& proble
 
 /// Allowed range of a variable for a problem (its model and body).
 void VariableRange(const GaitProblem& problem, Variable v, double* lo, double* hi);
+
+/// Sets a problem's swimmer from the shared declaration (rft/swimmer.hpp):
+/// head, body force and size, the fixed A/λ, ξ, head scale and N, and the
+/// time-resolved body and discretisation; L and h from `set_body` where the
+/// swimmer leaves them open. @throws grft::Error as rft::Segments.
+void SetSwimmer(const rft::SwimmerOptions& swimmer, const rft::TimeResolvedSettings& body,
+                const forcelaw::BodyDefaults& set_body, GaitProblem* problem);
 
 }  // namespace grft::optimize

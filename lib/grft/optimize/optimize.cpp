@@ -12,61 +12,6 @@
 
 namespace grft::optimize {
 
-std::string GlobalAlgorithmToString(GlobalAlgorithm a) {
-  switch (a) {
-    case GlobalAlgorithm::DIRECT_L: return "direct-l";
-    case GlobalAlgorithm::CRS2: return "crs2";
-    case GlobalAlgorithm::MLSL: return "mlsl";
-    case GlobalAlgorithm::NONE: return "none";
-  }
-  return "?";
-}
-
-GlobalAlgorithm StringToGlobalAlgorithm(const std::string& s) {
-  if (s == "direct-l") return GlobalAlgorithm::DIRECT_L;
-  if (s == "crs2") return GlobalAlgorithm::CRS2;
-  if (s == "mlsl") return GlobalAlgorithm::MLSL;
-  if (s == "none") return GlobalAlgorithm::NONE;
-  throw Error("global algorithm '" + s + "' is unknown; allowed: direct-l, crs2, mlsl, none");
-}
-
-std::string LocalAlgorithmToString(LocalAlgorithm a) {
-  switch (a) {
-    case LocalAlgorithm::AUTO: return "auto";
-    case LocalAlgorithm::BOBYQA: return "bobyqa";
-    case LocalAlgorithm::COBYLA: return "cobyla";
-    case LocalAlgorithm::NONE: return "none";
-  }
-  return "?";
-}
-
-LocalAlgorithm StringToLocalAlgorithm(const std::string& s) {
-  if (s == "auto") return LocalAlgorithm::AUTO;
-  if (s == "bobyqa") return LocalAlgorithm::BOBYQA;
-  if (s == "cobyla") return LocalAlgorithm::COBYLA;
-  if (s == "none") return LocalAlgorithm::NONE;
-  throw Error("local algorithm '" + s + "' is unknown; allowed: auto, bobyqa, cobyla, none");
-}
-
-std::string StatusToString(Status s) {
-  switch (s) {
-    case Status::NOT_RUN: return "NOT_RUN";
-    case Status::CONVERGED: return "CONVERGED";
-    case Status::MAX_EVALUATIONS: return "MAX_EVALUATIONS";
-    case Status::FAILURE: return "FAILURE";
-  }
-  return "?";
-}
-
-std::string PhaseToString(Phase p) {
-  switch (p) {
-    case Phase::GLOBAL: return "global";
-    case Phase::LOCAL: return "local";
-    case Phase::INTEGER: return "integer";
-  }
-  return "?";
-}
-
 namespace {
 
 
@@ -144,7 +89,7 @@ std::vector<std::string> Result::ActiveConstraints() const {
 std::string Result::BriefReport() const {
   std::ostringstream os;
   os.precision(8);
-  os << StatusToString(status) << ": " << objective_name << " = " << objective << " at";
+  os << EnumName(status) << ": " << objective_name << " = " << objective << " at";
   for (std::size_t i = 0; i < x.size(); ++i)
     os << (i ? ", " : " ") << variable_names[i] << " = " << x[i];
   os << " after " << evaluations << " evaluations (" << global_algorithm << " "

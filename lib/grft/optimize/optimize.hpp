@@ -38,6 +38,8 @@
 #include <string>
 #include <vector>
 
+#include "grft/core/enum_table.hpp"
+
 namespace grft::optimize {
 
 enum class GlobalAlgorithm {
@@ -46,8 +48,12 @@ enum class GlobalAlgorithm {
   MLSL,      ///< NLOPT_G_MLSL_LDS with BOBYQA descents (seeded)
   NONE,      ///< skip: local polish from Problem::start
 };
-std::string GlobalAlgorithmToString(GlobalAlgorithm a);  ///< "direct-l" | "crs2" | "mlsl" | "none"
-GlobalAlgorithm StringToGlobalAlgorithm(const std::string& s);  ///< @throws grft::Error
+inline constexpr EnumTable<GlobalAlgorithm, 4> kGlobalAlgorithmNames{
+    {{{GlobalAlgorithm::DIRECT_L, "direct-l"},
+      {GlobalAlgorithm::CRS2, "crs2"},
+      {GlobalAlgorithm::MLSL, "mlsl"},
+      {GlobalAlgorithm::NONE, "none"}}}};
+constexpr const auto& EnumNames(GlobalAlgorithm) { return kGlobalAlgorithmNames; }
 
 enum class LocalAlgorithm {
   AUTO,    ///< BOBYQA without constraints, COBYLA with
@@ -55,8 +61,12 @@ enum class LocalAlgorithm {
   COBYLA,  ///< NLOPT_LN_COBYLA
   NONE,    ///< no polish: the global phase's best feasible point
 };
-std::string LocalAlgorithmToString(LocalAlgorithm a);  ///< "auto" | "bobyqa" | "cobyla" | "none"
-LocalAlgorithm StringToLocalAlgorithm(const std::string& s);  ///< @throws grft::Error
+inline constexpr EnumTable<LocalAlgorithm, 4> kLocalAlgorithmNames{
+    {{{LocalAlgorithm::AUTO, "auto"},
+      {LocalAlgorithm::BOBYQA, "bobyqa"},
+      {LocalAlgorithm::COBYLA, "cobyla"},
+      {LocalAlgorithm::NONE, "none"}}}};
+constexpr const auto& EnumNames(LocalAlgorithm) { return kLocalAlgorithmNames; }
 
 struct Options {
   GlobalAlgorithm global_algorithm = GlobalAlgorithm::DIRECT_L;
@@ -100,6 +110,9 @@ struct Evaluation {
 };
 
 enum class Sense { MINIMIZE, MAXIMIZE };
+inline constexpr EnumTable<Sense, 2> kSenseNames{
+    {{{Sense::MINIMIZE, "minimize"}, {Sense::MAXIMIZE, "maximize"}}}};
+constexpr const auto& EnumNames(Sense) { return kSenseNames; }
 
 /// A box-bounded problem: optimize f(x) subject to g_i(x) <= c_i.
 struct Problem {
@@ -126,10 +139,16 @@ enum class Status {
   MAX_EVALUATIONS,  ///< the last phase ran out of evaluations (result usable, maybe not converged)
   FAILURE,          ///< NLopt failed (see message and the raw statuses)
 };
-std::string StatusToString(Status s);
+inline constexpr EnumTable<Status, 4> kStatusNames{{{{Status::NOT_RUN, "NOT_RUN"},
+                                                     {Status::CONVERGED, "CONVERGED"},
+                                                     {Status::MAX_EVALUATIONS, "MAX_EVALUATIONS"},
+                                                     {Status::FAILURE, "FAILURE"}}}};
+constexpr const auto& EnumNames(Status) { return kStatusNames; }
 
 enum class Phase { GLOBAL, LOCAL, INTEGER };
-std::string PhaseToString(Phase p);  ///< "global" | "local" | "integer"
+inline constexpr EnumTable<Phase, 3> kPhaseNames{
+    {{{Phase::GLOBAL, "global"}, {Phase::LOCAL, "local"}, {Phase::INTEGER, "integer"}}}};
+constexpr const auto& EnumNames(Phase) { return kPhaseNames; }
 
 /// A new best feasible point, in the order found.
 struct Improvement {

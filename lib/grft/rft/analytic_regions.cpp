@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 #include <sstream>
 #include <vector>
 
@@ -15,7 +14,6 @@
 
 namespace grft::rft {
 
-using std::numbers::pi;
 
 namespace {
 
@@ -36,7 +34,7 @@ double Integrate(F&& f, double lo, double hi) {
 }
 
 void CheckPsiRange(double lo, double hi) {
-  if (!(lo >= 0.0 && hi <= pi / 2 + 1e-15 && lo < hi)) {
+  if (!(lo >= 0.0 && hi <= kPi / 2 + 1e-15 && lo < hi)) {
     throw Error("psi range [" + FormatNumber(lo) + ", " + FormatNumber(hi) +
                 "] rad must satisfy 0 <= lo < hi <= pi/2");
   }
@@ -57,15 +55,15 @@ FitResidual FitRegion1(const StressFunction& law, double lo, double hi, RegionCo
   CheckPsiRange(lo, hi);
   const double len = hi - lo;
   const double mean_perp = Integrate([&](double p) { return law(p).perp; }, lo, hi) / len;
-  const double s_par_chi = Integrate([&](double p) { return law(p).par * (pi / 2 - p); }, lo, hi);
-  const double s_chi2 = Integrate([&](double p) { return (pi / 2 - p) * (pi / 2 - p); }, lo, hi);
+  const double s_par_chi = Integrate([&](double p) { return law(p).par * (kPi / 2 - p); }, lo, hi);
+  const double s_chi2 = Integrate([&](double p) { return (kPi / 2 - p) * (kPi / 2 - p); }, lo, hi);
   c->C1_S_perp = mean_perp;
   c->C1_par = s_par_chi / s_chi2;
   FitResidual r;
   r.rms_perp_Pa = std::sqrt(
       Integrate([&](double p) { return std::pow(law(p).perp - c->C1_S_perp, 2); }, lo, hi) / len);
   r.rms_par_Pa = std::sqrt(
-      Integrate([&](double p) { return std::pow(law(p).par - c->C1_par * (pi / 2 - p), 2); }, lo,
+      Integrate([&](double p) { return std::pow(law(p).par - c->C1_par * (kPi / 2 - p), 2); }, lo,
                 hi) /
       len);
   return r;
@@ -114,7 +112,7 @@ FitResidual FitRegion3(const StressFunction& law, double lo, double hi, RegionCo
 
 // Eq. 18.
 double EtaEq18(const RegionCoefficients& c, double q) {
-  return 2 * pi * pi * (c.C1_S_perp / c.C1_par - 1.0) * q * q;
+  return 2 * kPi * kPi * (c.C1_S_perp / c.C1_par - 1.0) * q * q;
 }
 
 // Eq. 22.
@@ -131,7 +129,7 @@ forcelaw::Components<double> PiecewiseLinearStress(const RegionCoefficients& c, 
                                                    double psi_23, double psi) {
   if (psi < psi_23) return {c.C3_perp * psi, c.C3_S_par + c.C3_par * psi};  // Eq. 23
   if (psi < psi_12) return {c.C2_S_perp + c.C2_perp * psi, c.C2_S_par};     // Eq. 19
-  return {c.C1_S_perp, c.C1_par * (pi / 2 - psi)};                           // Eq. 15
+  return {c.C1_S_perp, c.C1_par * (kPi / 2 - psi)};                           // Eq. 15
 }
 
 StressFunction PiecewiseLinearLaw(const RegionCoefficients& c, double psi_12, double psi_23) {
@@ -171,12 +169,12 @@ double IntegrateGraded(F&& f, double first, double top) {
 
 SmallAmplitudeAsymptote ComputeSmallAmplitudeAsymptote(const StressFunction& law) {
   SmallAmplitudeAsymptote s;
-  const auto P90 = law(pi / 2);
+  const auto P90 = law(kPi / 2);
   s.perp_at_90_Pa = P90.perp;
   auto par = [&](double p) { return law(p).par; };
-  s.par_slope_at_90_Pa = -D1(par, pi / 2, 1e-3, -1.0);
-  s.perp_slope_at_90_Pa = D1([&](double p) { return law(p).perp; }, pi / 2, 1e-3, -1.0);
-  s.par_curvature_at_90_Pa = D2(par, pi / 2, 5e-3, -1.0);
+  s.par_slope_at_90_Pa = -D1(par, kPi / 2, 1e-3, -1.0);
+  s.perp_slope_at_90_Pa = D1([&](double p) { return law(p).perp; }, kPi / 2, 1e-3, -1.0);
+  s.par_curvature_at_90_Pa = D2(par, kPi / 2, 5e-3, -1.0);
   const double scale = std::max(std::fabs(P90.perp), 1e-300);
   if (std::fabs(P90.par) > 1e-9 * scale) {
     s.reason = "P_par(pi/2) = " + FormatNumber(P90.par) +
@@ -200,9 +198,9 @@ SmallAmplitudeAsymptote ComputeSmallAmplitudeAsymptote(const StressFunction& law
   s.inner_integral_Pa = IntegrateGraded(
       [&](double chi) {
         const double sn = std::sin(chi);
-        return law(pi / 2 - chi).par / (sn * sn) - D * std::cos(chi) / sn;
+        return law(kPi / 2 - chi).par / (sn * sn) - D * std::cos(chi) / sn;
       },
-      1e-4, pi / 2);
+      1e-4, kPi / 2);
   s.applicable = true;
   return s;
 }
@@ -234,7 +232,7 @@ double SmallAmplitudeAsymptote::Eta(double q) const {
   if (!applicable || !(q > 0)) return std::numeric_limits<double>::quiet_NaN();
   const double a = kinematics::MaxSlope(q);
   const double D = par_slope_at_90_Pa;
-  const double c = pi * a / (2 * D);
+  const double c = kPi * a / (2 * D);
   const double P1 = perp_slope_at_90_Pa, E = par_curvature_at_90_Pa;
   const double k = SolveK(std::log(2.0 / a) + inner_integral_Pa / D, c * (P1 + E),
                           c * (0.5 * P1 + 0.25 * E), perp_at_90_Pa / D - 1.0);
@@ -284,41 +282,10 @@ double LargeAmplitudeAsymptote::Eta(double q) const {
   if (!applicable || !(q > 0)) return std::numeric_limits<double>::quiet_NaN();
   const double a = kinematics::MaxSlope(q);
   return eta_limit +
-         2.0 / (pi * perp_slope_at_0_Pa) * (b_Pa * std::asinh(a) / std::sqrt(1 + a * a) + m_Pa / a);
+         2.0 / (kPi * perp_slope_at_0_Pa) * (b_Pa * std::asinh(a) / std::sqrt(1 + a * a) + m_Pa / a);
 }
 
 // ---------------------------------------------------------------------------
-
-std::string RegionSplitToString(RegionSplit s) {
-  switch (s) {
-    case RegionSplit::MEAN_PSI: return "mean-psi";
-    case RegionSplit::FIXED_PSI: return "fixed-psi";
-    case RegionSplit::FIXED_BOTH: return "fixed-both";
-  }
-  return "unknown";
-}
-RegionSplit StringToRegionSplit(const std::string& s) {
-  if (s == "mean-psi") return RegionSplit::MEAN_PSI;
-  if (s == "fixed-psi") return RegionSplit::FIXED_PSI;
-  if (s == "fixed-both") return RegionSplit::FIXED_BOTH;
-  throw Error("unknown region split '" + s + "' (allowed: mean-psi, fixed-psi, fixed-both)");
-}
-std::string RegionStatusToString(RegionStatus s) {
-  switch (s) {
-    case RegionStatus::NOT_BUILT: return "NOT_BUILT";
-    case RegionStatus::OK: return "OK";
-    case RegionStatus::FAILED: return "FAILED";
-  }
-  return "UNKNOWN";
-}
-std::string AnalyticBranchToString(AnalyticBranch b) {
-  return b == AnalyticBranch::PRINTED ? "printed" : "best";
-}
-AnalyticBranch StringToAnalyticBranch(const std::string& s) {
-  if (s == "printed") return AnalyticBranch::PRINTED;
-  if (s == "best") return AnalyticBranch::BEST;
-  throw Error("unknown analytic branch '" + s + "' (allowed: printed, best)");
-}
 
 bool RegionOptions::IsValid(std::string* error) const {
   auto fail = [error](const std::string& m) {
@@ -332,9 +299,9 @@ bool RegionOptions::IsValid(std::string* error) const {
     return fail("boundary_23_amplitude_ratio = " + FormatNumber(q23) + " is outside (" +
                 FormatNumber(q12) + ", 10] (must exceed boundary_12_amplitude_ratio)");
   const double p12 = boundary_12_psi, p23 = boundary_23_psi;
-  if (!(p23 > 0 && p23 < pi / 2))
+  if (!(p23 > 0 && p23 < kPi / 2))
     return fail("boundary_23_psi = " + FormatNumber(p23) + " rad is outside (0, pi/2)");
-  if (!(p12 > p23 && p12 < pi / 2))
+  if (!(p12 > p23 && p12 < kPi / 2))
     return fail("boundary_12_psi = " + FormatNumber(p12) + " rad is outside (" + FormatNumber(p23) +
                 ", pi/2) (must exceed boundary_23_psi)");
   return solve.IsValid(error);
@@ -357,9 +324,9 @@ double RegionModel::EtaPrinted(int region, double q) const {
 std::string RegionModel::BriefReport() const {
   std::ostringstream os;
   os.precision(4);
-  os << RegionStatusToString(status) << ": regions at A/lambda " << bounds.amplitude_12 << ", "
-     << bounds.amplitude_23 << " (psi " << bounds.psi_12 * 180 / pi << ", "
-     << bounds.psi_23 * 180 / pi << " deg, " << RegionSplitToString(split) << ")";
+  os << EnumName(status) << ": regions at A/lambda " << bounds.amplitude_12 << ", "
+     << bounds.amplitude_23 << " (psi " << bounds.psi_12 * 180 / kPi << ", "
+     << bounds.psi_23 * 180 / kPi << " deg, " << EnumName(split) << ")";
   if (!message.empty()) os << " (" << message << ")";
   return os.str();
 }
@@ -413,7 +380,7 @@ RegionModel BuildRegionModel(const StressFunction& law, const RegionOptions& opt
       return m;
     }
   }
-  m.residuals[0] = FitRegion1(law, m.bounds.psi_12, pi / 2, &m.coefficients);
+  m.residuals[0] = FitRegion1(law, m.bounds.psi_12, kPi / 2, &m.coefficients);
   m.residuals[1] = FitRegion2(law, m.bounds.psi_23, m.bounds.psi_12, &m.coefficients);
   m.residuals[2] = FitRegion3(law, 0.0, m.bounds.psi_23, &m.coefficients);
   m.small = ComputeSmallAmplitudeAsymptote(law);
@@ -493,7 +460,7 @@ double ViscousWaveEfficiency(double C_N, double C_L, double q) {
   const double a = kinematics::MaxSlope(q);
   const double root = std::sqrt(1 + a * a);
   // Phase averages with T = a cos φ: C = ⟨cos θ⟩, S = ⟨sin θ tan θ⟩.
-  const double C = 2 / pi * gsl_sf_ellint_Kcomp(a / root, GSL_PREC_DOUBLE) / root;
+  const double C = 2 / kPi * gsl_sf_ellint_Kcomp(a / root, GSL_PREC_DOUBLE) / root;
   const double S = kinematics::ArcLengthPerWavelength(q) - C;
   // Eq. 9 with u·n̂ = v_w sin θ (1−η), u·t̂ = v_w (η cos θ + sin θ tan θ):
   // ⟨C_N (1−η) sin θ tan θ − C_L (η cos θ + sin θ tan θ)⟩ = 0.
@@ -526,7 +493,7 @@ AnalyticResult PredictAnalytic(const forcelaw::ForceLaw& law, const Waveform& wa
 std::string AnalyticResult::BriefReport() const {
   std::ostringstream os;
   os.precision(6);
-  os << RegionStatusToString(status) << ": eta = " << wave_efficiency << " +/- "
+  os << EnumName(status) << ": eta = " << wave_efficiency << " +/- "
      << expected_abs_error << " at A/lambda = " << amplitude_ratio << ", " << message;
   return os.str();
 }

@@ -42,6 +42,8 @@
 #include <limits>
 #include <string>
 
+#include "grft/core/enum_table.hpp"
+#include "grft/core/units.hpp"
 #include "grft/rft/stress_solve.hpp"
 
 namespace grft::rft {
@@ -127,9 +129,10 @@ enum class RegionSplit {
   /// case: with 20°/60° and 0.05/0.15 Eq. 22 exceeds 1 for the 3 mm sets).
   FIXED_BOTH,
 };
-/// "mean-psi" | "fixed-psi" | "fixed-both"
-std::string RegionSplitToString(RegionSplit s);
-RegionSplit StringToRegionSplit(const std::string& s);
+inline constexpr EnumTable<RegionSplit, 3> kRegionSplitNames{{{{RegionSplit::MEAN_PSI, "mean-psi"},
+                                                               {RegionSplit::FIXED_PSI, "fixed-psi"},
+                                                               {RegionSplit::FIXED_BOTH, "fixed-both"}}}};
+constexpr const auto& EnumNames(RegionSplit) { return kRegionSplitNames; }
 
 struct RegionOptions {
   RegionSplit split = RegionSplit::MEAN_PSI;
@@ -137,8 +140,8 @@ struct RegionOptions {
   double boundary_12_amplitude_ratio = 0.05;
   double boundary_23_amplitude_ratio = 0.15;
   /// Region 1|2 and 2|3 boundaries in ψ [rad] for FIXED_PSI.
-  double boundary_12_psi = 60.0 * 3.14159265358979323846 / 180.0;
-  double boundary_23_psi = 20.0 * 3.14159265358979323846 / 180.0;
+  double boundary_12_psi = 60.0 * kPi / 180.0;
+  double boundary_23_psi = 20.0 * kPi / 180.0;
   StressSolveOptions solve;
   /// Field, value, allowed range in the message.
   bool IsValid(std::string* error) const;
@@ -162,7 +165,9 @@ enum class RegionStatus {
   OK,
   FAILED,     ///< a numerical solve at a boundary failed
 };
-std::string RegionStatusToString(RegionStatus s);
+inline constexpr EnumTable<RegionStatus, 3> kRegionStatusNames{
+    {{{RegionStatus::NOT_BUILT, "NOT_BUILT"}, {RegionStatus::OK, "OK"}, {RegionStatus::FAILED, "FAILED"}}}};
+constexpr const auto& EnumNames(RegionStatus) { return kRegionStatusNames; }
 
 /// Everything the analytic prediction needs, built once per law.
 struct RegionModel {
@@ -201,8 +206,9 @@ enum class AnalyticBranch {
             ///< correction; 2: Eq. 22;
             ///< region 3: the two-term large-amplitude asymptote
 };
-std::string AnalyticBranchToString(AnalyticBranch b);  ///< "printed" | "best"
-AnalyticBranch StringToAnalyticBranch(const std::string& s);
+inline constexpr EnumTable<AnalyticBranch, 2> kAnalyticBranchNames{
+    {{{AnalyticBranch::PRINTED, "printed"}, {AnalyticBranch::BEST, "best"}}}};
+constexpr const auto& EnumNames(AnalyticBranch) { return kAnalyticBranchNames; }
 
 struct AnalyticOptions {
   RegionOptions regions;

@@ -2,64 +2,20 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 #include <sstream>
 
 #include "grft/core/error.hpp"
 #include "grft/core/quadrature.hpp"
 #include "grft/core/roots.hpp"
+#include "grft/core/units.hpp"
 #include "grft/kinematics/sinusoid.hpp"
 
 namespace grft::rft {
 
-using std::numbers::pi;
-
-std::string HeadModelToString(HeadModel h) {
-  switch (h) {
-    case HeadModel::NONE: return "none";
-    case HeadModel::FLAT: return "flat";
-    case HeadModel::FLAT_CONSTANT: return "flat-constant";
-  }
-  return "unknown";
-}
-HeadModel StringToHeadModel(const std::string& s) {
-  if (s == "none") return HeadModel::NONE;
-  if (s == "flat") return HeadModel::FLAT;
-  if (s == "flat-constant") return HeadModel::FLAT_CONSTANT;
-  throw Error("unknown head model '" + s + "' (allowed: none, flat, flat-constant)");
-}
-std::string KinematicsToString(Kinematics k) {
-  return k == Kinematics::LATERAL ? "lateral" : "inextensible";
-}
-Kinematics StringToKinematics(const std::string& s) {
-  if (s == "lateral") return Kinematics::LATERAL;
-  if (s == "inextensible") return Kinematics::INEXTENSIBLE;
-  throw Error("unknown kinematics '" + s + "' (allowed: lateral, inextensible)");
-}
-std::string ThrustScaleModeToString(ThrustScaleMode m) {
-  return m == ThrustScaleMode::NORMAL_FORCE ? "normal" : "element";
-}
-ThrustScaleMode StringToThrustScaleMode(const std::string& s) {
-  if (s == "normal") return ThrustScaleMode::NORMAL_FORCE;
-  if (s == "element") return ThrustScaleMode::ELEMENT_FORCE;
-  throw Error("unknown thrust-scale mode '" + s + "' (allowed: normal, element)");
-}
-std::string StatusToString(Status s) {
-  switch (s) {
-    case Status::NOT_SOLVED: return "NOT_SOLVED";
-    case Status::CONVERGED: return "CONVERGED";
-    case Status::NO_THRUST: return "NO_THRUST";
-    case Status::NOT_CONVERGED: return "NOT_CONVERGED";
-    case Status::INVALID_INPUT: return "INVALID_INPUT";
-  }
-  return "UNKNOWN";
-}
-
 
 bool Options::IsValid(std::string* error) const {
   if (!InRange(head_scale, 0.0, 1e3)) return ValidationFail(error, OutsideRange("head_scale", head_scale, "[0, 1000]"));
-  if (!InRange(thrust_scale, 0.0, 1e3))
-    return ValidationFail(error, OutsideRange("thrust_scale", thrust_scale, "[0, 1000]"));
+  if (!schema::CheckRanges(body_force, error)) return false;
   if (!InRange(wave_speed_m_s, 1e-9, 1e3))
     return ValidationFail(error, OutsideRange("wave_speed_m_s", wave_speed_m_s, "(0, 1000]"));
   if (points_per_panel < 2 || points_per_panel > 200)
@@ -71,8 +27,11 @@ bool Options::IsValid(std::string* error) const {
 }
 
 bool IsValid(const Waveform& w, std::string* error) {
-  if (!InRange(w.amplitude_ratio, 0.0, 10.0))
-    return ValidationFail(error, OutsideRange("amplitude_ratio", w.amplitude_ratio, "[0, 10]"));
+  if (!InRange(w.amplitude_ratio, kinematics::kMinAmplitudeRatio, kinematics::kMaxAmplitudeRatio))
+    return ValidationFail(error, OutsideRange("amplitude_ratio", w.amplitude_ratio,
+                                              "[" + FormatNumber(kinematics::kMinAmplitudeRatio) +
+                                                  ", " + FormatNumber(kinematics::kMaxAmplitudeRatio) +
+                                                  "]"));
   if (!InRange(w.periods, 1e-6, 1000.0) || !(w.periods > 0))
     return ValidationFail(error, OutsideRange("periods", w.periods, "(0, 1000]"));
   if (!InRange(w.body_length_m, 1e-6, 100.0))
@@ -168,14 +127,14 @@ double Sgn(double v) { return (v > 0) - (v < 0); }
 template <class Law>
 int Breakpoints(const Context<Law>& c, double eta, double* out /*size >= 40*/) {
   const double ux0 = c.opt.kinematics == Kinematics::LATERAL ? eta : eta - 1.0 + c.q;
-  double delta = std::clamp(std::fabs(ux0) / std::max(c.a, 1e-300), 1e-12, pi / 2);
+  double delta = std::clamp(std::fabs(ux0) / std::max(c.a, 1e-300), 1e-12, kPi / 2);
   int n = 0;
   out[n++] = 0.0;
-  while (delta < pi / 2 / 1.5 && n < 38) {
+  while (delta < kPi / 2 / 1.5 && n < 38) {
     out[n++] = delta;
     delta *= 4.0;
   }
-  out[n++] = pi / 2;
+  out[n++] = kPi / 2;
   return n;
 }
 
@@ -186,13 +145,12 @@ ForceBreakdown Evaluate(const Context<Law>& c, double eta) {
     // Straight body sliding along its axis: ψ = 0 everywhere.
     const auto P = c.law.BodyStressSC(0.0, 1.0, eta * c.opt.wave_speed_m_s);
     double drag = (eta > 0 ? 1.0 : 0.0) * P.par * c.xi * c.lambda * c.h;
-    if (c.opt.thrust_scale_mode == ThrustScaleMode::ELEMENT_FORCE) drag *= c.opt.thrust_scale;
+    if (c.opt.body_force.mode == ThrustScaleMode::ELEMENT_FORCE) drag *= c.opt.body_force.scale;
     fb.body_drag_N = drag;
   }
   double bp[40];
   const int nb = c.a == 0.0 ? 0 : Breakpoints(c, eta, bp);
   double thrust = 0, drag = 0, head = 0, head_w = 0;
-  const bool scale_normal = c.opt.thrust_scale_mode == ThrustScaleMode::NORMAL_FORCE;
   const bool flat = c.opt.head == HeadModel::FLAT && c.law.has_head_cap();
   const auto& x = c.rule.nodes();
   const auto& w = c.rule.weights();
@@ -221,15 +179,9 @@ ForceBreakdown Evaluate(const Context<Law>& c, double eta) {
   if (nb > 0) {
     // Phase average (2/π)∫_0^{π/2}; body integral over ξ wavelengths of
     // length λ and height h (Eq. 6, 9).
-    const double body = (2.0 / pi) * c.xi * c.lambda * c.h;
-    double ts = 1.0, ds = 1.0;
-    if (scale_normal) {
-      ts = c.opt.thrust_scale;
-    } else {
-      ts = ds = c.opt.thrust_scale;
-    }
-    fb.thrust_N = body * thrust * ts;
-    fb.body_drag_N = body * drag * ds;
+    const double body = (2.0 / kPi) * c.xi * c.lambda * c.h;
+    fb.thrust_N = body * thrust * c.opt.body_force.normal_factor();
+    fb.body_drag_N = body * drag * c.opt.body_force.parallel_factor();
   }
   if (flat && nb > 0) fb.head_N = c.opt.head_scale * head / head_w;
   if (c.opt.head == HeadModel::FLAT && c.law.has_head_cap() && nb == 0) {
@@ -247,7 +199,7 @@ void CheckInputs(const Law& law, const Waveform& wave, const Options& opt) {
   if (!IsValid(wave, &err)) throw Error(err);
   if (!opt.IsValid(&err)) throw Error(err);
   if (opt.head != HeadModel::NONE && !law.has_head_cap()) {
-    throw Error("head = " + HeadModelToString(opt.head) + " needs head-cap forces, but force law " +
+    throw Error("head = " + std::string(EnumName(opt.head)) + " needs head-cap forces, but force law " +
                 law.name() + " has none (use head = none)");
   }
 }
@@ -360,7 +312,7 @@ Result Solve(const StressFunction& law, const Waveform& wave, const Options& opt
 std::string Result::BriefReport() const {
   std::ostringstream os;
   os.precision(6);
-  os << StatusToString(status) << ": eta = " << wave_efficiency
+  os << EnumName(status) << ": eta = " << wave_efficiency
      << ", speed per cycle = " << speed_per_cycle << " L, lambda/L = " << wavelength_over_length
      << " (" << message << ")";
   return os.str();

@@ -26,7 +26,10 @@
 #include <limits>
 #include <string>
 
+#include "grft/core/enum_table.hpp"
+#include "grft/core/schema.hpp"
 #include "grft/forcelaw/force_law.hpp"
+#include "grft/kinematics/sinusoid.hpp"
 
 namespace grft::rft {
 
@@ -36,30 +39,60 @@ enum class HeadModel {
                   ///< following θ, time-averaged as in Eq. 8
   FLAT_CONSTANT,  ///< the cap always face-on at its maximum drag
 };
-std::string HeadModelToString(HeadModel h);
-HeadModel StringToHeadModel(const std::string& s);  ///< "none" | "flat" | "flat-constant"
+inline constexpr EnumTable<HeadModel, 3> kHeadModelNames{{{{HeadModel::NONE, "none"},
+                                                          {HeadModel::FLAT, "flat"},
+                                                          {HeadModel::FLAT_CONSTANT, "flat-constant"}}}};
+constexpr const auto& EnumNames(HeadModel) { return kHeadModelNames; }
+/// "none" | "flat" | "flat-constant" (EnumName; kept for its many callers).
+inline std::string HeadModelToString(HeadModel h) { return std::string(EnumName(h)); }
 
 /// How a velocity field along the body is set.
 enum class Kinematics {
   LATERAL,       ///< elements at fixed body x move only in y (the thesis, Eq. 2)
   INEXTENSIBLE,  ///< material points slide along the curve (arc length kept)
 };
-std::string KinematicsToString(Kinematics k);
-Kinematics StringToKinematics(const std::string& s);  ///< "lateral" | "inextensible"
+inline constexpr EnumTable<Kinematics, 2> kKinematicsNames{
+    {{{Kinematics::LATERAL, "lateral"}, {Kinematics::INEXTENSIBLE, "inextensible"}}}};
+constexpr const auto& EnumNames(Kinematics) { return kKinematicsNames; }
 
-/// What the thrust scale factor multiplies (Sec. 2.4.1, 3.5.2). The default
-/// is ELEMENT_FORCE, the reading of Fig. 15's caption ("the net force on each
-/// element scaled by 0.5"); docs/models.md compares the two.
+/// What the body-force scale multiplies (Sec. 2.4.1, 3.5.2; docs/models.md,
+/// "Body-force scale"). ELEMENT_FORCE is the reading of Fig. 15's caption
+/// ("the net force on each element scaled by 0.5").
 enum class ThrustScaleMode {
   NORMAL_FORCE,   ///< P⊥ of body elements only
-  ELEMENT_FORCE,  ///< the whole force on each body element (head unscaled)
+  ELEMENT_FORCE,  ///< the whole force on each body element, P⊥ and P∥ (head unscaled)
 };
-std::string ThrustScaleModeToString(ThrustScaleMode m);
-ThrustScaleMode StringToThrustScaleMode(const std::string& s);  ///< "normal" | "element"
+inline constexpr EnumTable<ThrustScaleMode, 2> kThrustScaleModeNames{
+    {{{ThrustScaleMode::ELEMENT_FORCE, "element"}, {ThrustScaleMode::NORMAL_FORCE, "normal"}}}};
+constexpr const auto& EnumNames(ThrustScaleMode) { return kThrustScaleModeNames; }
+
+/// One body-force scale shared by the cycle-averaged model (Options), the
+/// time-resolved model (SwimOptions) and the gait problems: the constant
+/// "transient weakening" of Sec. 2.4.1 / 3.5.2 (0.5 in Fig. 15). The head
+/// cap is never scaled by it (head_scale does that).
+struct BodyForceScale {
+  double scale = 1.0;
+  ThrustScaleMode mode = ThrustScaleMode::ELEMENT_FORCE;
+
+  /// Factor on P⊥ of a body element.
+  double normal_factor() const { return scale; }
+  /// Factor on P∥ of a body element.
+  double parallel_factor() const { return mode == ThrustScaleMode::ELEMENT_FORCE ? scale : 1.0; }
+
+  template <class Archive>
+  void Describe(Archive& a) {
+    a.Visit("thrust_scale", scale,
+            schema::Doc("factor on the body force, 0.5 for the transient weakening of Sec. 2.4.1")
+                .Range(0, 1000));
+    a.Visit("thrust_scale_mode", mode,
+            schema::Doc("what thrust_scale multiplies: element (P_perp and P_par of each body "
+                        "element) | normal (P_perp only)"));
+  }
+};
 
 /// The waveform and body.
 struct Waveform {
-  double amplitude_ratio = 0.2;  ///< A/λ, in [0, 10]
+  double amplitude_ratio = 0.2;  ///< A/λ, in [kMinAmplitudeRatio, kMaxAmplitudeRatio]
   double periods = 1.0;          ///< ξ, wavelengths along the body, > 0
   double body_length_m = 0.12;   ///< L, arc length
   double body_height_m = 0.016;  ///< h, height of the longitudinal section
@@ -69,10 +102,9 @@ struct Options {
   HeadModel head = HeadModel::NONE;
   /// Multiplies the head-cap forces (1 = the reference cap).
   double head_scale = 1.0;
-  /// Multiplies the body force (see thrust_scale_mode); 0.5 models the
+  /// Multiplies the body force (see BodyForceScale); 0.5 models the
   /// "transient weakening" of Sec. 2.4.1/3.5.2.
-  double thrust_scale = 1.0;
-  ThrustScaleMode thrust_scale_mode = ThrustScaleMode::ELEMENT_FORCE;
+  BodyForceScale body_force;
   Kinematics kinematics = Kinematics::LATERAL;
   /// Wave speed v_w [m/s]; only the viscous law depends on it (forces ∝ v_w).
   double wave_speed_m_s = 1.0;
@@ -95,7 +127,12 @@ enum class Status {
   NOT_CONVERGED,  ///< iteration limit
   INVALID_INPUT,
 };
-std::string StatusToString(Status s);
+inline constexpr EnumTable<Status, 5> kStatusNames{{{{Status::NOT_SOLVED, "NOT_SOLVED"},
+                                                     {Status::CONVERGED, "CONVERGED"},
+                                                     {Status::NO_THRUST, "NO_THRUST"},
+                                                     {Status::NOT_CONVERGED, "NOT_CONVERGED"},
+                                                     {Status::INVALID_INPUT, "INVALID_INPUT"}}}};
+constexpr const auto& EnumNames(Status) { return kStatusNames; }
 
 struct Result {
   Status status = Status::NOT_SOLVED;
@@ -147,7 +184,8 @@ ForceBreakdown MeanForwardForce(const StressFunction& law, const Waveform& wave,
 /// @throws grft::Error as Solve above, and for a head model other than NONE.
 Result Solve(const StressFunction& law, const Waveform& wave, const Options& options);
 
-/// Checks a waveform: A/λ ∈ [0, 10], ξ ∈ (0, 1000], L and h in (0, 100] m.
+/// Checks a waveform: A/λ ∈ [kMinAmplitudeRatio, kMaxAmplitudeRatio]
+/// ([0, 10]), ξ ∈ (0, 1000], L and h in (0, 100] m.
 bool IsValid(const Waveform& wave, std::string* error);
 
 }  // namespace grft::rft

@@ -2,16 +2,15 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 #include <vector>
 
 #include "grft/core/error.hpp"
 #include "grft/core/quadrature.hpp"
+#include "grft/core/units.hpp"
 #include "grft/kinematics/sinusoid.hpp"
 
 namespace grft::rft {
 
-using std::numbers::pi;
 
 StressFunction BodyStressOf(const forcelaw::ForceLaw& law) {
   if (law.model() == forcelaw::Model::VISCOUS_EQ10) {
@@ -52,14 +51,14 @@ const GaussLegendre& Rule(int n) {
 // near θ = 0, up to π/2.
 std::vector<double> Breakpoints(double a, double eta) {
   std::vector<double> b{0.0};
-  double d = std::clamp(std::max(eta, 1e-300) / a, 1e-14, pi / 2);
+  double d = std::clamp(std::max(eta, 1e-300) / a, 1e-14, kPi / 2);
   // Also resolve the scale s ~ 1/a where T ~ 1 when η is tiny.
   d = std::min(d, std::max(1e-14, 0.25 / a));
-  while (d < pi / 2 / 1.5) {
+  while (d < kPi / 2 / 1.5) {
     b.push_back(d);
     d *= 3.0;
   }
-  b.push_back(pi / 2);
+  b.push_back(kPi / 2);
   return b;
 }
 

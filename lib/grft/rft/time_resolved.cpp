@@ -4,15 +4,14 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 #include <sstream>
 
 #include "grft/core/error.hpp"
+#include "grft/core/units.hpp"
 
 namespace grft::rft {
 
 using forcelaw::Components;
-using std::numbers::pi;
 
 // ---------------------------------------------------------------------------
 // ElementLaw
@@ -73,29 +72,11 @@ void ElementLaw::Cap(double psi, Components<double>* p, Components<double>* dp) 
 // ---------------------------------------------------------------------------
 // Options, enums
 
-std::string RecoilToString(Recoil r) { return r == Recoil::FREE ? "free" : "none"; }
-Recoil StringToRecoil(const std::string& s) {
-  if (s == "free") return Recoil::FREE;
-  if (s == "none") return Recoil::NONE;
-  throw Error("unknown recoil '" + s + "' (allowed: free, none)");
-}
-
-std::string SwimStatusToString(SwimStatus s) {
-  switch (s) {
-    case SwimStatus::NOT_SOLVED: return "NOT_SOLVED";
-    case SwimStatus::CONVERGED: return "CONVERGED";
-    case SwimStatus::NOT_CONVERGED: return "NOT_CONVERGED";
-  }
-  return "UNKNOWN";
-}
-
-
 bool SwimOptions::IsValid(std::string* error) const {
   if (head == HeadModel::FLAT_CONSTANT)
     return ValidationFail(error, "head = flat-constant is a cycle-averaged model (allowed: none, flat)");
   if (!InRange(head_scale, 0.0, 1e3)) return ValidationFail(error, OutsideRange("head_scale", head_scale, "[0, 1000]"));
-  if (!InRange(thrust_scale, 0.0, 1e3))
-    return ValidationFail(error, OutsideRange("thrust_scale", thrust_scale, "[0, 1000]"));
+  if (!schema::CheckRanges(body_force, error)) return false;
   if (!InRange(body_height_m, 1e-6, 100.0))
     return ValidationFail(error, OutsideRange("body_height_m", body_height_m, "(0, 100]"));
   if (!InRange(frequency_hz, 1e-9, 1e3))
@@ -123,11 +104,12 @@ bool SwimOptions::IsValid(std::string* error) const {
 
 namespace {
 
-// Force on one point (B axes) from the tabulated law and, if G != nullptr,
-// its Jacobian G = ∂f/∂u (row-major 2 × 2).
-inline void PointForce(const ElementLaw& law, bool cap, double W, double thrust, double tx,
-                       double ty, double ux, double uy, double tiny2, double s_rest, double* fx,
-                       double* fy, double* G) {
+// Force on one point (B axes) from the tabulated law, its normal and
+// parallel stresses times k_perp and k_par (the body-force scale), and, if
+// G != nullptr, its Jacobian G = ∂f/∂u (row-major 2 × 2).
+inline void PointForce(const ElementLaw& law, bool cap, double W, double k_perp, double k_par,
+                       double tx, double ty, double ux, double uy, double tiny2, double s_rest,
+                       double* fx, double* fy, double* G) {
   const double nx = -ty, ny = tx;
   const double ut = ux * tx + uy * ty, un = ux * nx + uy * ny;
   const double s2 = ut * ut + un * un;
@@ -142,8 +124,10 @@ inline void PointForce(const ElementLaw& law, bool cap, double W, double thrust,
   const double x = aun / l1;
   Components<double> p, dp;
   law.LookupX(cap, x, &p, &dp);
-  p.perp *= thrust;
-  dp.perp *= thrust;
+  p.perp *= k_perp;
+  dp.perp *= k_perp;
+  p.par *= k_par;
+  dp.par *= k_par;
   const double sgt = (ut > 0) - (ut < 0), sgn = (un > 0) - (un < 0);
   const double s = std::sqrt(s2);
   // P = |u|ⁿ p(ψ); for the speed-independent laws (n = 0) the force is
@@ -191,9 +175,12 @@ struct Context {
   double W;       // h ds per point
   double f;       // frequency
   double Ls;      // L/2
+  double vscale;  // f L, a velocity scale
   double tiny2;   // speed² below which a point is exactly at rest
   double s_rest;  // rest speed of the speed-independent laws
   bool head;
+  double head_scale;   // factor on the head cap (the continuation lowers it)
+  double k_perp, k_par;  // body-force scale on P⊥ and P∥ of body points
   double max_step;  // trust-region radius for (v_x, v_y, ω Ls)
 };
 
@@ -223,7 +210,7 @@ void Evaluate(const Context& c, const kinematics::ShapeState& st, const Eigen::V
     const kinematics::ShapePoint& p = st.points[i];
     const double ux = vx - om * p.y + c.f * p.vx, uy = vy + om * p.x + c.f * p.vy;
     double fx, fy;
-    PointForce(c.law, false, c.W, c.opt.thrust_scale, p.tx, p.ty, ux, uy, c.tiny2, c.s_rest, &fx,
+    PointForce(c.law, false, c.W, c.k_perp, c.k_par, p.tx, p.ty, ux, uy, c.tiny2, c.s_rest, &fx,
                &fy, G);
     ws.fx[i] = fx;
     ws.fy[i] = fy;
@@ -235,8 +222,8 @@ void Evaluate(const Context& c, const kinematics::ShapeState& st, const Eigen::V
     const kinematics::ShapePoint& p = st.head;
     const double ux = vx - om * p.y + c.f * p.vx, uy = vy + om * p.x + c.f * p.vy;
     double fx, fy;
-    PointForce(c.law, true, c.opt.head_scale, 1.0, p.tx, p.ty, ux, uy, c.tiny2, c.s_rest, &fx, &fy,
-               G);
+    PointForce(c.law, true, c.head_scale, 1.0, 1.0, p.tx, p.ty, ux, uy, c.tiny2, c.s_rest, &fx,
+               &fy, G);
     ws.fx[n] = fx;
     ws.fy[n] = fy;
     ws.ux[n] = ux;
@@ -346,29 +333,35 @@ InstantOutcome SolveInstant(const Context& c, const kinematics::ShapeState& st,
   return out;
 }
 
-double WrapAngle(double a) { return std::remainder(a, 2 * pi); }
+double WrapAngle(double a) { return std::remainder(a, 2 * kPi); }
 
 }  // namespace
 
 // ---------------------------------------------------------------------------
-// Swim
+// Swim, in pieces that each do one thing: check and set up, solve one
+// instant robustly, accumulate its powers and torques, mirror the half
+// cycle, integrate the pose once per cycle, and fill the result.
 
-SwimResult Swim(const ElementLaw& law, const kinematics::BodyShape& shape, const SwimOptions& opt,
-                SwimWorkspace* workspace) {
+namespace {
+
+void CheckSwimInputs(const ElementLaw& law, const SwimOptions& opt) {
   std::string err;
   if (!opt.IsValid(&err)) throw Error(err);
   if (opt.head == HeadModel::FLAT && !law.has_head_cap())
     throw Error("head = flat needs head-cap forces, but force law " +
                 forcelaw::ModelToString(law.law().model()) + " has none (use head = none)");
-  SwimWorkspace local;
-  SwimWorkspace& ws = workspace ? *workspace : local;
-  const int P = shape.points(), NJ = shape.joints(), S = opt.steps_per_cycle, C = opt.cycles;
-  const double L = shape.options().body_length_m, f = opt.frequency_hz;
+}
+
+// Sizes the workspace for the shape (allocates only when it changed) and
+// clears the sums.
+void PrepareWorkspace(const kinematics::BodyShape& shape, const SwimOptions& opt,
+                      SwimWorkspace& ws) {
+  const int P = shape.points(), NJ = shape.joints();
   if (static_cast<int>(ws.shape.points.size()) != P ||
       static_cast<int>(ws.shape.link_angle.size()) != shape.links())
     shape.Prepare(&ws.shape);
   const auto np = static_cast<std::size_t>(P + 1);
-  const auto nS = static_cast<std::size_t>(S);
+  const auto nS = static_cast<std::size_t>(opt.steps_per_cycle);
   ws.fx.resize(np);
   ws.fy.resize(np);
   ws.ux.resize(np);
@@ -380,18 +373,424 @@ SwimResult Swim(const ElementLaw& law, const kinematics::BodyShape& shape, const
   ws.vy.assign(nS, 0.0);
   ws.om.assign(nS, 0.0);
   ws.frame.assign(nS, 0.0);
+  ws.pose_x.assign(nS, 0.0);
+  ws.pose_y.assign(nS, 0.0);
+  ws.pose_heading.assign(nS, 0.0);
+}
 
+Context MakeContext(const ElementLaw& law, const kinematics::BodyShape& shape,
+                    const SwimOptions& opt) {
+  const double L = shape.options().body_length_m, f = opt.frequency_hz;
   const double vscale = f * L;  // a velocity scale for "at rest"
-  const Context ctx{law,
-                    shape,
-                    opt,
-                    opt.body_height_m * shape.link_length_m() / shape.points_per_link(),
-                    f,
-                    0.5 * L,
-                    1e-28 * vscale * vscale,
-                    opt.rest_speed * vscale,
-                    opt.head == HeadModel::FLAT,
-                    4 * vscale};
+  return Context{law,
+                 shape,
+                 opt,
+                 opt.body_height_m * shape.link_length_m() / shape.points_per_link(),
+                 f,
+                 0.5 * L,
+                 vscale,
+                 1e-28 * vscale * vscale,
+                 opt.rest_speed * vscale,
+                 opt.head == HeadModel::FLAT,
+                 opt.head_scale,
+                 opt.body_force.normal_factor(),
+                 opt.body_force.parallel_factor(),
+                 4 * vscale};
+}
+
+// One instant, robustly: Newton from the warm start z; if it fails,
+// restarts from the last solution, from rest and from small velocities in
+// each direction; then continuation in the rest speed (a wider ramp smooths
+// the balance where a point nearly stops; it is shrunk back, warm-starting)
+// and in the head force, from the headless body (the steep head-cap force
+// of a slow head is what defeats Newton there).
+InstantOutcome SolveInstantRobustly(const Context& ctx, const Eigen::Vector3d& z_prev,
+                                    Eigen::Vector3d* z_io, SwimWorkspace& ws,
+                                    int* widened_rest_steps) {
+  Eigen::Vector3d& z = *z_io;
+  const Eigen::Vector3d start = z;
+  InstantOutcome o = SolveInstant(ctx, ws.shape, &z, ws);
+  const double e = 0.05 * ctx.vscale;
+  for (const Eigen::Vector3d& retry :
+       {z_prev, Eigen::Vector3d(Eigen::Vector3d::Zero()), Eigen::Vector3d(e, 0, 0),
+        Eigen::Vector3d(-e, 0, 0), Eigen::Vector3d(0, e, 0), Eigen::Vector3d(0, 0, e)}) {
+    if (o.converged || retry == start) continue;
+    z = retry;
+    InstantOutcome o2 = SolveInstant(ctx, ws.shape, &z, ws);
+    o2.iterations += o.iterations;
+    o = o2;
+    o.fallback = true;
+  }
+  if (!o.converged && ctx.law.speed_exponent() == 0) {
+    z = z_prev;
+    Eigen::Vector3d best_z = z;
+    double best_widen = 0;
+    for (double widen : {1e3, 1e2, 1e1, 1.0}) {
+      Context wide = ctx;
+      wide.s_rest = ctx.s_rest * widen;
+      InstantOutcome o2 = SolveInstant(wide, ws.shape, &z, ws);
+      o2.iterations += o.iterations;
+      o = o2;
+      o.fallback = true;
+      if (o.converged) {
+        best_z = z;
+        best_widen = widen;
+      }
+    }
+    if (!o.converged && best_widen > 0) {
+      // Keep the narrowest ramp that balanced: those points are at rest
+      // within best_widen × rest_speed (counted in widened_rest_steps).
+      Context wide = ctx;
+      wide.s_rest = ctx.s_rest * best_widen;
+      z = best_z;
+      const int it = o.iterations;
+      o = SolveInstant(wide, ws.shape, &z, ws);
+      o.iterations += it;
+      o.fallback = true;
+      ++*widened_rest_steps;
+    }
+  }
+  if (!o.converged && ctx.head) {
+    z = z_prev;
+    Context scaled = ctx;
+    for (int i = 0; i <= 10; ++i) {
+      scaled.head_scale = ctx.opt.head_scale * i / 10.0;
+      InstantOutcome o2 = SolveInstant(scaled, ws.shape, &z, ws);
+      o2.iterations += o.iterations;
+      o = o2;
+      o.fallback = true;
+    }
+  }
+  return o;
+}
+
+// Solver diagnostics over all instants.
+struct Tally {
+  bool all_converged = true;
+  double max_residual = 0, period_error = 0, vmax = 0, max_beta = 0;
+};
+
+void CountInstant(const InstantOutcome& o, Tally* t, SwimResult* r) {
+  t->all_converged = t->all_converged && o.converged;
+  r->newton_iterations += o.iterations;
+  r->max_step_iterations = std::max(r->max_step_iterations, o.iterations);
+  r->fallback_steps += o.fallback ? 1 : 0;
+  t->max_residual = std::max(t->max_residual, o.residual);
+}
+
+// Stores the rigid velocity of instant k in the cycle buffers (after
+// measuring its change since the previous cycle) and, in the first cycle,
+// the largest joint angle.
+void StoreVelocity(const Context& ctx, const Eigen::Vector3d& z, std::size_t k, int cyc,
+                   SwimWorkspace& ws, Tally* t) {
+  const double vx = z[0], vy = z[1], om = z[2] / ctx.Ls;
+  if (cyc > 0) {
+    t->period_error = std::max({t->period_error, std::fabs(vx - ws.vx[k]),
+                                std::fabs(vy - ws.vy[k]), std::fabs(om - ws.om[k]) * ctx.Ls});
+  }
+  ws.vx[k] = vx;
+  ws.vy[k] = vy;
+  ws.om[k] = om;
+  ws.frame[k] = ws.shape.frame_angle;
+  t->vmax = std::max({t->vmax, std::fabs(vx), std::fabs(vy), std::fabs(om) * ctx.Ls});
+  if (cyc == 0) {
+    for (int m = 0; m + 1 < ctx.shape.links(); ++m)
+      t->max_beta = std::max(t->max_beta, std::fabs(ws.shape.link_angle[static_cast<std::size_t>(m + 1)] -
+                                                    ws.shape.link_angle[static_cast<std::size_t>(m)]));
+  }
+}
+
+struct InstantPowers {
+  double actuator = 0, dissipated = 0, head = 0;
+};
+
+// Sums over the last cycle (the per-joint and per-point ones are in the
+// workspace).
+struct CycleSums {
+  double actuator = 0, dissipated = 0, head = 0, peak_torque = 0;
+};
+
+// The powers of one solved instant: dissipated −Σ f·u (Fig. 35B), joint
+// torques (Sec. 3.4.6) and actuator power (Sec. 3.4.7), sweeping from the
+// head; added to the cycle sums when `last`.
+InstantPowers AccumulateInstant(const Context& ctx, SwimWorkspace& ws, bool last, CycleSums* sums) {
+  const kinematics::BodyShape& shape = ctx.shape;
+  const int P = shape.points(), q = shape.points_per_link();
+  InstantPowers out;
+  double diss = 0;
+  for (int i = 0; i < P; ++i) {
+    const auto is = static_cast<std::size_t>(i);
+    const double pw = -(ws.fx[is] * ws.ux[is] + ws.fy[is] * ws.uy[is]);
+    diss += pw;
+    if (last) ws.point_power_sum[is] += pw;
+  }
+  double head_pw = 0;
+  double Fx = 0, Fy = 0, Mo = 0;  // forces on the head side; moment about B's origin
+  if (ctx.head) {
+    const auto ih = static_cast<std::size_t>(P);
+    head_pw = -(ws.fx[ih] * ws.ux[ih] + ws.fy[ih] * ws.uy[ih]);
+    Fx = ws.fx[ih];
+    Fy = ws.fy[ih];
+    Mo = ws.shape.head.x * Fy - ws.shape.head.y * Fx;
+  }
+  diss += head_pw;
+  double act = 0;
+  for (int m = 0; m + 1 < shape.links(); ++m) {
+    for (int j = 0; j < q; ++j) {
+      const auto is = static_cast<std::size_t>(m * q + j);
+      const kinematics::ShapePoint& p = ws.shape.points[is];
+      Fx += ws.fx[is];
+      Fy += ws.fy[is];
+      Mo += p.x * ws.fy[is] - p.y * ws.fx[is];
+    }
+    // Moment about joint p_{m+1} of all forces on the head side; the
+    // actuator applies τ = −(that moment) to the head-side link.
+    const auto m1 = static_cast<std::size_t>(m + 1);
+    const double tau_j = -(Mo - (ws.shape.joint_x[m1] * Fy - ws.shape.joint_y[m1] * Fx));
+    const double rel_rate =
+        ctx.f * (ws.shape.link_rate[static_cast<std::size_t>(m)] - ws.shape.link_rate[m1]);
+    const double pw = tau_j * rel_rate;
+    act += pw;
+    if (last) {
+      ws.torque_sum2[static_cast<std::size_t>(m)] += tau_j * tau_j;
+      ws.power_sum[static_cast<std::size_t>(m)] += pw;
+      sums->peak_torque = std::max(sums->peak_torque, std::fabs(tau_j));
+    }
+  }
+  if (last) {
+    sums->actuator += act;
+    sums->dissipated += diss;
+    sums->head += head_pw;
+  }
+  out.actuator = act;
+  out.dissipated = diss;
+  out.head = head_pw;
+  return out;
+}
+
+// The history row of one solved instant (all but the pose, which the
+// integration fills).
+void RecordStep(const Context& ctx, const SwimWorkspace& ws, std::size_t row, double time_s,
+                const InstantPowers& pw, const InstantOutcome& o, SwimResult* r) {
+  const auto P = static_cast<std::size_t>(ctx.shape.points());
+  const std::size_t k = row % ws.vx.size();
+  SwimStep& s = r->history[row];
+  s.time_s = time_s;
+  s.vx_m_s = ws.vx[k];
+  s.vy_m_s = ws.vy[k];
+  s.omega_rad_s = ws.om[k];
+  s.actuator_power_W = pw.actuator;
+  s.dissipated_power_W = pw.dissipated;
+  if (ctx.head) {
+    s.head_force_x_N = ws.fx[P];
+    s.head_force_y_N = ws.fy[P];
+  }
+  s.residual = o.residual;
+  s.iterations = o.iterations;
+  std::copy(ws.fx.begin(), ws.fx.begin() + static_cast<std::ptrdiff_t>(P), r->point_force_x_N[row].begin());
+  std::copy(ws.fy.begin(), ws.fy.begin() + static_cast<std::ptrdiff_t>(P), r->point_force_y_N[row].begin());
+}
+
+// Mirror symmetry: the shape at τ + ½ is the mirror image (y → −y) of the
+// shape at τ for all BodyShape waves, so the solution there is
+// (v_x, −v_y, −ω) with equal powers and opposite torques. Fills steps
+// K..S-1 of cycle `cyc` from steps 0..K-1.
+void MirrorHalfCycle(int cyc, int K, double dt, bool history, int points, SwimWorkspace& ws,
+                     SwimResult* r) {
+  const int S = static_cast<int>(ws.vx.size());
+  for (int k = K; k < S; ++k) {
+    const auto a = static_cast<std::size_t>(k - K), b = static_cast<std::size_t>(k);
+    ws.vx[b] = ws.vx[a];
+    ws.vy[b] = -ws.vy[a];
+    ws.om[b] = -ws.om[a];
+    ws.frame[b] = -ws.frame[a];
+    if (!history) continue;
+    const auto src = static_cast<std::size_t>(cyc * S + k - K);
+    const auto dst = static_cast<std::size_t>(cyc * S + k);
+    SwimStep& d = r->history[dst];
+    d = r->history[src];
+    d.time_s = (cyc * S + k) * dt;
+    d.vy_m_s = -d.vy_m_s;
+    d.omega_rad_s = -d.omega_rad_s;
+    d.head_force_y_N = -d.head_force_y_N;
+    r->point_force_x_N[dst] = r->point_force_x_N[src];
+    for (int i = 0; i < points; ++i)
+      r->point_force_y_N[dst][static_cast<std::size_t>(i)] =
+          -r->point_force_y_N[src][static_cast<std::size_t>(i)];
+  }
+}
+
+struct Pose {
+  double x, y, heading;
+};
+
+// The lab pose over one cycle: trapezoidal rule on ω and on the lab
+// velocity, closing with v_S = v_0 (the body-frame velocity is periodic).
+// Stores the pose at the start of every step in the workspace, and in the
+// history rows from `first_row` when history != nullptr; advances *pose to
+// the end of the cycle.
+void IntegratePose(double dt, SwimWorkspace& ws, Pose* pose, std::vector<SwimStep>* history,
+                   std::size_t first_row) {
+  const std::size_t S = ws.vx.size();
+  double X = pose->x, Y = pose->y, H = pose->heading;
+  for (std::size_t k0 = 0; k0 < S; ++k0) {
+    const std::size_t k1 = (k0 + 1) % S;
+    ws.pose_x[k0] = X;
+    ws.pose_y[k0] = Y;
+    ws.pose_heading[k0] = H;
+    if (history) {
+      SwimStep& s = (*history)[first_row + k0];
+      s.x_m = X;
+      s.y_m = Y;
+      s.heading_rad = H;
+    }
+    const double H1 = H + 0.5 * dt * (ws.om[k0] + ws.om[k1]);
+    X += 0.5 * dt * (std::cos(H) * ws.vx[k0] - std::sin(H) * ws.vy[k0] + std::cos(H1) * ws.vx[k1] -
+                     std::sin(H1) * ws.vy[k1]);
+    Y += 0.5 * dt * (std::sin(H) * ws.vx[k0] + std::cos(H) * ws.vy[k0] + std::sin(H1) * ws.vx[k1] +
+                     std::cos(H1) * ws.vy[k1]);
+    H = H1;
+  }
+  *pose = {X, Y, H};
+}
+
+// The motion of the last cycle, from its poses in the workspace: speed,
+// η, yaw of the body and of the wave's axis, rotation, travel direction
+// (returned as the unit vector *dir) and the lateral excursion of B's
+// origin across it.
+void FillMotion(const SwimWorkspace& ws, const Pose& start, const Pose& end, double L, double f,
+                SwimResult* r, double* dirx_out, double* diry_out) {
+  const std::size_t S = ws.vx.size();
+  double hmin = 1e300, hmax = -1e300, hsum = 0, wmin = 1e300, wmax = -1e300;
+  for (std::size_t k = 0; k < S; ++k) {
+    const double H = ws.pose_heading[k];
+    hmin = std::min(hmin, H);
+    hmax = std::max(hmax, H);
+    hsum += H;
+    wmin = std::min(wmin, H - ws.frame[k]);
+    wmax = std::max(wmax, H - ws.frame[k]);
+  }
+  const double dx = end.x - start.x, dy = end.y - start.y;
+  const double disp = std::hypot(dx, dy);
+  const double mean_h = hsum / static_cast<double>(S);
+  double dirx = std::cos(mean_h), diry = std::sin(mean_h);
+  if (disp > 1e-14 * L) {
+    dirx = dx / disp;
+    diry = dy / disp;
+  }
+  r->speed_per_cycle = disp / L;
+  r->wave_efficiency = r->wavelength_m > 0 ? disp / r->wavelength_m : 0.0;
+  r->mean_speed_m_s = disp * f;
+  r->yaw_amplitude_deg = 0.5 * (hmax - hmin) * 180 / kPi;
+  r->wave_axis_yaw_amplitude_deg = 0.5 * (wmax - wmin) * 180 / kPi;
+  r->rotation_per_cycle_deg = (end.heading - start.heading) * 180 / kPi;
+  r->travel_direction_deg = WrapAngle(std::atan2(diry, dirx) - mean_h) * 180 / kPi;
+  double lmin = 1e300, lmax = -1e300;
+  for (std::size_t k = 0; k < S; ++k) {
+    const double lat = -(ws.pose_x[k] - start.x) * diry + (ws.pose_y[k] - start.y) * dirx;
+    lmin = std::min(lmin, lat);
+    lmax = std::max(lmax, lat);
+  }
+  r->lateral_amplitude_m = 0.5 * (lmax - lmin);
+  r->lateral_amplitude = r->lateral_amplitude_m / L;
+  *dirx_out = dirx;
+  *diry_out = diry;
+}
+
+// Cycle means of the powers, the cost of transport and the per-joint and
+// per-point distributions (Fig. 34B, 35).
+void FillPowers(const kinematics::BodyShape& shape, const SwimWorkspace& ws, const CycleSums& sums,
+                SwimResult* r) {
+  const int P = shape.points(), NJ = shape.joints();
+  const auto S = static_cast<double>(ws.vx.size());
+  r->actuator_power_W = sums.actuator / S;
+  r->dissipated_power_W = sums.dissipated / S;
+  r->head_power_W = sums.head / S;
+  r->cost_of_transport_J_per_m = r->mean_speed_m_s > 0 ? r->actuator_power_W / r->mean_speed_m_s
+                                                       : std::numeric_limits<double>::infinity();
+  r->peak_joint_torque_Nm = sums.peak_torque;
+  r->joint_position.resize(static_cast<std::size_t>(NJ));
+  r->joint_driven.resize(static_cast<std::size_t>(NJ));
+  r->joint_torque_rms_Nm.resize(static_cast<std::size_t>(NJ));
+  r->joint_power_W.resize(static_cast<std::size_t>(NJ));
+  for (int j = 0; j < NJ; ++j) {
+    const auto js = static_cast<std::size_t>(j);
+    r->joint_position[js] = shape.joint_position(j);
+    r->joint_driven[js] = shape.joint_driven(j) ? 1 : 0;
+    r->joint_torque_rms_Nm[js] = std::sqrt(ws.torque_sum2[js] / S);
+    r->joint_power_W[js] = ws.power_sum[js] / S;
+  }
+  r->point_position.resize(static_cast<std::size_t>(P));
+  r->point_power_W.resize(static_cast<std::size_t>(P));
+  for (int i = 0; i < P; ++i) {
+    r->point_position[static_cast<std::size_t>(i)] = shape.point_position(i);
+    r->point_power_W[static_cast<std::size_t>(i)] = ws.point_power_sum[static_cast<std::size_t>(i)] / S;
+  }
+}
+
+// Trajectories of the tracked points (all steps) and the lateral RMS of
+// every force point across the travel direction (last cycle, Fig. 31).
+void FillTrajectories(const kinematics::BodyShape& shape, const SwimOptions& opt, const Pose& start,
+                      double dirx, double diry, SwimWorkspace& ws, SwimResult* r) {
+  const int P = shape.points(), S = opt.steps_per_cycle;
+  const auto nS = static_cast<std::size_t>(S);
+  const double L = shape.options().body_length_m;
+  const std::size_t nt = opt.tracked_points.size(), nsteps = r->history.size();
+  r->tracked_points = opt.tracked_points;
+  r->tracked_x_m.assign(nt, std::vector<double>(nsteps));
+  r->tracked_y_m.assign(nt, std::vector<double>(nsteps));
+  std::vector<double> sum(static_cast<std::size_t>(P), 0.0), sum2(sum.size(), 0.0);
+  for (std::size_t k = 0; k < nsteps; ++k) {
+    const SwimStep& s = r->history[k];
+    shape.Evaluate(static_cast<double>(k % nS) / S, &ws.shape);
+    const double c = std::cos(s.heading_rad), sn = std::sin(s.heading_rad);
+    for (std::size_t t = 0; t < nt; ++t) {
+      const kinematics::ShapePoint p = shape.PointAt(ws.shape, opt.tracked_points[t]);
+      r->tracked_x_m[t][k] = s.x_m + c * p.x - sn * p.y;
+      r->tracked_y_m[t][k] = s.y_m + sn * p.x + c * p.y;
+    }
+    if (k >= nsteps - nS) {
+      for (int i = 0; i < P; ++i) {
+        const kinematics::ShapePoint& p = ws.shape.points[static_cast<std::size_t>(i)];
+        const double px = s.x_m + c * p.x - sn * p.y - start.x;
+        const double py = s.y_m + sn * p.x + c * p.y - start.y;
+        const double lat = -px * diry + py * dirx;
+        sum[static_cast<std::size_t>(i)] += lat;
+        sum2[static_cast<std::size_t>(i)] += lat * lat;
+      }
+    }
+  }
+  r->lateral_rms.resize(static_cast<std::size_t>(P));
+  for (std::size_t i = 0; i < sum.size(); ++i) {
+    const double mean = sum[i] / S;
+    r->lateral_rms[i] = std::sqrt(std::max(0.0, sum2[i] / S - mean * mean)) / L;
+  }
+}
+
+void FillStatus(const Tally& t, int instants, SwimResult* r) {
+  r->status = t.all_converged ? SwimStatus::CONVERGED : SwimStatus::NOT_CONVERGED;
+  std::ostringstream msg;
+  msg.precision(3);
+  msg << (t.all_converged ? "balanced" : "NOT balanced") << " at " << instants
+      << " instants, largest relative residual " << t.max_residual << ", " << r->newton_iterations
+      << " Newton iterations";
+  if (r->fallback_steps > 0) msg << ", " << r->fallback_steps << " with a fallback";
+  if (r->widened_rest_steps > 0)
+    msg << ", " << r->widened_rest_steps << " with a point at rest within a widened rest speed";
+  r->message = msg.str();
+}
+
+}  // namespace
+
+SwimResult Swim(const ElementLaw& law, const kinematics::BodyShape& shape, const SwimOptions& opt,
+                SwimWorkspace* workspace) {
+  CheckSwimInputs(law, opt);
+  SwimWorkspace local;
+  SwimWorkspace& ws = workspace ? *workspace : local;
+  PrepareWorkspace(shape, opt, ws);
+  const Context ctx = MakeContext(law, shape, opt);
+  const int P = shape.points(), S = opt.steps_per_cycle, C = opt.cycles;
+  const double dt = 1.0 / (S * opt.frequency_hz);
 
   SwimResult r;
   r.wavelength_m = shape.wavelength_m();
@@ -401,26 +800,18 @@ SwimResult Swim(const ElementLaw& law, const kinematics::BodyShape& shape, const
     r.point_force_x_N.assign(n, std::vector<double>(static_cast<std::size_t>(P)));
     r.point_force_y_N.assign(n, std::vector<double>(static_cast<std::size_t>(P)));
   }
+  Tally tally;
+  CycleSums sums;
   Eigen::Vector3d z = Eigen::Vector3d::Zero(), z_prev = z;
-  double X = opt.initial_x_m, Y = opt.initial_y_m, H = opt.initial_heading_rad;
-  double max_res = 0, period_err = 0, vmax = 0, max_beta = 0;
-  double p_act = 0, p_diss = 0, p_head = 0, peak_torque = 0;
-  double start_x = X, start_y = Y, start_h = H;
-  double hmin = 1e300, hmax = -1e300, hsum = 0, wmin = 1e300, wmax = -1e300;
-  bool all_converged = true;
-  const double dt = 1.0 / (S * f);
-  const int q = shape.points_per_link();
-
-  // Mirror symmetry: the shape at τ + ½ is the mirror image (y → −y) of the
-  // shape at τ for all BodyShape waves, so the solution there is
-  // (v_x, −v_y, −ω) with equal powers and opposite torques: solve half.
+  Pose pose{opt.initial_x_m, opt.initial_y_m, opt.initial_heading_rad}, start = pose;
+  // Solve half a cycle and mirror it where the symmetry holds (see
+  // MirrorHalfCycle).
   const bool mirror = opt.use_symmetry && S % 2 == 0;
   const int K = mirror ? S / 2 : S;
   for (int cyc = 0; cyc < C; ++cyc) {
     const bool last = cyc == C - 1;
     for (int k = 0; k < K; ++k) {
-      const double tau = static_cast<double>(k) / S;
-      shape.Evaluate(tau, &ws.shape);
+      shape.Evaluate(static_cast<double>(k) / S, &ws.shape);
       // Warm start: linear extrapolation of the last two instants.
       if (cyc > 0 || k >= 2) {
         const Eigen::Vector3d guess = 2 * z - z_prev;
@@ -429,327 +820,35 @@ SwimResult Swim(const ElementLaw& law, const kinematics::BodyShape& shape, const
       } else {
         z_prev = z;
       }
-      const Eigen::Vector3d start = z;
-      InstantOutcome o = SolveInstant(ctx, ws.shape, &z, ws);
-      // Safeguard: restart from the last solution, from rest, then from small
-      // velocities in each direction.
-      const double e = 0.05 * vscale;
-      for (const Eigen::Vector3d& retry :
-           {z_prev, Eigen::Vector3d(Eigen::Vector3d::Zero()), Eigen::Vector3d(e, 0, 0),
-            Eigen::Vector3d(-e, 0, 0), Eigen::Vector3d(0, e, 0), Eigen::Vector3d(0, 0, e)}) {
-        if (o.converged || retry == start) continue;
-        z = retry;
-        InstantOutcome o2 = SolveInstant(ctx, ws.shape, &z, ws);
-        o2.iterations += o.iterations;
-        o = o2;
-        o.fallback = true;
-      }
-      // Last resort: continuation in the rest speed. A wider ramp smooths the
-      // balance where a point nearly stops; shrink it back, warm-starting.
-      if (!o.converged && law.speed_exponent() == 0) {
-        z = z_prev;
-        Eigen::Vector3d best_z = z;
-        double best_widen = 0;
-        for (double widen : {1e3, 1e2, 1e1, 1.0}) {
-          Context wide = ctx;
-          wide.s_rest = ctx.s_rest * widen;
-          InstantOutcome o2 = SolveInstant(wide, ws.shape, &z, ws);
-          o2.iterations += o.iterations;
-          o = o2;
-          o.fallback = true;
-          if (o.converged) {
-            best_z = z;
-            best_widen = widen;
-          }
-        }
-        if (!o.converged && best_widen > 0) {
-          // Keep the narrowest ramp that balanced: those points are at rest
-          // within best_widen × rest_speed (counted in widened_rest_steps).
-          Context wide = ctx;
-          wide.s_rest = ctx.s_rest * best_widen;
-          z = best_z;
-          const int it = o.iterations;
-          o = SolveInstant(wide, ws.shape, &z, ws);
-          o.iterations += it;
-          o.fallback = true;
-          ++r.widened_rest_steps;
-        }
-      }
-      // And continuation in the head force, from the headless body (the
-      // steep head-cap force of a slow head is what defeats Newton there).
-      if (!o.converged && ctx.head) {
-        z = z_prev;
-        SwimOptions scaled = opt;
-        for (int i = 0; i <= 10; ++i) {
-          scaled.head_scale = opt.head_scale * i / 10.0;
-          const Context c2{ctx.law, ctx.shape, scaled, ctx.W,  ctx.f,
-                           ctx.Ls,  ctx.tiny2, ctx.s_rest, true, ctx.max_step};
-          InstantOutcome o2 = SolveInstant(c2, ws.shape, &z, ws);
-          o2.iterations += o.iterations;
-          o = o2;
-          o.fallback = true;
-        }
-      }
-      all_converged = all_converged && o.converged;
-      r.newton_iterations += o.iterations;
-      r.max_step_iterations = std::max(r.max_step_iterations, o.iterations);
-      r.fallback_steps += o.fallback ? 1 : 0;
-      max_res = std::max(max_res, o.residual);
-      const double vx = z[0], vy = z[1], om = z[2] / ctx.Ls;
-      const auto ks = static_cast<std::size_t>(k);
-      if (cyc > 0) {
-        period_err = std::max({period_err, std::fabs(vx - ws.vx[ks]), std::fabs(vy - ws.vy[ks]),
-                               std::fabs(om - ws.om[ks]) * ctx.Ls});
-      }
-      ws.vx[ks] = vx;
-      ws.vy[ks] = vy;
-      ws.om[ks] = om;
-      ws.frame[ks] = ws.shape.frame_angle;
-      vmax = std::max({vmax, std::fabs(vx), std::fabs(vy), std::fabs(om) * ctx.Ls});
-      if (cyc == 0) {
-        for (int m = 0; m + 1 < shape.links(); ++m)
-          max_beta = std::max(max_beta, std::fabs(ws.shape.link_angle[static_cast<std::size_t>(m + 1)] -
-                                                  ws.shape.link_angle[static_cast<std::size_t>(m)]));
-      }
-
-      // Dissipated power −Σ f·u (Fig. 35B).
-      double diss = 0;
-      for (int i = 0; i < P; ++i) {
-        const auto is = static_cast<std::size_t>(i);
-        const double pw = -(ws.fx[is] * ws.ux[is] + ws.fy[is] * ws.uy[is]);
-        diss += pw;
-        if (last) ws.point_power_sum[is] += pw;
-      }
-      double head_pw = 0;
-      double Fx = 0, Fy = 0, Mo = 0;  // forces on the head side; moment about B's origin
-      if (ctx.head) {
-        const auto ih = static_cast<std::size_t>(P);
-        head_pw = -(ws.fx[ih] * ws.ux[ih] + ws.fy[ih] * ws.uy[ih]);
-        Fx = ws.fx[ih];
-        Fy = ws.fy[ih];
-        Mo = ws.shape.head.x * Fy - ws.shape.head.y * Fx;
-      }
-      diss += head_pw;
-      // Joint torques (Sec. 3.4.6) and actuator power (Sec. 3.4.7), sweeping
-      // from the head.
-      double act = 0;
-      for (int m = 0; m + 1 < shape.links(); ++m) {
-        for (int j = 0; j < q; ++j) {
-          const auto is = static_cast<std::size_t>(m * q + j);
-          const kinematics::ShapePoint& p = ws.shape.points[is];
-          Fx += ws.fx[is];
-          Fy += ws.fy[is];
-          Mo += p.x * ws.fy[is] - p.y * ws.fx[is];
-        }
-        // Moment about joint p_{m+1} of all forces on the head side; the
-        // actuator applies τ = −(that moment) to the head-side link.
-        const auto m1 = static_cast<std::size_t>(m + 1);
-        const double tau_j = -(Mo - (ws.shape.joint_x[m1] * Fy - ws.shape.joint_y[m1] * Fx));
-        const double rel_rate =
-            f * (ws.shape.link_rate[static_cast<std::size_t>(m)] - ws.shape.link_rate[m1]);
-        const double pw = tau_j * rel_rate;
-        act += pw;
-        if (last) {
-          ws.torque_sum2[static_cast<std::size_t>(m)] += tau_j * tau_j;
-          ws.power_sum[static_cast<std::size_t>(m)] += pw;
-          peak_torque = std::max(peak_torque, std::fabs(tau_j));
-        }
-      }
-      if (last) {
-        p_act += act;
-        p_diss += diss;
-        p_head += head_pw;
-      }
-      if (opt.record_history) {
-        SwimStep& s = r.history[static_cast<std::size_t>(cyc * S + k)];
-        s.time_s = (cyc * S + k) * dt;
-        s.vx_m_s = vx;
-        s.vy_m_s = vy;
-        s.omega_rad_s = om;
-        s.actuator_power_W = act;
-        s.dissipated_power_W = diss;
-        if (ctx.head) {
-          s.head_force_x_N = ws.fx[static_cast<std::size_t>(P)];
-          s.head_force_y_N = ws.fy[static_cast<std::size_t>(P)];
-        }
-        s.residual = o.residual;
-        s.iterations = o.iterations;
-        const auto row = static_cast<std::size_t>(cyc * S + k);
-        std::copy(ws.fx.begin(), ws.fx.begin() + P, r.point_force_x_N[row].begin());
-        std::copy(ws.fy.begin(), ws.fy.begin() + P, r.point_force_y_N[row].begin());
-      }
+      const InstantOutcome o = SolveInstantRobustly(ctx, z_prev, &z, ws, &r.widened_rest_steps);
+      CountInstant(o, &tally, &r);
+      StoreVelocity(ctx, z, static_cast<std::size_t>(k), cyc, ws, &tally);
+      const InstantPowers pw = AccumulateInstant(ctx, ws, last, &sums);
+      if (opt.record_history)
+        RecordStep(ctx, ws, static_cast<std::size_t>(cyc * S + k), (cyc * S + k) * dt, pw, o, &r);
     }
-    if (mirror) {
-      for (int k = K; k < S; ++k) {
-        const auto a = static_cast<std::size_t>(k - K), b = static_cast<std::size_t>(k);
-        ws.vx[b] = ws.vx[a];
-        ws.vy[b] = -ws.vy[a];
-        ws.om[b] = -ws.om[a];
-        ws.frame[b] = -ws.frame[a];
-        if (opt.record_history) {
-          SwimStep& d = r.history[static_cast<std::size_t>(cyc * S + k)];
-          d = r.history[static_cast<std::size_t>(cyc * S + k - K)];
-          d.time_s = (cyc * S + k) * dt;
-          d.vy_m_s = -d.vy_m_s;
-          d.omega_rad_s = -d.omega_rad_s;
-          d.head_force_y_N = -d.head_force_y_N;
-          const auto src = static_cast<std::size_t>(cyc * S + k - K);
-          const auto dst = static_cast<std::size_t>(cyc * S + k);
-          r.point_force_x_N[dst] = r.point_force_x_N[src];
-          for (int i = 0; i < P; ++i)
-            r.point_force_y_N[dst][static_cast<std::size_t>(i)] =
-                -r.point_force_y_N[src][static_cast<std::size_t>(i)];
-        }
-      }
-    }
-    // Pose over this cycle: trapezoidal rule on ω and on the lab velocity,
-    // closing with v_S = v_0 (the body-frame velocity is periodic).
-    if (last) {
-      start_x = X;
-      start_y = Y;
-      start_h = H;
-    }
-    for (int k = 0; k < S; ++k) {
-      const auto k0 = static_cast<std::size_t>(k), k1 = static_cast<std::size_t>((k + 1) % S);
-      if (opt.record_history) {
-        SwimStep& s = r.history[static_cast<std::size_t>(cyc * S + k)];
-        s.x_m = X;
-        s.y_m = Y;
-        s.heading_rad = H;
-      }
-      if (last) {
-        hmin = std::min(hmin, H);
-        hmax = std::max(hmax, H);
-        hsum += H;
-        wmin = std::min(wmin, H - ws.frame[k0]);
-        wmax = std::max(wmax, H - ws.frame[k0]);
-      }
-      const double H1 = H + 0.5 * dt * (ws.om[k0] + ws.om[k1]);
-      X += 0.5 * dt * (std::cos(H) * ws.vx[k0] - std::sin(H) * ws.vy[k0] + std::cos(H1) * ws.vx[k1] -
-                       std::sin(H1) * ws.vy[k1]);
-      Y += 0.5 * dt * (std::sin(H) * ws.vx[k0] + std::cos(H) * ws.vy[k0] + std::sin(H1) * ws.vx[k1] +
-                       std::cos(H1) * ws.vy[k1]);
-      H = H1;
-    }
+    if (mirror) MirrorHalfCycle(cyc, K, dt, opt.record_history, P, ws, &r);
+    if (last) start = pose;
+    IntegratePose(dt, ws, &pose, opt.record_history ? &r.history : nullptr,
+                  static_cast<std::size_t>(cyc * S));
   }
-
   if (mirror) {  // the mirrored half contributes equally to the cycle sums
     for (double& v : ws.torque_sum2) v *= 2;
     for (double& v : ws.power_sum) v *= 2;
     for (double& v : ws.point_power_sum) v *= 2;
-    p_act *= 2;
-    p_diss *= 2;
-    p_head *= 2;
+    sums.actuator *= 2;
+    sums.dissipated *= 2;
+    sums.head *= 2;
   }
-  // Motion of the last cycle.
-  const double dx = X - start_x, dy = Y - start_y;
-  const double disp = std::hypot(dx, dy);
-  const double mean_h = hsum / S;
-  double dirx = std::cos(mean_h), diry = std::sin(mean_h);
-  if (disp > 1e-14 * L) {
-    dirx = dx / disp;
-    diry = dy / disp;
-  }
-  r.speed_per_cycle = disp / L;
-  r.wave_efficiency = r.wavelength_m > 0 ? disp / r.wavelength_m : 0.0;
-  r.mean_speed_m_s = disp * f;
-  r.yaw_amplitude_deg = 0.5 * (hmax - hmin) * 180 / pi;
-  r.wave_axis_yaw_amplitude_deg = 0.5 * (wmax - wmin) * 180 / pi;
-  r.rotation_per_cycle_deg = (H - start_h) * 180 / pi;
-  r.travel_direction_deg = WrapAngle(std::atan2(diry, dirx) - mean_h) * 180 / pi;
-  // Lateral excursion of B's origin across the travel direction (needs the
-  // poses of the last cycle; recomputed by integrating again).
-  {
-    double Xl = start_x, Yl = start_y, Hl = start_h, lmin = 1e300, lmax = -1e300;
-    for (int k = 0; k < S; ++k) {
-      const double lat = -(Xl - start_x) * diry + (Yl - start_y) * dirx;
-      lmin = std::min(lmin, lat);
-      lmax = std::max(lmax, lat);
-      const auto k0 = static_cast<std::size_t>(k), k1 = static_cast<std::size_t>((k + 1) % S);
-      const double H1 = Hl + 0.5 * dt * (ws.om[k0] + ws.om[k1]);
-      Xl += 0.5 * dt * (std::cos(Hl) * ws.vx[k0] - std::sin(Hl) * ws.vy[k0] +
-                        std::cos(H1) * ws.vx[k1] - std::sin(H1) * ws.vy[k1]);
-      Yl += 0.5 * dt * (std::sin(Hl) * ws.vx[k0] + std::cos(Hl) * ws.vy[k0] +
-                        std::sin(H1) * ws.vx[k1] + std::cos(H1) * ws.vy[k1]);
-      Hl = H1;
-    }
-    r.lateral_amplitude_m = 0.5 * (lmax - lmin);
-    r.lateral_amplitude = r.lateral_amplitude_m / L;
-  }
-  r.actuator_power_W = p_act / S;
-  r.dissipated_power_W = p_diss / S;
-  r.head_power_W = p_head / S;
-  r.cost_of_transport_J_per_m =
-      r.mean_speed_m_s > 0 ? r.actuator_power_W / r.mean_speed_m_s
-                           : std::numeric_limits<double>::infinity();
-  r.peak_joint_torque_Nm = peak_torque;
-  r.max_joint_angle_deg = max_beta * 180 / pi;
-  r.max_residual = max_res;
-  r.periodicity_error = C > 1 ? (vmax > 0 ? period_err / vmax : 0.0) : SwimResult::kNaN;
-
-  r.joint_position.resize(static_cast<std::size_t>(NJ));
-  r.joint_driven.resize(static_cast<std::size_t>(NJ));
-  r.joint_torque_rms_Nm.resize(static_cast<std::size_t>(NJ));
-  r.joint_power_W.resize(static_cast<std::size_t>(NJ));
-  for (int j = 0; j < NJ; ++j) {
-    const auto js = static_cast<std::size_t>(j);
-    r.joint_position[js] = shape.joint_position(j);
-    r.joint_driven[js] = shape.joint_driven(j) ? 1 : 0;
-    r.joint_torque_rms_Nm[js] = std::sqrt(ws.torque_sum2[js] / S);
-    r.joint_power_W[js] = ws.power_sum[js] / S;
-  }
-  r.point_position.resize(static_cast<std::size_t>(P));
-  r.point_power_W.resize(static_cast<std::size_t>(P));
-  for (int i = 0; i < P; ++i) {
-    r.point_position[static_cast<std::size_t>(i)] = shape.point_position(i);
-    r.point_power_W[static_cast<std::size_t>(i)] = ws.point_power_sum[static_cast<std::size_t>(i)] / S;
-  }
-
-  if (opt.record_history) {
-    // Trajectories of the tracked points (all steps) and the lateral RMS of
-    // every force point across the travel direction (last cycle, Fig. 31).
-    const std::size_t nt = opt.tracked_points.size(), nsteps = r.history.size();
-    r.tracked_points = opt.tracked_points;
-    r.tracked_x_m.assign(nt, std::vector<double>(nsteps));
-    r.tracked_y_m.assign(nt, std::vector<double>(nsteps));
-    std::vector<double> sum(static_cast<std::size_t>(P), 0.0), sum2(sum.size(), 0.0);
-    for (std::size_t k = 0; k < nsteps; ++k) {
-      const SwimStep& s = r.history[k];
-      shape.Evaluate(static_cast<double>(k % nS) / S, &ws.shape);
-      const double c = std::cos(s.heading_rad), sn = std::sin(s.heading_rad);
-      for (std::size_t t = 0; t < nt; ++t) {
-        const kinematics::ShapePoint p = shape.PointAt(ws.shape, opt.tracked_points[t]);
-        r.tracked_x_m[t][k] = s.x_m + c * p.x - sn * p.y;
-        r.tracked_y_m[t][k] = s.y_m + sn * p.x + c * p.y;
-      }
-      if (k >= nsteps - nS) {
-        for (int i = 0; i < P; ++i) {
-          const kinematics::ShapePoint& p = ws.shape.points[static_cast<std::size_t>(i)];
-          const double px = s.x_m + c * p.x - sn * p.y - start_x;
-          const double py = s.y_m + sn * p.x + c * p.y - start_y;
-          const double lat = -px * diry + py * dirx;
-          sum[static_cast<std::size_t>(i)] += lat;
-          sum2[static_cast<std::size_t>(i)] += lat * lat;
-        }
-      }
-    }
-    r.lateral_rms.resize(static_cast<std::size_t>(P));
-    for (std::size_t i = 0; i < sum.size(); ++i) {
-      const double mean = sum[i] / S;
-      r.lateral_rms[i] = std::sqrt(std::max(0.0, sum2[i] / S - mean * mean)) / L;
-    }
-  }
-
-  r.status = all_converged ? SwimStatus::CONVERGED : SwimStatus::NOT_CONVERGED;
-  std::ostringstream msg;
-  msg.precision(3);
-  msg << (all_converged ? "balanced" : "NOT balanced") << " at " << S * C
-      << " instants, largest relative residual " << max_res << ", " << r.newton_iterations
-      << " Newton iterations";
-  if (r.fallback_steps > 0) msg << ", " << r.fallback_steps << " with a fallback";
-  if (r.widened_rest_steps > 0)
-    msg << ", " << r.widened_rest_steps << " with a point at rest within a widened rest speed";
-  r.message = msg.str();
+  double dirx = 0, diry = 0;
+  FillMotion(ws, start, pose, shape.options().body_length_m, opt.frequency_hz, &r, &dirx, &diry);
+  FillPowers(shape, ws, sums, &r);
+  r.max_joint_angle_deg = tally.max_beta * 180 / kPi;
+  r.max_residual = tally.max_residual;
+  r.periodicity_error =
+      C > 1 ? (tally.vmax > 0 ? tally.period_error / tally.vmax : 0.0) : SwimResult::kNaN;
+  if (opt.record_history) FillTrajectories(shape, opt, start, dirx, diry, ws, &r);
+  FillStatus(tally, S * C, &r);
   return r;
 }
 
@@ -788,7 +887,8 @@ BalanceCheck CheckBalance(const forcelaw::ForceLaw& law, const kinematics::BodyS
       w = opt.head_scale;
     } else {
       P = law.BodyStress(psi, speed);
-      P.perp *= opt.thrust_scale;
+      P.perp *= opt.body_force.normal_factor();
+      P.par *= opt.body_force.parallel_factor();
       w = W;
     }
     const double ft = -w * ramp * ((ut > 0) - (ut < 0)) * P.par;
@@ -807,7 +907,7 @@ BalanceCheck CheckBalance(const forcelaw::ForceLaw& law, const kinematics::BodyS
 std::string SwimResult::BriefReport() const {
   std::ostringstream os;
   os.precision(6);
-  os << SwimStatusToString(status) << ": speed per cycle = " << speed_per_cycle
+  os << EnumName(status) << ": speed per cycle = " << speed_per_cycle
      << " L, eta = " << wave_efficiency << ", yaw amplitude = " << yaw_amplitude_deg
      << " deg, CoT = " << cost_of_transport_J_per_m << " J/m (" << message << ")";
   return os.str();

@@ -42,7 +42,7 @@
 //
 // Approximations: quasi-static; forces from the steady-state drag laws with
 // no history (the "transient weakening" of Sec. 3.5.2 is only available as
-// the constant thrust_scale); no interaction between elements; the head cap
+// the constant body-force scale, SwimOptions::body_force); no interaction between elements; the head cap
 // is the reference cap of the law times head_scale.
 #pragma once
 
@@ -114,8 +114,8 @@ enum class Recoil {
   NONE,  ///< v_y = ω = 0 in B, only F_x balanced: the no-recoil assumption of
          ///< the cycle-averaged model (Sec. 2.1), for comparison
 };
-std::string RecoilToString(Recoil r);          ///< "free" | "none"
-Recoil StringToRecoil(const std::string& s);  ///< @throws grft::Error
+inline constexpr EnumTable<Recoil, 2> kRecoilNames{{{{Recoil::FREE, "free"}, {Recoil::NONE, "none"}}}};
+constexpr const auto& EnumNames(Recoil) { return kRecoilNames; }
 
 struct SwimOptions {
   /// NONE or FLAT (the cap at the head tip, normal along the head link).
@@ -123,9 +123,10 @@ struct SwimOptions {
   HeadModel head = HeadModel::NONE;
   /// Multiplies the head-cap forces, in [0, 1000].
   double head_scale = 1.0;
-  /// Multiplies P⊥ of the body points (0.5: the transient weakening of
-  /// Sec. 2.4.1 / 3.5.2), in [0, 1000].
-  double thrust_scale = 1.0;
+  /// Scales the force on the body points (0.5: the transient weakening of
+  /// Sec. 2.4.1 / 3.5.2): P⊥ and P∥ (ELEMENT_FORCE, the default) or P⊥ only
+  /// (NORMAL_FORCE); the head cap is not scaled. Scale in [0, 1000].
+  BodyForceScale body_force;
   /// h, height of the body's longitudinal section [m], in (0, 100].
   double body_height_m = 0.016;
   /// f [Hz], in (0, 1000]. Granular forces do not depend on it; velocities,
@@ -170,7 +171,11 @@ enum class SwimStatus {
   CONVERGED,      ///< every instant met residual_tol
   NOT_CONVERGED,  ///< some instant did not (see max_residual, message)
 };
-std::string SwimStatusToString(SwimStatus s);
+inline constexpr EnumTable<SwimStatus, 3> kSwimStatusNames{
+    {{{SwimStatus::NOT_SOLVED, "NOT_SOLVED"},
+      {SwimStatus::CONVERGED, "CONVERGED"},
+      {SwimStatus::NOT_CONVERGED, "NOT_CONVERGED"}}}};
+constexpr const auto& EnumNames(SwimStatus) { return kSwimStatusNames; }
 
 /// One time step of the solution (last cycle and earlier, in order).
 struct SwimStep {
@@ -249,6 +254,7 @@ struct SwimWorkspace {
   std::vector<double> fx, fy, ux, uy;        // per point
   std::vector<double> torque_sum2, power_sum, point_power_sum;
   std::vector<double> vx, vy, om, frame;     // per step of the previous cycle
+  std::vector<double> pose_x, pose_y, pose_heading;  // lab pose at each step of the cycle
 };
 
 /// Runs the swimmer. Never throws for non-convergence (see status).
