@@ -54,13 +54,6 @@ RftSetup MakeRftSetup(const RftFlags& f, double amplitude_ratio);
 /// "--head flat: the law in FILE (eq10) has no head-cap forces; use --head none".
 void CheckHeadCap(rft::HeadModel head, const forcelaw::ParameterSet& set, const std::string& law_path);
 
-/// The record of the options used, from a declared struct (schema::ToJson),
-/// for the "options" key of every JSON result.
-template <class S>
-nlohmann::json OptionsJson(const S& s) {
-  return schema::ToJson(s);
-}
-
 /// A number for JSON output: the value when finite, null otherwise (JSON has
 /// no NaN or infinity).
 nlohmann::json JsonNumber(double v);

@@ -44,7 +44,10 @@ const std::string& DefaultBoundsText() {
       DefaultBounds(row.value, kinematics::BodyKind::SINUSOID, 49, &lo, &hi);
       t += (t.empty() ? "" : ", ") + std::string(row.name) + "=" + FormatNumber(lo) + ":" + FormatNumber(hi);
     }
-    return "NAME=LO:HI,... (defaults " + t + "; robot segments=1:24)";
+    double lo = 0, hi = 0;
+    DefaultBounds(opt::Variable::SEGMENTS, kinematics::BodyKind::ROBOT_EQ32, 49, &lo, &hi);
+    return "NAME=LO:HI,... (defaults " + t + "; robot segments=" + FormatNumber(lo) + ":" +
+           FormatNumber(hi) + ")";
   }();
   return text;
 }
@@ -76,7 +79,7 @@ struct OptimizeFlags {
 
   OptimizeFlags() {
     // An optimization runs the time-resolved model hundreds of times: fewer
-    // force points and steps than grft swim (docs/cli.md, "Defaults").
+    // force points and steps than grft swim (docs/cli.md, "Swimmer flags").
     body.elements = 40;
     body.steps_per_cycle = 40;
   }
@@ -390,7 +393,7 @@ void RunOptimize(const OptimizeFlags& f) {
     used.swimmer = f.swimmer.Resolved(set.body);
     if (p.body != kinematics::BodyKind::SINUSOID) used.body.segments = p.fixed.segments;
     used.max_evaluations = o.global_max_evaluations;
-    j["options"] = OptionsJson(used);
+    j["options"] = schema::ToJson(used);
     j["options"].erase("joint_amplitude_deg");  // not a flag here
     j["options"]["constraint"] = f.constraints;
     std::cout << j.dump(2) << "\n";

@@ -48,7 +48,7 @@ struct PredictFlags {
 nlohmann::json Used(const PredictFlags& f, const RftSetup& s) {
   PredictFlags used = f;
   used.rft.swimmer = f.rft.swimmer.Resolved(s.set.body);
-  return OptionsJson(used);
+  return schema::ToJson(used);
 }
 
 // --method analytic: the region formulas of Sec. 2.5 (docs/analytic.md).

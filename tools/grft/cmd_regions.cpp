@@ -240,7 +240,7 @@ void RunRegions(const RegionsFlags& f) {
         {"points", pts}};
     if (!f.plot.empty()) j["plot"] = f.plot;
     if (!f.plot_law.empty()) j["plot_law"] = f.plot_law;
-    j["options"] = OptionsJson(f);
+    j["options"] = schema::ToJson(f);
     std::cout << j.dump(2) << "\n";
     return;
   }

@@ -23,7 +23,7 @@ struct SweepFlags {
 nlohmann::json Used(const SweepFlags& f, const RftSetup& s) {
   RftFlags used = f.rft;
   used.swimmer = f.rft.swimmer.Resolved(s.set.body);
-  nlohmann::json j = OptionsJson(used);
+  nlohmann::json j = schema::ToJson(used);
   j["amplitude_ratio"] = f.range;
   return j;
 }

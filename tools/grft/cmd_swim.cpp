@@ -222,7 +222,7 @@ void RunSwim(const SwimFlags& f) {
     SwimFlags used = f;
     used.swimmer = f.swimmer.Resolved(set.body);
     if (so.kind != kinematics::BodyKind::SINUSOID) used.body.segments = so.segments;
-    j["options"] = OptionsJson(used);
+    j["options"] = schema::ToJson(used);
     std::cout << j.dump(2) << "\n";
   } else {
     std::ostringstream os;

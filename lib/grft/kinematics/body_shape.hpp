@@ -177,7 +177,7 @@ double SerpenoidArcLengthPerWavelength(double theta_m);
 /// The largest tangent-angle amplitude θ_m of the robot's serpenoid [rad]:
 /// J₀ vanishes at 2.405, where the wave has no wavelength left.
 inline constexpr double kSerpenoidMaxAngleAmplitude = 2.35;
-/// A/λ of the serpenoid at kSerpenoidMaxAngleAmplitude (≈ 2.7): the
+/// A/λ of the serpenoid at kSerpenoidMaxAngleAmplitude (≈ 6.6): the
 /// robot body's largest amplitude ratio.
 double SerpenoidMaxAmplitudeRatio();
 /// θ_m ∈ [0, kSerpenoidMaxAngleAmplitude) for a given A/λ ∈ [0,
