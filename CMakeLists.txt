@@ -92,7 +92,9 @@ endif()
 find_package(Python3 COMPONENTS Interpreter Development.Module NumPy)
 find_package(pybind11 2.6 CONFIG QUIET)
 set(GRFT_PYTHON_DEFAULT OFF)
-if(Python3_FOUND AND Python3_NumPy_FOUND AND pybind11_FOUND)
+# Not under the sanitizers: the interpreter that would load the module is
+# not built with them.
+if(Python3_FOUND AND Python3_NumPy_FOUND AND pybind11_FOUND AND NOT GRFT_SANITIZE)
   set(GRFT_PYTHON_DEFAULT ON)
 endif()
 option(GRFT_PYTHON "Build the grft Python module (pybind11)" ${GRFT_PYTHON_DEFAULT})

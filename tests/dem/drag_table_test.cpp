@@ -144,7 +144,7 @@ TEST(DemDragTable, ParameterSettings) {
   EXPECT_EQ(ErrorOf([] { ParseParameterSetting("psi_deg=x", "--set"); }),
             "--set 'psi_deg=x': 'x' is not a number");
   EXPECT_NE(ErrorOf([] { ParseParameterSetting("depth=0.02", "--set"); })
-                .find("'depth' is not one of psi_deg, alpha_deg, depth_m"),
+                .find("'depth' is not one of psi_deg | alpha_deg | depth_m"),
             std::string::npos);
 }
 

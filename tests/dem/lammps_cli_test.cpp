@@ -94,7 +94,7 @@ TEST(DemLammpsCli, OneBoxParserAndOneSetParser) {
   EXPECT_EQ(o.text, "grft: error: --box side (m) = 200 is outside [0.0001, 100]\n");
   o = Sh("dem export-lammps " + Scene() + " --out " + d.string() + " --set depth=0.02");
   EXPECT_EQ(o.rc, 2);
-  EXPECT_NE(o.text.find("--set 'depth=0.02': 'depth' is not one of psi_deg, alpha_deg, depth_m"),
+  EXPECT_NE(o.text.find("--set 'depth=0.02': 'depth' is not one of psi_deg | alpha_deg | depth_m"),
             std::string::npos)
       << o.text;
   EXPECT_FALSE(fs::exists(d / "s.csv"));

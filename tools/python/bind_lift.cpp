@@ -35,6 +35,9 @@ void BindLift(pyb::module_& m) {
       pyb::arg("beta_rad"), pyb::arg("gamma_rad"));
 }
 
-void BindAll(pyb::module_& m) { BindLift(m); }
+void BindAll(pyb::module_& m) {
+  BindLift(m);
+  BindRft(m);
+}
 
 }  // namespace grft::py

@@ -451,9 +451,8 @@ std::pair<std::string, double> ParseParameterSetting(const std::string& s, const
   const double v = std::strtod(val.c_str(), &end);
   if (val.empty() || end != val.c_str() + val.size() || !std::isfinite(v))
     throw Error(flag + " '" + s + "': '" + val + "' is not a number");
-  if (!Contains(SweepableParameters(), name))
-    throw Error(flag + " '" + s + "': '" + name +
-                "' is not one of psi_deg, alpha_deg, depth_m, speed_m_s, beta_deg, gamma_deg");
+  if (!kSweepParameterNames.Find(name))
+    throw Error(flag + " '" + s + "': '" + name + "' is not one of " + EnumAllowed<SweepParameter>());
   return {name, v};
 }
 

@@ -28,3 +28,32 @@ def li2013_alpha(beta_rad, gamma_rad):
         raise Error("li2013_alpha: beta_rad and gamma_rad must be finite")
     ax, az = _grft._li2013_alpha(_np.ascontiguousarray(b).ravel(), _np.ascontiguousarray(g).ravel())
     return ax.reshape(b.shape), az.reshape(b.shape)
+
+
+from . import _api  # noqa: E402
+
+predict = _api.wrap(
+    _grft._predict, "predict", ["law"], _grft._fields_predict(),
+    """Wave efficiency eta and speed per cycle of one waveform: the
+cycle-averaged RFT of Eq. 9 (grft predict). `law` is a parameter set (a path
+or a grft.ParameterSet). Returns a Result with the fields of
+`grft predict --json` (wave_efficiency, speed_per_cycle, thrust_N, ...) and
+`options`, the full configuration used.""",
+    kind="Prediction")
+
+sweep = _api.wrap(
+    _grft._sweep, "sweep", ["law", "amplitude_ratio"], _grft._fields_predict(),
+    """predict over an array of amplitude ratios A/lambda (grft sweep): the
+result's wave_efficiency, speed_per_cycle, thrust_N, ... are NumPy arrays of
+the same length. `amplitude_ratio` must be a 1-D array of numbers.""",
+    kind="Sweep")
+
+swim = _api.wrap(
+    _grft._swim, "swim", ["law"], _grft._fields_swim(),
+    """The time-resolved RFT of a finite swimmer with lateral and yaw recoil
+(grft swim): speed, yaw, lateral motion, joint torques, power and cost of
+transport, with the time history as NumPy arrays in `history` and the traced
+points in `tracked` ({fraction of L: (x_m, y_m)}).""",
+    kind="Swim")
+
+__all__ += ["predict", "sweep", "swim"]

@@ -1,0 +1,146 @@
+"""grft.predict, grft.sweep and grft.swim against the command's --json
+output on the same inputs: the same library calls, so the same bits."""
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import grft
+from conftest import grft_json, path
+
+LP = path("fits", "glass-3mm-lp.toml")
+CP = path("fits", "glass-3mm-cp.toml")
+
+PREDICT_CASES = [
+    dict(amplitude_ratio=0.3),
+    dict(amplitude_ratio=0.2, head="flat"),
+    dict(amplitude_ratio=0.25, periods=1.5, head="flat-constant", head_scale=0.7),
+    dict(amplitude_ratio=0.2, kinematics="inextensible", body_length_m=0.1),
+    dict(amplitude_ratio=0.25, head="flat", thrust_scale=0.5, thrust_scale_mode="normal"),
+]
+
+
+def flags(kw):
+    out = []
+    for k, v in kw.items():
+        out += ["--" + k.replace("_", "-"), str(v)]
+    return out
+
+
+@pytest.mark.parametrize("kw", PREDICT_CASES)
+def test_predict_matches_the_command_bitwise(kw):
+    j = grft_json("predict", "--law", LP, *flags(kw))
+    r = grft.predict(LP, **kw)
+    for key in ("wave_efficiency", "speed_per_cycle", "wavelength_over_length", "thrust_N", "body_drag_N",
+                "head_force_N", "net_force_N", "iterations", "body_length_m", "body_height_m"):
+        assert r[key] == j[key], key
+    assert r.status == j["status"]
+    assert r.options["head"] == j["options"]["head"]
+
+
+def test_predict_takes_a_parameter_set_object():
+    s = grft.ParameterSet.load(LP)
+    assert grft.predict(s, amplitude_ratio=0.3).wave_efficiency == grft.predict(LP, amplitude_ratio=0.3).wave_efficiency
+
+
+def test_sweep_matches_the_command_bitwise():
+    j = grft_json("sweep", "--law", CP, "--amplitude-ratio", "0.1:0.3:0.1")
+    rows = j["points"]
+    q = np.array([row["amplitude_ratio"] for row in rows])
+    r = grft.sweep(CP, q)
+    assert isinstance(r.wave_efficiency, np.ndarray) and r.wave_efficiency.shape == q.shape
+    for i, row in enumerate(rows):
+        assert r.wave_efficiency[i] == row["wave_efficiency"]
+        assert r.speed_per_cycle[i] == row["speed_per_cycle"]
+
+
+def test_sweep_equals_separate_predicts():
+    q = np.linspace(0.05, 0.5, 10)
+    s = grft.sweep(LP, q, head="flat")
+    for i, x in enumerate(q):
+        assert s.wave_efficiency[i] == grft.predict(LP, amplitude_ratio=float(x), head="flat").wave_efficiency
+
+
+@pytest.mark.parametrize("kw", [
+    dict(amplitude_ratio=0.2, steps_per_cycle=40),
+    dict(amplitude_ratio=0.25, head="flat", recoil="none", steps_per_cycle=40),
+    dict(body="robot", segments=7, steps_per_cycle=40, cycles=1),
+])
+def test_swim_matches_the_command_bitwise(kw):
+    j = grft_json("swim", "--law", LP, *flags(kw))
+    r = grft.swim(LP, **kw)
+    for key in ("speed_per_cycle", "wave_efficiency", "yaw_amplitude_deg", "lateral_amplitude",
+                "actuator_power_W", "cost_of_transport_J_per_m", "peak_joint_torque_Nm", "links"):
+        assert r[key] == j[key], key
+    assert list(r.joint_torque_rms_Nm) == [x["torque_rms_Nm"] for x in j["joints"]]
+    # (the command's "points" holds the per-point rows; the module gives
+    # them as arrays, point_position, point_power_W, lateral_rms)
+    assert list(r.point_power_W) == [x["power_W"] for x in j["points"]]
+    assert list(r.lateral_rms) == [x["lateral_rms"] for x in j["points"]]
+    n = r.history["time_s"].shape[0]
+    assert n == r.options["cycles"] * r.options["steps_per_cycle"]
+
+
+def test_unknown_keywords_are_type_errors_with_a_suggestion():
+    with pytest.raises(TypeError, match="unexpected keyword argument 'perods'; did you mean 'periods'"):
+        grft.predict(LP, perods=1.0)
+    with pytest.raises(TypeError, match="'stepz_per_cycle'"):
+        grft.swim(LP, stepz_per_cycle=10)
+
+
+@pytest.mark.parametrize("kw, match", [
+    (dict(amplitude_ratio=float("nan")), "amplitude_ratio = nan is not finite"),
+    (dict(amplitude_ratio=11.0), "amplitude_ratio = 11 is outside"),
+    (dict(head="round"), "head = 'round': allowed: none \\| flat \\| flat-constant"),
+    (dict(amplitude_ratio="0.2"), "amplitude_ratio must be a number"),
+    (dict(head_scale=True), "head_scale must be a number"),
+])
+def test_bad_values_raise_grft_error_naming_the_argument(kw, match):
+    with pytest.raises(grft.Error, match=match):
+        grft.predict(LP, **kw)
+
+
+@pytest.mark.parametrize("arg, match", [
+    (np.array([[0.1, 0.2]]), "1-D"),
+    (np.array(["a", "b"]), "dtype"),
+    (np.array([0.1, np.nan]), r"amplitude_ratio\[1\] = nan"),
+    (np.array([0.1, 20.0]), r"amplitude_ratio\[1\] = 20 is outside"),
+])
+def test_sweep_refuses_bad_arrays(arg, match):
+    with pytest.raises(grft.Error, match=match):
+        grft.sweep(LP, arg)
+
+
+def test_signature_and_help_show_the_declared_defaults():
+    import inspect
+    sig = inspect.signature(grft.predict)
+    assert sig.parameters["amplitude_ratio"].default == 0.2
+    assert sig.parameters["head"].default == "none"
+    assert "thrust_scale_mode" in grft.predict.__doc__
+    assert inspect.signature(grft.swim).parameters["steps_per_cycle"].default == 100
+
+
+def test_sweeps_release_the_gil_and_overlap():
+    q = np.linspace(0.02, 0.6, 400)
+    t0 = time.perf_counter()
+    grft.sweep(LP, q, head="flat")
+    one = time.perf_counter() - t0
+    # Two threads, each one sweep: with the GIL held they would take 2x one
+    # sweep; released, the solves overlap on two cores. Measured as the
+    # sum of each thread's time inside the call exceeding the wall time.
+    spans = []
+
+    def run():
+        a = time.perf_counter()
+        grft.sweep(LP, q, head="flat")
+        spans.append((a, time.perf_counter()))
+
+    threads = [threading.Thread(target=run) for _ in range(2)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    (a0, b0), (a1, b1) = spans
+    overlap = min(b0, b1) - max(a0, a1)
+    assert overlap > 0.3 * one, (overlap, one)

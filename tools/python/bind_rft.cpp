@@ -1,0 +1,296 @@
+// Chapter II's swimmer from Python: grft.predict and grft.sweep (the
+// cycle-averaged RFT, Eq. 9), grft.swim (the time-resolved RFT). The same
+// library calls as grft predict / sweep / swim, with the swimmer options of
+// rft/swimmer.hpp as keyword arguments, so the numbers are the command's.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include "bindings.hpp"
+#include "grft/core/error.hpp"
+#include "grft/core/units.hpp"
+#include "grft/forcelaw/parameter_set.hpp"
+#include "grft/kinematics/body_shape.hpp"
+#include "grft/rft/cycle_averaged.hpp"
+#include "grft/rft/swimmer.hpp"
+#include "grft/rft/time_resolved.hpp"
+#include "py_schema.hpp"
+
+namespace grft::py {
+
+namespace {
+
+using Array = pyb::array_t<double, pyb::array::c_style | pyb::array::forcecast>;
+
+/// The `law` argument: a path to a parameter set or a grft.ParameterSet.
+forcelaw::ParameterSet LawArgument(const pyb::handle& law) {
+  if (pyb::isinstance<forcelaw::ParameterSet>(law)) return law.cast<forcelaw::ParameterSet>();
+  if (pyb::isinstance<pyb::str>(law) || pyb::hasattr(law, "__fspath__"))
+    return forcelaw::LoadParameterSet(pyb::str(law).cast<std::string>());
+  throw Error("law must be a path to a parameter set (TOML) or a grft.ParameterSet");
+}
+
+/// The head model must have a cap in the law (the command's CheckHeadCap).
+void CheckHead(rft::HeadModel head, const forcelaw::ParameterSet& set) {
+  if (head != rft::HeadModel::NONE && !set.law.has_head_cap())
+    throw Error("head = '" + std::string(EnumName(head)) + "': the law of " + set.name + " (" +
+                forcelaw::ModelToString(set.law.model()) + ") has no head-cap forces; use head='none'");
+}
+
+/// predict / sweep keywords: the swimmer and the element kinematics.
+struct CycleAveragedKw {
+  rft::SwimmerOptions swimmer;
+  rft::Kinematics kinematics = rft::Kinematics::LATERAL;
+  template <class A>
+  void Describe(A& a) {
+    swimmer.Describe(a);
+    a.Visit("kinematics", kinematics,
+            schema::Doc("element velocities: lateral (the thesis, elements at fixed x) | "
+                        "inextensible (material points slide along the curve)"));
+  }
+};
+
+/// swim keywords: the swimmer, the time-resolved body and the run.
+struct SwimKw {
+  rft::SwimmerOptions swimmer;
+  rft::TimeResolvedSettings body;
+  int cycles = 2;
+  rft::Recoil recoil = rft::Recoil::FREE;
+  std::vector<double> track{0.16, 0.42, 0.75};
+  template <class A>
+  void Describe(A& a) {
+    swimmer.Describe(a);
+    body.Describe(a);
+    a.Visit("cycles", cycles, schema::Doc("cycles to integrate; results from the last").Range(1, 1000));
+    a.Visit("recoil", recoil,
+            schema::Doc("free (force and torque balance) | none (v_y = omega = 0: the "
+                        "cycle-averaged assumption)"));
+    a.Visit("track", track, schema::Doc("body points to trace, fractions of L from the head").Range(0, 1));
+  }
+};
+
+template <class S>
+S ReadAll(const pyb::dict& kw, const std::string& function, std::set<std::string> also = {}) {
+  S s;
+  std::set<std::string> used = also;
+  ReadKwargs(kw, &used, s);
+  std::vector<std::string> known = KeywordsOf<S>();
+  known.insert(known.end(), also.begin(), also.end());
+  RefuseUnknownKwargs(kw, used, known, function);
+  return s;
+}
+
+pyb::dict ResultDict(const rft::Result& r) {
+  pyb::dict d;
+  d["status"] = std::string(EnumName(r.status));
+  d["message"] = r.message;
+  d["wave_efficiency"] = r.wave_efficiency;
+  d["speed_per_cycle"] = r.speed_per_cycle;
+  d["wavelength_over_length"] = r.wavelength_over_length;
+  d["wavelength_m"] = r.wavelength_m;
+  d["amplitude_m"] = r.amplitude_m;
+  d["thrust_N"] = r.thrust_N;
+  d["body_drag_N"] = r.body_drag_N;
+  d["head_force_N"] = r.head_force_N;
+  d["net_force_N"] = r.net_force_N;
+  d["iterations"] = r.iterations;
+  d["force_evaluations"] = r.force_evaluations;
+  return d;
+}
+
+rft::CycleAveragedSetup Setup(const forcelaw::ParameterSet& set, const CycleAveragedKw& k) {
+  CheckHead(k.swimmer.head, set);
+  rft::Options base;
+  base.kinematics = k.kinematics;
+  return rft::MakeCycleAveragedSetup(set, k.swimmer, base);
+}
+
+pyb::dict Predict(const pyb::object& law, const pyb::kwargs& kw) {
+  const CycleAveragedKw k = ReadAll<CycleAveragedKw>(kw, "predict");
+  const forcelaw::ParameterSet set = LawArgument(law);
+  const rft::CycleAveragedSetup s = Setup(set, k);
+  rft::Result r;
+  {
+    pyb::gil_scoped_release release;
+    r = rft::Solve(s.set.law, s.wave, s.options);
+  }
+  pyb::dict d = ResultDict(r);
+  d["model"] = forcelaw::ModelToString(set.law.model());
+  d["body_length_m"] = s.wave.body_length_m;
+  d["body_height_m"] = s.wave.body_height_m;
+  CycleAveragedKw used = k;
+  used.swimmer = k.swimmer.Resolved(set.body);
+  d["options"] = ToDict(used);
+  return d;
+}
+
+pyb::dict Sweep(const pyb::object& law, const pyb::object& ratios_arg, const pyb::kwargs& kw) {
+  if (kw.contains("amplitude_ratio"))
+    throw pyb::type_error("sweep() takes the amplitude ratios as its second argument");
+  const CycleAveragedKw k = ReadAll<CycleAveragedKw>(kw, "sweep");
+  pyb::array a = pyb::array::ensure(ratios_arg);
+  if (!a || a.ndim() != 1) throw Error("amplitude_ratio must be a 1-D array of numbers");
+  if (a.dtype().kind() != 'f' && a.dtype().kind() != 'i' && a.dtype().kind() != 'u')
+    throw Error("amplitude_ratio must be a 1-D array of numbers (got dtype " +
+                std::string(pyb::str(a.dtype())) + ")");
+  const Array ratios = Array::ensure(a);
+  const forcelaw::ParameterSet set = LawArgument(law);
+  const double* q = ratios.data();
+  for (pyb::ssize_t i = 0; i < ratios.size(); ++i)
+    if (!(q[i] >= kinematics::kMinAmplitudeRatio && q[i] <= kinematics::kMaxAmplitudeRatio))
+      throw Error("amplitude_ratio[" + std::to_string(i) + "] = " + FormatNumber(q[i]) + " is outside [" +
+                  FormatNumber(kinematics::kMinAmplitudeRatio) + ", " +
+                  FormatNumber(kinematics::kMaxAmplitudeRatio) + "]");
+  const rft::CycleAveragedSetup s = Setup(set, k);
+  const auto n = ratios.size();
+  std::vector<rft::Result> results(static_cast<std::size_t>(n));
+  {
+    pyb::gil_scoped_release release;
+    for (pyb::ssize_t i = 0; i < n; ++i) {
+      rft::Waveform w = s.wave;
+      w.amplitude_ratio = q[i];
+      results[static_cast<std::size_t>(i)] = rft::Solve(s.set.law, w, s.options);
+    }
+  }
+  Array eta(n), speed(n), lambda_over_l(n), thrust(n), drag(n), head(n);
+  pyb::list status;
+  for (pyb::ssize_t i = 0; i < n; ++i) {
+    const auto& r = results[static_cast<std::size_t>(i)];
+    eta.mutable_data()[i] = r.wave_efficiency;
+    speed.mutable_data()[i] = r.speed_per_cycle;
+    lambda_over_l.mutable_data()[i] = r.wavelength_over_length;
+    thrust.mutable_data()[i] = r.thrust_N;
+    drag.mutable_data()[i] = r.body_drag_N;
+    head.mutable_data()[i] = r.head_force_N;
+    status.append(std::string(EnumName(r.status)));
+  }
+  pyb::dict d;
+  d["amplitude_ratio"] = Array(ratios);
+  d["wave_efficiency"] = eta;
+  d["speed_per_cycle"] = speed;
+  d["wavelength_over_length"] = lambda_over_l;
+  d["thrust_N"] = thrust;
+  d["body_drag_N"] = drag;
+  d["head_force_N"] = head;
+  d["status"] = status;
+  CycleAveragedKw used = k;
+  used.swimmer = k.swimmer.Resolved(set.body);
+  d["options"] = ToDict(used);
+  return d;
+}
+
+Array Column(const std::vector<double>& v) {
+  Array a(static_cast<pyb::ssize_t>(v.size()));
+  std::copy(v.begin(), v.end(), a.mutable_data());
+  return a;
+}
+
+pyb::dict SwimCall(const pyb::object& law, const pyb::kwargs& kw) {
+  const SwimKw k = ReadAll<SwimKw>(kw, "swim");
+  if (k.track.empty()) throw Error("track: give at least one fraction in [0, 1]");
+  const forcelaw::ParameterSet set = LawArgument(law);
+  CheckHead(k.swimmer.head, set);
+  const kinematics::BodyShapeOptions so = rft::MakeBodyShapeOptions(k.swimmer, k.body, set.body);
+  rft::SwimOptions base;
+  base.cycles = k.cycles;
+  base.recoil = k.recoil;
+  base.tracked_points = k.track;
+  base.record_history = true;
+  const rft::SwimOptions opt = rft::MakeSwimOptions(k.swimmer, k.body, set.body, base);
+  std::string err;
+  if (!so.IsValid(&err)) throw Error(err);
+  if (!opt.IsValid(&err)) throw Error(err);
+  const kinematics::BodyShape shape(so);
+  const rft::ElementLaw table(set.law);
+  rft::SwimResult r;
+  {
+    pyb::gil_scoped_release release;
+    r = rft::Swim(table, shape, opt);
+  }
+  pyb::dict d;
+  d["status"] = std::string(EnumName(r.status));
+  d["message"] = r.message;
+  d["model"] = forcelaw::ModelToString(set.law.model());
+  d["links"] = shape.links();
+  d["points"] = shape.points();
+  d["body_length_m"] = so.body_length_m;
+  d["wavelength_m"] = r.wavelength_m;
+  d["joint_amplitude_deg"] = RadToDeg(shape.joint_amplitude_rad());
+  d["max_joint_angle_deg"] = r.max_joint_angle_deg;
+  d["speed_per_cycle"] = r.speed_per_cycle;
+  d["wave_efficiency"] = r.wave_efficiency;
+  d["mean_speed_m_s"] = r.mean_speed_m_s;
+  d["yaw_amplitude_deg"] = r.yaw_amplitude_deg;
+  d["wave_axis_yaw_amplitude_deg"] = r.wave_axis_yaw_amplitude_deg;
+  d["lateral_amplitude"] = r.lateral_amplitude;
+  d["lateral_amplitude_m"] = r.lateral_amplitude_m;
+  d["rotation_per_cycle_deg"] = r.rotation_per_cycle_deg;
+  d["travel_direction_deg"] = r.travel_direction_deg;
+  d["actuator_power_W"] = r.actuator_power_W;
+  d["dissipated_power_W"] = r.dissipated_power_W;
+  d["head_power_W"] = r.head_power_W;
+  d["cost_of_transport_J_per_m"] = r.cost_of_transport_J_per_m;
+  d["peak_joint_torque_Nm"] = r.peak_joint_torque_Nm;
+  d["max_residual"] = r.max_residual;
+  d["periodicity_error"] = r.periodicity_error;
+  d["newton_iterations"] = r.newton_iterations;
+  d["fallback_steps"] = r.fallback_steps;
+  d["widened_rest_steps"] = r.widened_rest_steps;
+  // Along the body: the driven joints and the force points.
+  std::vector<double> jp, jt, jw;
+  for (std::size_t j = 0; j < r.joint_position.size(); ++j)
+    if (r.joint_driven[j]) {
+      jp.push_back(r.joint_position[j]);
+      jt.push_back(r.joint_torque_rms_Nm[j]);
+      jw.push_back(r.joint_power_W[j]);
+    }
+  d["joint_position"] = Column(jp);
+  d["joint_torque_rms_Nm"] = Column(jt);
+  d["joint_power_W"] = Column(jw);
+  d["point_position"] = Column(r.point_position);
+  d["point_power_W"] = Column(r.point_power_W);
+  d["lateral_rms"] = Column(r.lateral_rms);
+  // The time history, one array per column (grft swim --csv).
+  pyb::dict h;
+  auto col = [&](double rft::SwimStep::*m) {
+    std::vector<double> v;
+    v.reserve(r.history.size());
+    for (const auto& s : r.history) v.push_back(s.*m);
+    return Column(v);
+  };
+  h["time_s"] = col(&rft::SwimStep::time_s);
+  h["x_m"] = col(&rft::SwimStep::x_m);
+  h["y_m"] = col(&rft::SwimStep::y_m);
+  h["heading_rad"] = col(&rft::SwimStep::heading_rad);
+  h["vx_m_s"] = col(&rft::SwimStep::vx_m_s);
+  h["vy_m_s"] = col(&rft::SwimStep::vy_m_s);
+  h["omega_rad_s"] = col(&rft::SwimStep::omega_rad_s);
+  h["actuator_power_W"] = col(&rft::SwimStep::actuator_power_W);
+  h["dissipated_power_W"] = col(&rft::SwimStep::dissipated_power_W);
+  h["head_force_x_N"] = col(&rft::SwimStep::head_force_x_N);
+  h["head_force_y_N"] = col(&rft::SwimStep::head_force_y_N);
+  h["residual"] = col(&rft::SwimStep::residual);
+  d["history"] = h;
+  pyb::dict tracked;
+  for (std::size_t t = 0; t < r.tracked_points.size(); ++t)
+    tracked[pyb::float_(r.tracked_points[t])] = pyb::make_tuple(Column(r.tracked_x_m[t]), Column(r.tracked_y_m[t]));
+  d["tracked"] = tracked;
+  SwimKw used = k;
+  used.swimmer = k.swimmer.Resolved(set.body);
+  if (so.kind != kinematics::BodyKind::SINUSOID) used.body.segments = so.segments;
+  d["options"] = ToDict(used);
+  if (!r.IsUsable()) throw Error("swim did not converge: " + r.message);
+  return d;
+}
+
+}  // namespace
+
+void BindRft(pyb::module_& m) {
+  m.def("_predict", &Predict, pyb::arg("law"));
+  m.def("_sweep", &Sweep, pyb::arg("law"), pyb::arg("amplitude_ratio"));
+  m.def("_swim", &SwimCall, pyb::arg("law"));
+  m.def("_fields_predict", [] { return FieldsOf<CycleAveragedKw>(); });
+  m.def("_fields_swim", [] { return FieldsOf<SwimKw>(); });
+}
+
+}  // namespace grft::py
