@@ -38,6 +38,7 @@ void BindLift(pyb::module_& m) {
 void BindAll(pyb::module_& m) {
   BindLift(m);
   BindRft(m);
+  BindDem(m);
 }
 
 }  // namespace grft::py

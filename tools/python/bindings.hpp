@@ -8,4 +8,5 @@ namespace grft::py {
 void BindAll(pybind11::module_& m);
 void BindLift(pybind11::module_& m);
 void BindRft(pybind11::module_& m);
+void BindDem(pybind11::module_& m);
 }  // namespace grft::py

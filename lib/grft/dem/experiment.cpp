@@ -803,6 +803,7 @@ ExperimentResult RunExperiment(PreparedExperiment& prep, const RunExperimentOpti
       acc_contacts = 0.0;
       in_sample = 0;
     }
+    if (o.on_progress && (done & 255) == 0) o.on_progress(done + 1, total);
     if (o.progress && (done & 255) == 0 && line.Due()) {
       const double el = std::chrono::duration<double>(Clock::now() - t_wall0).count();
       const double rate = static_cast<double>(done + 1) / el;

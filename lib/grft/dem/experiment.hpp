@@ -54,6 +54,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <string>
 #include <utility>
@@ -420,6 +421,9 @@ struct ExperimentResult {
 struct RunExperimentOptions {
   bool progress = false;
   std::string label = "dem experiment";
+  /// Called every 256 steps with (steps done, steps in all), from the
+  /// thread running the experiment (the Python module's progress callback).
+  std::function<void(long, long)> on_progress;
 };
 
 /// Drags the body of a prepared experiment to the end of its travel,
