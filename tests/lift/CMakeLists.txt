@@ -1,6 +1,6 @@
 add_grft_test(test_lift
   SOURCES monotone_cubic_test.cpp plate_law_test.cpp wedge_model_test.cpp li2013_test.cpp
-          shape_integral_test.cpp
+          shape_integral_test.cpp law_setup_test.cpp
   DEPENDS grft::lift GSL::gsl)
 
 # End-to-end tests of `grft lift` (run the binary).

@@ -16,6 +16,7 @@
 #include "grft/core/files.hpp"
 #include "grft/core/schema_json.hpp"
 #include "grft/core/units.hpp"
+#include "grft/fit/checked_fit.hpp"
 #include "grft/fit/fit.hpp"
 #include "grft/fit/synthesize.hpp"
 #include "plot.hpp"
@@ -142,12 +143,9 @@ void RunFit(const FitFlags& f) {
   if (!f.plot.empty()) CheckPlotPath(f.plot);
   std::unique_ptr<forcelaw::ParameterSet> base;
   if (!f.base.empty()) {
-    if (o.model != fit::FitModel::EQ13)
-      throw Error("--base is only used with --model eq13 (it supplies the other rod part)");
+    fit::CheckBase(o, nullptr, f.base);
     base = std::make_unique<forcelaw::ParameterSet>(forcelaw::LoadParameterSet(f.base));
-    if (base->law.model() != forcelaw::Model::ROD_EQ13)
-      throw Error("--base " + f.base + ": model " + forcelaw::ModelToString(base->law.model()) +
-                  ", an eq13 set is needed");
+    fit::CheckBase(o, base.get(), f.base);
   } else if (o.model == fit::FitModel::EQ13 && !f.out.empty()) {
     throw Error("--model eq13: fitting one part (" + part +
                 ") needs --base SET.toml to supply the other part of the written parameter "
@@ -157,63 +155,14 @@ void RunFit(const FitFlags& f) {
   const fit::DragTable table = fit::ParseDragTable(bytes, f.data);
   const std::string hash = "fnv1a64:" + Fnv1a64Hex(bytes);
 
-  // A cell orders of magnitude off the rest of the table (a typing or unit
-  // error) is named: it is the likely cause when the fit fails, and worth a
-  // warning when it does not.
-  std::string extreme;
-  {
-    std::vector<double> mags;
-    for (std::size_t i = 0; i < table.size(); ++i)
-      for (double v : {table.F_perp_N[i], table.F_par_N[i]})
-        if (v != 0) mags.push_back(std::fabs(v));
-    if (mags.size() >= 4) {
-      std::vector<double> sorted = mags;
-      std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
-      const double median = sorted[sorted.size() / 2];
-      double worst = 0;
-      for (std::size_t i = 0; i < table.size(); ++i)
-        for (auto [v, col] : {std::pair{table.F_perp_N[i], "F_perp_N"}, {table.F_par_N[i], "F_par_N"}})
-          if (std::fabs(v) / median > std::max(worst, 1e3)) {
-            worst = std::fabs(v) / median;
-            std::ostringstream e;
-            e.precision(3);
-            e << f.data << ":" << (i < table.lines.size() ? table.lines[i] : 0) << ": " << col << " = " << v
-              << " is " << worst << " times the table's median |F| (" << median
-              << " N): a typing or unit error?";
-            extreme = e.str();
-          }
-    }
-  }
-  const fit::Result r = fit::Fit(table, o);
-  if (!r.IsUsable()) {
-    const bool refused = r.status != fit::Status::NOT_CONVERGED;
-    throw Error(std::string(refused ? "fit refused (" : "fit failed (") +
-                std::string(EnumName(r.status)) + "): " +
-                (extreme.empty() ? r.message : extreme + " (check that cell first)"));
-  }
-
-  // Warnings a reader of the numbers must see (stderr, and "warnings" in --json).
-  std::vector<std::string> warnings;
-  if (!extreme.empty()) warnings.push_back(extreme);
-  if (r.covariance_scaling_used == fit::CovarianceScaling::ABSOLUTE && std::isfinite(r.reduced_chi2) &&
-      (r.reduced_chi2 > 3.0 || r.reduced_chi2 < 1.0 / 3.0)) {
-    std::ostringstream w;
-    w.precision(3);
-    w << "reduced chi2 = " << r.reduced_chi2 << " with absolute covariance scaling: the std columns "
-      << (r.reduced_chi2 > 1 ? "understate" : "overstate") << " the scatter about the fit; "
-      << "--covariance-scaling residual would give standard errors " << std::sqrt(r.reduced_chi2)
-      << "x these";
-    warnings.push_back(w.str());
-  }
+  // The fit with its refusals and warnings (a cell orders of magnitude off
+  // the rest, a reduced chi2 at odds with the std columns): fit/checked_fit.hpp.
+  const fit::CheckedFit checked = fit::FitChecked(table, o, f.data);
+  const fit::Result& r = checked.result;
+  const std::vector<std::string>& warnings = checked.warnings;
   // Which parameters of the written set came from --base, not from the data.
   std::vector<std::string> from_base;
-  if (base && !f.out.empty()) {
-    const bool endcap = o.part == fit::RodPart::ENDCAP;
-    const std::string other = endcap ? "sidewall" : "endcap";
-    for (const char* k : {"C_S_N", "C_F_N", "C_L_N", "gamma"}) from_base.push_back(other + "." + k);
-    if (endcap)
-      for (const char* k : {"rod_width_m", "rod_height_m", "rod_length_m"}) from_base.push_back(std::string("geometry.") + k);
-  }
+  if (base && !f.out.empty()) from_base = fit::ParametersFromBase(o);
   for (const auto& w : warnings) std::cerr << "grft: warning: " << w << "\n";
 
   std::string name = f.name;
@@ -221,19 +170,14 @@ void RunFit(const FitFlags& f) {
   if (!f.out.empty()) {
     fit::SetInfo info;
     info.name = name;
-    info.description = f.description.empty()
-                           ? "fit of " + model + (o.model == fit::FitModel::EQ13 ? " " + part : "") +
-                                 " to " + f.data
-                           : f.description;
+    info.description = f.description.empty() ? fit::DefaultDescription(o, f.data) : f.description;
     info.data_file = f.data;
     info.data_hash = hash;
     info.command = f.command_line;
     info.base = base.get();
     info.base_file = f.base;
     const forcelaw::ParameterSet set = fit::MakeParameterSet(r, table, info);
-    const std::string toml = "# Written by grft fit; see [provenance].\n" + forcelaw::ToToml(set);
-    forcelaw::ParseParameterSet(toml, f.out + " (not written)");  // never write a set that would not load
-    WriteFileAtomic(f.out, toml);
+    WriteFileAtomic(f.out, fit::WrittenSetToml(set, f.out + " (not written)"));
   }
   if (!f.plot.empty())
     Plot(f.plot, r, table,

@@ -16,6 +16,8 @@
 #include "grft/core/schema_json.hpp"
 #include "grft/core/table.hpp"
 #include "grft/core/units.hpp"
+#include "grft/core/record_json.hpp"
+#include "grft/lift/law_setup.hpp"
 #include "grft/lift/li2013.hpp"
 #include "grft/lift/shape_integral.hpp"
 #include "grft/lift/wedge_fit.hpp"
@@ -28,25 +30,13 @@ namespace grft::cli {
 namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// The model plate laws' options, declared by the library: flags
-// --wedge-c-N, --wedge-psi-deg, ... and --li-zeta-N-m3.
-struct PlateModelOptions {
-  lift::WedgeModelOptions wedge;
-  lift::Li2013Options li;
-  template <class A>
-  void Describe(A& a) {
-    a.Section("wedge", wedge);
-    a.Section("li", li);
-  }
-};
-
 struct LiftFlags {
   std::string stress, model, shape;
   double size_m = kNaN, table_depth_m = kNaN;
   double wedge_length_m = kNaN;
   /// --depth-m, --length-m, --quadrature, --rel-tol (declared by the library).
   lift::IntegrationOptions integration;
-  PlateModelOptions models;
+  lift::PlateModelOptions models;
   std::string wedge_friction, fit_wedge;
   bool fit_gamma = false;
   std::string sweep_wedge, output, write_table, table_alpha = "0:180:1";
@@ -61,86 +51,30 @@ std::string LawTitle(const std::string& kind) {
   return "plate table";
 }
 
-double Tidy(double v) { return std::fabs(v) < 1e-9 ? 0.0 : v; }
-
 nlohmann::json Num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
-struct LawSetup {
-  std::unique_ptr<lift::PlateLaw> law;
-  double reference_depth_m = kNaN;
-  std::string reference_depth_source;
-  nlohmann::json info;
-  std::string fit_report;
-};
+// The plate law from the flags: the tables read here, the law built by the
+// library (lift/law_setup.hpp, shared with the Python module).
+lift::PlateLawSetup MakeLaw(const LiftFlags& f, std::optional<lift::PlateModel> model) {
+  lift::PlateLawSpec spec;
+  if (!f.stress.empty()) spec.stress = lift::ReadPlateTable(f.stress);
+  spec.table_depth_m = f.table_depth_m;
+  spec.model = model;
+  spec.models = f.models;
+  if (!f.stress.empty()) return lift::MakePlateLaw(spec);
+  if (model == lift::PlateModel::WEDGE) {
+    if (!f.wedge_friction.empty()) spec.wedge_friction = lift::ReadPlateTable(f.wedge_friction);
+    if (!f.fit_wedge.empty()) spec.fit_wedge = lift::ReadPlateTable(f.fit_wedge);
+  }
+  spec.fit_gamma = f.fit_gamma;
+  spec.depth_m = f.integration.depth_m;
+  return lift::MakePlateLaw(spec);
+}
 
-LawSetup MakeLaw(const LiftFlags& f, std::optional<lift::PlateModel> model) {
-  const double depth_m = f.integration.depth_m;
-  LawSetup s;
-  if (!f.stress.empty()) {
-    const lift::PlateTable t = lift::ReadPlateTable(f.stress);
-    double d = t.depth_m;
-    s.reference_depth_source = "table metadata depth_m";
-    if (std::isfinite(f.table_depth_m)) {
-      RequireInRange(f.table_depth_m, 1e-9, 1000, "--table-depth-m");
-      d = f.table_depth_m;
-      s.reference_depth_source = "--table-depth-m";
-    } else if (!(d > 0)) {
-      if (!std::isfinite(depth_m))
-        throw Error("--stress " + f.stress +
-                    ": the table has no '# depth_m:' metadata; give --table-depth-m (the depth of "
-                    "the plate centre where it was measured) or --depth-m");
-      d = depth_m;
-      s.reference_depth_source = "--depth-m (the table has no depth_m; measured at the intruder's depth, as in Sec. 4.4)";
-    }
-    auto law = std::make_unique<lift::TablePlateLaw>(t.alpha_rad, t.sigma_Pa, t.tau_Pa, d, f.stress);
-    s.reference_depth_m = d;
-    s.info = {{"kind", "table"}, {"file", f.stress}, {"rows", t.alpha_rad.size()},
-              {"reference_depth_m", d}, {"reference_depth_source", s.reference_depth_source}};
-    s.law = std::move(law);
-    return s;
-  }
-  if (model == lift::PlateModel::LI2013) {
-    const double zeta = f.models.li.zeta_N_m3;
-    s.law = std::make_unique<lift::Li2013PlateLaw>(zeta);
-    s.info = {{"kind", "li2013"}, {"zeta_N_m3", zeta}};
-    return s;
-  }
-  // The wedge model.
-  lift::WedgeParameters p = f.models.wedge.Parameters();
-  std::string err;
-  if (!p.IsValid(&err)) throw Error(err);
-  lift::FrictionProfile mu = lift::FrictionProfile::Default(f.models.wedge.mu_pi);
-  if (!f.wedge_friction.empty())
-    mu = lift::FrictionProfile::FromTable(lift::ReadPlateTable(f.wedge_friction));
-  nlohmann::json fit_json;
-  if (!f.fit_wedge.empty()) {
-    const lift::PlateTable t = lift::ReadPlateTable(f.fit_wedge);
-    if (f.wedge_friction.empty()) mu = lift::FrictionProfile::FromTable(t);
-    if (t.depth_m > 0) p.reference_depth_m = t.depth_m;
-    lift::WedgeFitOptions o;
-    o.initial = p;
-    o.fit_gamma = f.fit_gamma;
-    const lift::WedgeFitResult r = lift::FitWedgeModel(t.alpha_rad, t.sigma_Pa, mu, o);
-    if (!r.IsUsable()) throw Error("--fit-wedge " + f.fit_wedge + ": " + r.BriefReport());
-    p = r.parameters;
-    s.fit_report = r.BriefReport();
-    fit_json = {{"file", f.fit_wedge}, {"status", EnumName(r.status)},
-                {"rms_residual_Pa", r.rms_residual_Pa}, {"rows", r.rows},
-                {"iterations", r.iterations}, {"fit_gamma", f.fit_gamma}};
-  }
-  s.law = std::make_unique<lift::WedgePlateLaw>(lift::WedgeModel(p, mu));
-  s.reference_depth_m = p.reference_depth_m;
-  s.info = {{"kind", "wedge"},
-            {"c_N", p.c_N},
-            {"psi_bar_deg", p.psi_bar_rad / kDeg},
-            {"gamma_deg", p.gamma_rad / kDeg},
-            {"alpha_vp_deg", p.alpha_vp_rad / kDeg},
-            {"plate_length_m", p.plate_length_m},
-            {"plate_width_m", p.plate_width_m},
-            {"reference_depth_m", p.reference_depth_m},
-            {"friction", mu.description()}};
-  if (!fit_json.is_null()) s.info["fit"] = fit_json;
-  return s;
+nlohmann::json LawJson(const lift::PlateLawSetup& law) {
+  nlohmann::json j = ToJson(law.info);
+  if (law.fit_info) j["fit"] = ToJson(*law.fit_info);
+  return j;
 }
 
 lift::IntegrationOptions MakeOptions(const LiftFlags& f) {
@@ -214,7 +148,7 @@ void RunLift(const LiftFlags& f) {
     for (double a : table_deg) RequireInRange(a, 0, 180, "--table-alpha");
   }
   const lift::IntegrationOptions options = table ? lift::IntegrationOptions{} : MakeOptions(f);
-  LawSetup law = MakeLaw(f, model);
+  const lift::PlateLawSetup law = MakeLaw(f, model);
   // The record of the options used (schema::ToJson of each declared struct).
   nlohmann::json used = nlohmann::json::object();
   if (!table) used["integration"] = schema::ToJson(options);
@@ -251,7 +185,7 @@ void RunLift(const LiftFlags& f) {
       RunGnuplot(f.plot, gp.str(), {d0.str()});
     }
     if (f.json) {
-      std::cout << nlohmann::json{{"law", law.info}, {"table", f.write_table}, {"rows", t.rows()},
+      std::cout << nlohmann::json{{"law", LawJson(law)}, {"table", f.write_table}, {"rows", t.rows()},
                                   {"depth_m", d}, {"options", used}}.dump(2)
                 << "\n";
     } else {
@@ -263,25 +197,19 @@ void RunLift(const LiftFlags& f) {
 
   // ---- sweep over wedge angle (Fig. 49) ----
   if (sweep) {
-    // Only the front face leads, so the mean length does not change the
-    // forces; by default make it long enough for every angle of the sweep.
-    double len = f.wedge_length_m;
-    if (std::isnan(len)) {
-      len = 1.1 * f.size_m;
-      for (double a : sweep_deg) len = std::max(len, 0.55 * f.size_m * std::fabs(1 / std::tan(a * kDeg)) + 0.05 * f.size_m);
-    }
+    // The wedges' forces from the library (lift/law_setup.hpp), then the table.
+    const lift::WedgeSweep w = lift::SweepWedge(sweep_deg, f.size_m, f.wedge_length_m, *law.law, options);
     Table t({"alpha_deg", "drag_N", "lift_N", "force_x_N", "force_z_N"});
     t.SetMeta("generator", "grft lift " GRFT_VERSION);
     t.SetMeta("law", law.law->Describe());
     t.SetMeta("shape", "wedge (flat top and bottom, vertical back), height " + FormatNumber(f.size_m) +
-                           " m, mean length " + FormatNumber(len) + " m");
+                           " m, mean length " + FormatNumber(w.mean_length_m) + " m");
     t.SetMeta("depth_m", FormatNumber(depth_m));
     t.SetMeta("length_m", FormatNumber(length_m));
     nlohmann::json pts = nlohmann::json::array();
-    for (double a : sweep_deg) {
-      const lift::Shape sh = lift::Shape::Wedge(a * kDeg, f.size_m, len);
-      const lift::ShapeForces r = lift::IntegrateShape(sh, *law.law, options);
-      if (!r.IsUsable()) throw Error("wedge:" + FormatNumber(a) + ": " + r.message);
+    for (std::size_t i = 0; i < w.forces.size(); ++i) {
+      const double a = w.alpha_deg[i];
+      const lift::ShapeForces& r = w.forces[i];
       t.AddRow({a, r.drag_N, r.lift_N, r.force_x_N, r.force_z_N});
       pts.push_back({{"alpha_deg", a}, {"drag_N", r.drag_N}, {"lift_N", r.lift_N}});
     }
@@ -291,7 +219,7 @@ void RunLift(const LiftFlags& f) {
       for (std::size_t i = 0; i < t.rows(); ++i) d0 << t.At(i, 0) << " " << t.At(i, 1) << " " << t.At(i, 2) << "\n";
       std::ostringstream gp;
       gp << "set title \"wedges of height " << f.size_m * 100 << " cm at depth " << depth_m * 100
-         << " cm, " << LawTitle(law.info["kind"].get<std::string>()) << "\" noenhanced\n"
+         << " cm, " << LawTitle(law.kind) << "\" noenhanced\n"
          << "set xlabel 'wedge angle {/Symbol a} (deg)'\nset ylabel 'force (N)'\nset grid\n"
          << "set key top right\nset xtics 15\n"
          << "plot $d0 u 1:2 w lp pt 6 lw 2 lc rgb '#1f77b4' t 'drag', "
@@ -300,7 +228,7 @@ void RunLift(const LiftFlags& f) {
     }
     if (!f.output.empty()) WriteCsv(t, f.output);
     if (f.json) {
-      std::cout << nlohmann::json{{"law", law.info}, {"points", pts},         {"depth_m", depth_m},
+      std::cout << nlohmann::json{{"law", LawJson(law)}, {"points", pts},         {"depth_m", depth_m},
                                   {"size_m", f.size_m}, {"length_m", length_m}, {"options", used}}.dump(2)
                 << "\n";
     } else if (f.output.empty()) {
@@ -315,7 +243,7 @@ void RunLift(const LiftFlags& f) {
   if (!r.IsUsable()) throw Error(f.shape + ": " + r.message);
   if (!f.plot.empty()) PlotShape(f.plot, shape, *law.law, depth_m, r);
   if (f.json) {
-    nlohmann::json j{{"law", law.info},
+    nlohmann::json j{{"law", LawJson(law)},
                      {"law_description", law.law->Describe()},
                      {"shape", shape.name()},
                      {"size_m", Num(f.size_m)},
@@ -330,8 +258,8 @@ void RunLift(const LiftFlags& f) {
                      {"force_z_N", r.force_z_N},
                      {"abs_error_N", r.abs_error_N},
                      {"leading_length_m", r.leading_length_m},
-                     {"alpha_min_deg", Num(Tidy(r.alpha_min_rad / kDeg))},
-                     {"alpha_max_deg", Num(Tidy(r.alpha_max_rad / kDeg))},
+                     {"alpha_min_deg", Num(lift::TidyDegrees(r.alpha_min_rad))},
+                     {"alpha_max_deg", Num(lift::TidyDegrees(r.alpha_max_rad))},
                      {"evaluations", r.evaluations}};
     if (!f.plot.empty()) j["plot"] = f.plot;
     j["options"] = used;
@@ -345,8 +273,8 @@ void RunLift(const LiftFlags& f) {
   os << "shape             " << shape.name();
   if (std::isfinite(f.size_m)) os << ", size " << f.size_m << " m";
   os << ", depth " << depth_m << " m, length " << length_m << " m\n"
-     << "leading surface   " << r.leading_length_m << " m of outline, alpha " << Tidy(r.alpha_min_rad / kDeg)
-     << " .. " << Tidy(r.alpha_max_rad / kDeg) << " deg"
+     << "leading surface   " << r.leading_length_m << " m of outline, alpha " << lift::TidyDegrees(r.alpha_min_rad)
+     << " .. " << lift::TidyDegrees(r.alpha_max_rad) << " deg"
      << (options.depth_correction ? ", depth-corrected (z/d)" : ", no depth correction") << "\n"
      << "drag_N            " << r.drag_N << "\n"
      << "lift_N            " << r.lift_N << "\n";

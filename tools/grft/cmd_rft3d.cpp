@@ -28,6 +28,7 @@
 #include "dem_cli_util.hpp"
 #include "grft/core/error.hpp"
 #include "grft/core/files.hpp"
+#include "grft/core/record_json.hpp"
 #include "grft/core/schema_json.hpp"
 #include "grft/core/table.hpp"
 #include "grft/core/units.hpp"
@@ -38,6 +39,7 @@
 #include "grft/rft3d/mesh_io.hpp"
 #include "grft/rft3d/motion.hpp"
 #include "grft/rft3d/rft3d.hpp"
+#include "grft/rft3d/setup.hpp"
 #include "plot.hpp"
 #include "schema_cli.hpp"
 
@@ -51,68 +53,12 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // Declared once (name, default, range, doc): the flags come from these
 // schemas (BindFlags) and every JSON result records them ("options").
 
-// The body: --body KIND (a primitive, with the sizes it takes) or --mesh.
-// NaN: not given (each kind requires the sizes it uses and refuses others).
-struct BodyFlags {
-  std::string body;  ///< a rft3d::BodyKind name
-  std::string mesh;
-  double mesh_scale = 1.0;
-  double length_m = kNaN, width_m = kNaN, height_m = kNaN, thickness_m = kNaN, radius_m = kNaN;
-  double arc_deg = kNaN;  ///< c-leg only (default 180)
-  int grousers = 0;       ///< wheel only
-  double grouser_height_m = kNaN, grouser_thickness_m = kNaN;  ///< wheel with grousers
-  double element_size_m = kNaN;
-
-  template <class A>
-  void Describe(A& a) {
-    using schema::Doc;
-    static const std::string kind_doc = "primitive: " + EnumAllowed<rft3d::BodyKind>();
-    constexpr double lo = 1e-6, hi = 100;
-    a.Visit("body", body, Doc(kind_doc));
-    a.Visit("mesh", mesh, Doc("closed triangle mesh (.stl or .obj) instead of --body"));
-    a.Visit("mesh_scale", mesh_scale, Doc("factor from the mesh's unit to m (1e-3 for mm)").Range(1e-12, 1e12));
-    a.Visit("length_m", length_m,
-            Doc("plate/box: extent along x; cylinder: length along y [m]").Range(lo, hi).DefaultDoc("none"));
-    a.Visit("width_m", width_m, Doc("plate/box: extent along y; c-leg, wheel: width along y [m]")
-                                    .Range(lo, hi)
-                                    .DefaultDoc("none"));
-    a.Visit("height_m", height_m, Doc("box: extent along z [m]").Range(lo, hi).DefaultDoc("none"));
-    a.Visit("thickness_m", thickness_m,
-            Doc("plate: thickness along z; c-leg: radial thickness [m]").Range(lo, hi).DefaultDoc("none"));
-    a.Visit("radius_m", radius_m,
-            Doc("cylinder, sphere, wheel rim, c-leg centreline radius [m]").Range(lo, hi).DefaultDoc("none"));
-    a.Visit("arc_deg", arc_deg, Doc("c-leg: arc spanned [deg]").Range(0, 360).DefaultDoc("180"));
-    a.Visit("grousers", grousers, Doc("wheel: number of radial blades").Range(0, 1000));
-    a.Visit("grouser_height_m", grouser_height_m,
-            Doc("wheel: blade height above the rim [m]").Range(lo, hi).DefaultDoc("none"));
-    a.Visit("grouser_thickness_m", grouser_thickness_m,
-            Doc("wheel: blade thickness [m]").Range(lo, hi).DefaultDoc("none"));
-    a.Visit("element_size_m", element_size_m,
-            Doc("largest element edge h [m]").Range(lo, hi).DefaultDoc("1/20 of the body's largest size"));
-  }
-};
-
-// The medium: one of a 3D RFT set, Li's generic shape scaled, or the
-// thesis's plate stresses (the free surface and the out-of-plane rule are
-// rft3d::EvaluateOptions).
-struct MediumFlags {
-  std::string medium;
-  double zeta_N_m3 = kNaN;
-  std::string plate_stress;
-  double table_depth_m = kNaN;
-
-  template <class A>
-  void Describe(A& a) {
-    using schema::Doc;
-    a.Visit("medium", medium, Doc("3D RFT parameter set (TOML, model li2013), e.g. from grft rft3d fit"));
-    a.Visit("zeta_N_m3", zeta_N_m3,
-            Doc("Li's generic shape scaled by zeta [N/m^3]").Range(1e-9, 1e15).DefaultDoc("1e6 when no medium is given"));
-    a.Visit("plate_stress", plate_stress,
-            Doc("the thesis's plate stresses (table of grft lift/dem; horizontal motion only)"));
-    a.Visit("table_depth_m", table_depth_m,
-            Doc("depth at which --plate-stress was measured [m]").Range(1e-9, 1000).DefaultDoc("the table's depth_m"));
-  }
-};
+// The body (--body KIND with its sizes, or --mesh) and the medium (--medium,
+// --zeta-N-m3 or --plate-stress) are declared by the library
+// (rft3d/setup.hpp), which also builds them; the free surface and the
+// out-of-plane rule are rft3d::EvaluateOptions.
+using BodyFlags = rft3d::BodySpec;
+using MediumFlags = rft3d::MediumSpec;
 
 struct OutputFlags {
   bool json = false;
@@ -207,151 +153,20 @@ void AddOutputFlags(CLI::App* c, OutputFlags& o, bool trajectory) {
 // ---- body and medium ------------------------------------------------------
 
 rft3d::Body MakeBodyFromFlags(const BodyFlags& b, nlohmann::json* info) {
-  const bool mesh = !b.mesh.empty();
-  if (mesh == !b.body.empty()) throw Error("give exactly one body: --body KIND or --mesh FILE");
-  using rft3d::BodyKind;
-  std::optional<BodyKind> kind;
-  if (!mesh) kind = ParseEnum<BodyKind>(b.body, "--body");
-  const std::string what = mesh ? "--mesh" : "--body " + std::string(EnumName(*kind));
-  auto need = [](double v, const char* flag, const std::string& for_what) {
-    if (std::isnan(v)) throw Error(std::string(flag) + " is required for " + for_what);
-    RequireInRange(v, 1e-6, 100.0, flag);
-    return v;
-  };
-  auto unused = [&](double v, const char* flag) {
-    if (!std::isnan(v))
-      throw Error(std::string(flag) + " does not apply to " + what);
-  };
-  auto h_for = [&](double size) {
-    if (std::isnan(b.element_size_m)) return size / 20.0;
-    RequireInRange(b.element_size_m, 1e-6, 100.0, "--element-size-m");
-    return b.element_size_m;
-  };
-  if (!std::isnan(b.arc_deg) && kind != BodyKind::C_LEG)
-    throw Error(std::string("--arc-deg applies to --body c-leg only, not ") + what);
-  for (auto [given, flag] : {std::pair{b.grousers > 0, "--grousers"},
-                             {!std::isnan(b.grouser_height_m), "--grouser-height-m"},
-                             {!std::isnan(b.grouser_thickness_m), "--grouser-thickness-m"}})
-    if (given && kind != BodyKind::WHEEL)
-      throw Error(std::string(flag) + " applies to --body wheel only, not " + what);
-  rft3d::Body body;
-  if (mesh) {
-    for (auto [v, f] : {std::pair{b.length_m, "--length-m"}, {b.width_m, "--width-m"},
-                        {b.height_m, "--height-m"}, {b.thickness_m, "--thickness-m"},
-                        {b.radius_m, "--radius-m"}})
-      unused(v, f);
-    RequireInRange(b.mesh_scale, 1e-12, 1e12, "--mesh-scale");
-    rft3d::MeshReadOptions o;
-    o.scale_to_m = b.mesh_scale;
-    if (!std::isnan(b.element_size_m)) {
-      RequireInRange(b.element_size_m, 1e-6, 100.0, "--element-size-m");
-      o.max_edge_m = b.element_size_m;
-    }
-    body = rft3d::ReadMeshBody(b.mesh, o);
-    *info = {{"kind", "mesh"}, {"file", b.mesh}, {"scale_to_m", b.mesh_scale}};
-  } else if (kind == BodyKind::PLATE) {
-    unused(b.height_m, "--height-m");
-    unused(b.radius_m, "--radius-m");
-    const double lx = need(b.length_m, "--length-m", "a plate"), wy = need(b.width_m, "--width-m", "a plate"),
-                 tz = need(b.thickness_m, "--thickness-m", "a plate");
-    body = rft3d::MakePlate(lx, wy, tz, h_for(std::max(lx, wy)));
-    *info = {{"kind", "plate"}, {"length_m", lx}, {"width_m", wy}, {"thickness_m", tz}};
-  } else if (kind == BodyKind::BOX) {
-    unused(b.thickness_m, "--thickness-m");
-    unused(b.radius_m, "--radius-m");
-    const double lx = need(b.length_m, "--length-m", "a box"), wy = need(b.width_m, "--width-m", "a box"),
-                 lz = need(b.height_m, "--height-m", "a box");
-    body = rft3d::MakeBox(lx, wy, lz, h_for(std::max({lx, wy, lz})));
-    *info = {{"kind", "box"}, {"length_m", lx}, {"width_m", wy}, {"height_m", lz}};
-  } else if (kind == BodyKind::CYLINDER) {
-    unused(b.width_m, "--width-m");
-    unused(b.height_m, "--height-m");
-    unused(b.thickness_m, "--thickness-m");
-    const double r = need(b.radius_m, "--radius-m", "a cylinder"),
-                 ly = need(b.length_m, "--length-m", "a cylinder (its length along y)");
-    body = rft3d::MakeCylinder(r, ly, h_for(std::max(2 * r, ly)));
-    *info = {{"kind", "cylinder"}, {"radius_m", r}, {"length_m", ly}};
-  } else if (kind == BodyKind::SPHERE) {
-    for (auto [v, f] : {std::pair{b.length_m, "--length-m"}, {b.width_m, "--width-m"},
-                        {b.height_m, "--height-m"}, {b.thickness_m, "--thickness-m"}})
-      unused(v, f);
-    const double r = need(b.radius_m, "--radius-m", "a sphere");
-    body = rft3d::MakeSphere(r, h_for(2 * r));
-    *info = {{"kind", "sphere"}, {"radius_m", r}};
-  } else if (kind == BodyKind::C_LEG) {
-    unused(b.length_m, "--length-m");
-    unused(b.height_m, "--height-m");
-    const double r = need(b.radius_m, "--radius-m", "a c-leg"), t = need(b.thickness_m, "--thickness-m", "a c-leg"),
-                 wy = need(b.width_m, "--width-m", "a c-leg");
-    const double arc = std::isnan(b.arc_deg) ? 180.0 : b.arc_deg;
-    if (!(arc > 0 && arc < 360)) throw Error("--arc-deg " + FormatNumber(arc) + " is outside (0, 360)");
-    body = rft3d::MakeCLeg(r, t, wy, arc, h_for(2 * r));
-    *info = {{"kind", "c-leg"}, {"radius_m", r}, {"thickness_m", t}, {"width_m", wy}, {"arc_deg", arc}};
-  } else if (kind == BodyKind::WHEEL) {
-    unused(b.length_m, "--length-m");
-    unused(b.height_m, "--height-m");
-    unused(b.thickness_m, "--thickness-m");
-    const double r = need(b.radius_m, "--radius-m", "a wheel"), wy = need(b.width_m, "--width-m", "a wheel");
-    const int ng = b.grousers;
-    double gh = 0.0, gt = 0.0;
-    if (ng > 0) {
-      gh = need(b.grouser_height_m, "--grouser-height-m", "a wheel with grousers");
-      gt = need(b.grouser_thickness_m, "--grouser-thickness-m", "a wheel with grousers");
-    } else if (!std::isnan(b.grouser_height_m) || !std::isnan(b.grouser_thickness_m)) {
-      throw Error("--grouser-height-m and --grouser-thickness-m need --grousers N > 0");
-    }
-    body = rft3d::MakeWheel(r, wy, ng, gh, gt, h_for(2 * r));
-    *info = {{"kind", "wheel"}, {"radius_m", r}, {"width_m", wy}, {"grousers", ng},
-             {"grouser_height_m", gh}, {"grouser_thickness_m", gt}};
-  }
-  (*info)["name"] = body.name;
-  (*info)["elements"] = body.elements.size();
-  (*info)["area_m2"] = body.TotalArea();
-  return body;
+  rft3d::BodySetup s = rft3d::MakeBody(b);
+  *info = ToJson(s.info);
+  return std::move(s.body);
 }
 
 struct MediumSetup {
-  std::unique_ptr<rft3d::ElementLaw> law;
+  std::shared_ptr<const rft3d::ElementLaw> law;
   rft3d::EvaluateOptions options;
   nlohmann::json info;
 };
 
-MediumSetup MakeMedium(const MediumFlags& m, const rft3d::EvaluateOptions& evaluate) {
-  MediumSetup s;
-  const int given = (!m.medium.empty()) + (!std::isnan(m.zeta_N_m3)) + (!m.plate_stress.empty());
-  if (given > 1) throw Error("give at most one medium: --medium SET.toml, --zeta-N-m3 Z or --plate-stress TABLE.csv");
-  s.options = evaluate;
-  if (!std::isnan(m.table_depth_m) && m.plate_stress.empty())
-    throw Error("--table-depth-m applies to --plate-stress only");
-  if (!m.medium.empty()) {
-    const rft3d::Rft3dSet set = rft3d::LoadRft3dSet(m.medium);
-    s.law = std::make_unique<rft3d::LiElementLaw>(set.law);
-    s.info = {{"kind", "li2013"}, {"file", m.medium}, {"name", set.name}, {"zeta_N_m3", set.law.zeta_N_m3},
-              {"terms", set.law.terms.size()}};
-  } else if (!m.plate_stress.empty()) {
-    const lift::PlateTable t = lift::ReadPlateTable(m.plate_stress);
-    double d = t.depth_m;
-    if (!std::isnan(m.table_depth_m)) {
-      RequireInRange(m.table_depth_m, 1e-9, 1000, "--table-depth-m");
-      d = m.table_depth_m;
-    }
-    if (!(d > 0))
-      throw Error("--plate-stress " + m.plate_stress +
-                  ": the table has no '# depth_m:' metadata; give --table-depth-m");
-    s.law = std::make_unique<rft3d::PlateElementLaw>(
-        std::make_shared<lift::TablePlateLaw>(t.alpha_rad, t.sigma_Pa, t.tau_Pa, d, m.plate_stress));
-    s.info = {{"kind", "plate-stress"}, {"file", m.plate_stress}, {"reference_depth_m", d}};
-  } else {
-    const double z = std::isnan(m.zeta_N_m3) ? 1e6 : m.zeta_N_m3;
-    RequireInRange(z, 1e-9, 1e15, "--zeta-N-m3");
-    s.law = std::make_unique<rft3d::LiElementLaw>(rft3d::LiSeries::Generic(z));
-    s.info = {{"kind", "li2013-generic"}, {"zeta_N_m3", z},
-              {"zeta_source", std::isnan(m.zeta_N_m3) ? "default (1 N/cm^3)" : "--zeta-N-m3"}};
-  }
-  s.info["law"] = s.law->Describe();
-  s.info["surface_z_m"] = evaluate.surface_z_m;
-  s.info["out_of_plane"] = EnumName(evaluate.out_of_plane);
-  return s;
+MediumSetup MakeMediumFromFlags(const MediumFlags& m, const rft3d::EvaluateOptions& evaluate) {
+  rft3d::MediumSetup s = rft3d::MakeMedium(m, evaluate);
+  return {s.law, s.options, ToJson(s.info)};
 }
 
 nlohmann::json Vec(const Vec3& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); }
@@ -465,13 +280,10 @@ void RunForce(const Rft3dFlags& f) {
   tw.angular_velocity_rad_s = ParseVec3(f.angular_velocity, "--angular-velocity-rad-s");
   nlohmann::json binfo;
   const rft3d::Body body = MakeBodyFromFlags(f.body, &binfo);
-  MediumSetup m = MakeMedium(f.medium, f.evaluate);
+  MediumSetup m = MakeMediumFromFlags(f.medium, f.evaluate);
   rft3d::EvaluateOptions o = m.options;
   o.keep_elements = !f.out.vtk.empty();
-  const rft3d::ForceResult r = rft3d::EvaluateForces(body, *m.law, pose, tw, o);
-  if (r.submerged_area_m2 == 0)
-    throw Error("the body is entirely above the free surface (z = " + FormatNumber(o.surface_z_m) +
-                " m): lower --position-m or raise --surface-z-m");
+  const rft3d::ForceResult r = rft3d::EvaluateSubmergedForces(body, *m.law, pose, tw, o);
   if (!f.out.vtk.empty())
     WriteFileAtomic(f.out.vtk, rft3d::ToVtk(body, pose, r, "grft rft3d force: " + body.name));
   if (f.out.json) {
@@ -503,7 +315,7 @@ void RunWheel(const Rft3dFlags& f) {
     throw Error("give exactly one of --sinkage-m D (rim depth below the surface) or --load-N W");
   nlohmann::json binfo;
   const rft3d::Body body = MakeBodyFromFlags(f.body, &binfo);
-  MediumSetup m = MakeMedium(f.medium, f.evaluate);
+  MediumSetup m = MakeMediumFromFlags(f.medium, f.evaluate);
   rft3d::WheelRolling w = f.wheel;
   w.radius_m = f.body.radius_m;
   w.duration_s = std::isnan(f.duration_s) ? 2 * kPi / w.angular_speed_rad_s : f.duration_s;
@@ -541,7 +353,7 @@ void RunLeg(const Rft3dFlags& f) {
   CheckTrajectoryOutputs(f);
   nlohmann::json binfo;
   const rft3d::Body body = MakeBodyFromFlags(f.body, &binfo);
-  MediumSetup m = MakeMedium(f.medium, f.evaluate);
+  MediumSetup m = MakeMediumFromFlags(f.medium, f.evaluate);
   rft3d::LegRotation leg = f.leg;
   leg.hip_m = ParseVec3(f.hip, "--hip-m");
   leg.hip_velocity_m_s = ParseVec3(f.hip_velocity, "--hip-velocity-m-s");
@@ -562,7 +374,7 @@ void RunIntrude(const Rft3dFlags& f) {
     throw Error("give exactly one of --gamma-deg G (direction (cos G, 0, -sin G)) or --direction X,Y,Z");
   nlohmann::json binfo;
   const rft3d::Body body = MakeBodyFromFlags(f.body, &binfo);
-  MediumSetup m = MakeMedium(f.medium, f.evaluate);
+  MediumSetup m = MakeMediumFromFlags(f.medium, f.evaluate);
   rft3d::LinearIntrusion li = f.intrude;
   li.start.position_m = ParseVec3(f.start, "--start-m");
   li.start.rotation = OrientationFrom(f.orientation);
@@ -589,7 +401,7 @@ void RunSink(const Rft3dFlags& f) {
   if (std::isnan(f.load_N)) throw Error("--load-N is required");
   nlohmann::json binfo;
   const rft3d::Body body = MakeBodyFromFlags(f.body, &binfo);
-  MediumSetup m = MakeMedium(f.medium, f.evaluate);
+  MediumSetup m = MakeMediumFromFlags(f.medium, f.evaluate);
   const Eigen::Matrix3d R = OrientationFrom(f.orientation);
   const rft3d::SinkageResult s = rft3d::FootSinkage(body, *m.law, R, f.load_N, m.options);
   if (!f.out.vtk.empty()) {
@@ -702,21 +514,12 @@ void RunFit(const FitFlags& f) {
   if (!f.plot.empty()) CheckPlotPath(f.plot);
   const rft3d::AlphaFitOptions& o = f.options;
   const Table t = ReadCsv(f.table);
-  const std::vector<rft3d::AlphaSample> data = rft3d::AlphaSamplesFromTable(t);
-  const rft3d::AlphaFitResult fit = rft3d::FitAlpha(data, o);
-  rft3d::AlphaFitOptions g;
-  g.form = rft3d::AlphaFitForm::GENERIC_SCALED;
-  g.covariance_scaling = o.covariance_scaling;
-  const rft3d::AlphaFitResult generic = rft3d::FitAlpha(data, g);
-  std::vector<std::pair<std::string, std::string>> prov{
-      {"source", "grft rft3d fit (Ceres) of Li 2013's Fourier form to " + f.table}};
-  for (const char* k : {"medium", "scene", "packing", "bed_seed", "command"})
-    if (t.HasMeta(k)) prov.emplace_back(std::string("table_") + k, t.Meta(k));
-  prov.emplace_back("fit_command", f.command_line);
-  prov.emplace_back("generic_scaled_zeta_N_m3", FormatNumber(generic.zeta_N_m3));
-  prov.emplace_back("generic_scaled_reduced_chi2", FormatNumber(generic.reduced_chi2));
   const std::string name = f.name.empty() ? std::filesystem::path(f.table).stem().string() + "-rft3d" : f.name;
-  const rft3d::Rft3dSet set = rft3d::FittedSet(fit, name, prov);
+  const rft3d::AlphaMapFit job = rft3d::FitAlphaMap(t, o, f.table, name, f.command_line);
+  const std::vector<rft3d::AlphaSample>& data = job.samples;
+  const rft3d::AlphaFitResult& fit = job.fit;
+  const rft3d::AlphaFitResult& generic = job.generic;
+  const rft3d::Rft3dSet& set = job.set;
   if (!f.plot.empty()) {
     const rft3d::LiSeries gen = rft3d::LiSeries::Generic(fit.zeta_N_m3);
     std::ostringstream q;
@@ -755,8 +558,8 @@ void RunFit(const FitFlags& f) {
     j["dimensionless"] = dim;
     nlohmann::json res = nlohmann::json::array();
     for (std::size_t i = 0; i < data.size(); ++i)
-      res.push_back({{"beta_deg", t.Column("beta_deg")[i]},
-                     {"gamma_deg", t.Column("gamma_deg")[i]},
+      res.push_back({{"beta_deg", job.beta_deg[i]},
+                     {"gamma_deg", job.gamma_deg[i]},
                      {"residual_x_N_m3", fit.residual_x_N_m3[i]},
                      {"residual_z_N_m3", fit.residual_z_N_m3[i]}});
     j["residuals"] = res;  // observed − fitted, per row

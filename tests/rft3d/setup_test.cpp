@@ -1,0 +1,115 @@
+// Bodies, media and the α-map fit as grft rft3d and the Python module build
+// them (rft3d/setup.hpp).
+#include "grft/rft3d/setup.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "grft/core/error.hpp"
+
+namespace grft::rft3d {
+namespace {
+
+const std::string kSrc = std::string(GRFT_SOURCE_DIR) + "/";
+
+std::string MessageOf(const BodySpec& b) {
+  try {
+    MakeBody(b);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Rft3dSetup, BodyFromKindAndSizes) {
+  BodySpec b;
+  b.body = "plate";
+  b.length_m = 0.05;
+  b.width_m = 0.04;
+  b.thickness_m = 0.005;
+  const BodySetup s = MakeBody(b);
+  const Body direct = MakePlate(0.05, 0.04, 0.005, 0.05 / 20);
+  EXPECT_EQ(s.body.elements.size(), direct.elements.size());
+  EXPECT_EQ(s.body.name, direct.name);
+  EXPECT_EQ(std::get<std::string>(s.info.Get("kind")), "plate");
+  EXPECT_EQ(std::get<std::int64_t>(s.info.Get("elements")), static_cast<std::int64_t>(direct.elements.size()));
+  EXPECT_EQ(std::get<double>(s.info.Get("area_m2")), direct.TotalArea());
+}
+
+TEST(Rft3dSetup, BodyErrorsNameTheFlag) {
+  BodySpec b;
+  EXPECT_NE(MessageOf(b).find("give exactly one body"), std::string::npos);
+  b.body = "plate";
+  b.length_m = 0.05;
+  b.width_m = 0.04;
+  EXPECT_EQ(MessageOf(b), "--thickness-m is required for a plate");
+  b.thickness_m = 0.005;
+  b.radius_m = 0.01;
+  EXPECT_EQ(MessageOf(b), "--radius-m does not apply to --body plate");
+  BodySpec c;
+  c.body = "c-leg";
+  c.radius_m = 0.03;
+  c.width_m = 0.01;
+  c.thickness_m = 0.004;
+  const BodySetup leg = MakeBody(c);
+  EXPECT_EQ(std::get<double>(leg.info.Get("arc_deg")), 180.0);
+  BodySpec w;
+  w.body = "wheel";
+  w.radius_m = 0.05;
+  w.width_m = 0.03;
+  w.grousers = 6;
+  EXPECT_EQ(MessageOf(w), "--grouser-height-m is required for a wheel with grousers");
+}
+
+TEST(Rft3dSetup, MediumDefaultsToLisGenericShape) {
+  const MediumSetup m = MakeMedium(MediumSpec{}, EvaluateOptions{});
+  EXPECT_EQ(std::get<std::string>(m.info.Get("kind")), "li2013-generic");
+  EXPECT_EQ(std::get<double>(m.info.Get("zeta_N_m3")), 1e6);
+  MediumSpec two;
+  two.zeta_N_m3 = 1e5;
+  two.medium = kSrc + "fits/plastic-6mm-dem-rft3d.toml";
+  EXPECT_THROW(MakeMedium(two, EvaluateOptions{}), Error);
+  MediumSpec depth;
+  depth.table_depth_m = 0.04;
+  EXPECT_THROW(MakeMedium(depth, EvaluateOptions{}), Error);
+  MediumSpec set;
+  set.medium = kSrc + "fits/plastic-6mm-dem-rft3d.toml";
+  const MediumSetup s = MakeMedium(set, EvaluateOptions{});
+  EXPECT_EQ(std::get<std::string>(s.info.Get("kind")), "li2013");
+}
+
+TEST(Rft3dSetup, ForcesAboveTheSurfaceAreRefused) {
+  BodySpec b;
+  b.body = "sphere";
+  b.radius_m = 0.01;
+  const BodySetup s = MakeBody(b);
+  const MediumSetup m = MakeMedium(MediumSpec{}, EvaluateOptions{});
+  Pose p;
+  p.position_m = Vec3(0, 0, 0.5);
+  Twist t;
+  t.velocity_m_s = Vec3(0, 0, -1);
+  EXPECT_THROW(EvaluateSubmergedForces(s.body, *m.law, p, t, m.options), Error);
+  p.position_m = Vec3(0, 0, -0.05);
+  const ForceResult r = EvaluateSubmergedForces(s.body, *m.law, p, t, m.options);
+  EXPECT_EQ(r.force_N, EvaluateForces(s.body, *m.law, p, t, m.options).force_N);
+  EXPECT_GT(r.force_N.z(), 0);
+}
+
+TEST(Rft3dSetup, AlphaMapFitWithGenericComparisonAndProvenance) {
+  const Table t = ReadCsv(kSrc + "data/dem/plastic-6mm-plate-intrusion.csv");
+  AlphaFitOptions o;
+  const AlphaMapFit f = FitAlphaMap(t, o, "map.csv", "my-set", "the command");
+  EXPECT_EQ(f.samples.size(), t.rows());
+  EXPECT_EQ(f.beta_deg.size(), t.rows());
+  EXPECT_EQ(f.generic.form, AlphaFitForm::GENERIC_SCALED);
+  EXPECT_EQ(f.set.name, "my-set");
+  bool has_command = false;
+  for (const auto& [k, v] : f.set.provenance) has_command = has_command || (k == "fit_command" && v == "the command");
+  EXPECT_TRUE(has_command);
+  EXPECT_EQ(f.fit.parameters, FitAlpha(AlphaSamplesFromTable(t), o).parameters);
+}
+
+}  // namespace
+}  // namespace grft::rft3d
