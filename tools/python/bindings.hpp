@@ -7,4 +7,6 @@ namespace grft::py {
 /// Everything but the parameter set (module.cpp): one function per file.
 void BindAll(pybind11::module_& m);
 void BindLift(pybind11::module_& m);
+void BindFit(pybind11::module_& m);
+void BindRft3d(pybind11::module_& m);
 }  // namespace grft::py

@@ -15,7 +15,11 @@ from . import _grft
 Error.__module__ = "grft"
 ParameterSet.__module__ = "grft"
 
-__all__ = ["Error", "ParameterSet", "li2013_alpha"]
+from ._laws import (  # noqa: F401,E402
+    fit, lift, propagate, read_drag_table, rft3d_fit, rft3d_force, wedge_sweep, write_drag_table)
+
+__all__ = ["Error", "ParameterSet", "li2013_alpha", "fit", "read_drag_table", "write_drag_table", "propagate",
+           "lift", "wedge_sweep", "rft3d_force", "rft3d_fit"]
 
 
 def li2013_alpha(beta_rad, gamma_rad):
