@@ -157,3 +157,98 @@ def test_signatures():
     assert "out_of_plane" in grft.rft3d_force.__doc__
     q = inspect.signature(grft.rft3d_fit).parameters
     assert q["form"].default == "series" and q["order_beta"].default == 1
+
+
+def check_trajectory(r, j, csv_path):
+    for k in ("motion", "steps"):
+        assert r[k] == j[k], k
+    for part in ("mean", "first", "last"):
+        for k, v in j[part].items():
+            got = r[part][k]
+            assert (got.tolist() if isinstance(got, np.ndarray) else got) == v, (part, k)
+    assert r.body == j["body"] and r.medium == j["medium"]
+    cols, _ = read_map(csv_path)
+    assert r.time_s.tolist() == cols["time_s"].tolist()
+    assert r.angle_deg.tolist() == cols["angle_deg"].tolist()
+    assert r.position_m.tolist() == np.column_stack([cols["x_m"], cols["y_m"], cols["z_m"]]).tolist()
+    assert r.force_N.tolist() == np.column_stack([cols["F_x_N"], cols["F_y_N"], cols["F_z_N"]]).tolist()
+    assert r.torque_N_m.tolist() == np.column_stack([cols["T_x_N_m"], cols["T_y_N_m"], cols["T_z_N_m"]]).tolist()
+    assert r.active_elements.tolist() == cols["active_elements"].tolist()
+
+
+WHEEL = dict(body="wheel", radius_m=0.05, width_m=0.03, grousers=6, grouser_height_m=0.005, grouser_thickness_m=0.002)
+WHEEL_ARGS = ["--body", "wheel", "--radius-m", 0.05, "--width-m", 0.03, "--grousers", 6, "--grouser-height-m", 0.005,
+              "--grouser-thickness-m", 0.002]
+
+
+@pytest.mark.parametrize("args,kw", [
+    (["--sinkage-m", 0.01, "--slip", 0.2, "--steps", 36], dict(sinkage_m=0.01, slip=0.2, steps=36)),
+    (["--load-N", 5, "--slip", 0.3, "--steps", 24, "--phases", 8], dict(load_N=5, slip=0.3, steps=24, phases=8)),
+])
+def test_wheel_matches_the_command(tmp_path, args, kw):
+    csv = tmp_path / "w.csv"
+    j = grft_json("rft3d", "wheel", *WHEEL_ARGS, *args, "--csv", csv)
+    r = grft.rft3d_wheel(**WHEEL, **kw)
+    check_trajectory(r, j, csv)
+    for k in ("slip", "angular_speed_rad_s", "forward_speed_m_s", "axle_z_m", "sinkage_m", "drawbar_pull_N",
+              "driving_torque_N_m"):
+        assert r[k] == j[k], k
+    if "load_N" in kw:
+        assert r.sinkage_converged == j["sinkage_converged"] and r.load_N == j["load_N"]
+
+
+def test_leg_and_intrude_match_the_command(tmp_path):
+    csv = tmp_path / "l.csv"
+    j = grft_json("rft3d", "leg", "--body", "c-leg", "--radius-m", 0.03, "--width-m", 0.01, "--thickness-m", 0.004,
+                  "--hip-m", "0,0,0.01", "--steps", 19, "--start-deg", 10, "--sweep-deg", 150, "--csv", csv)
+    r = grft.rft3d_leg(body="c-leg", radius_m=0.03, width_m=0.01, thickness_m=0.004, hip_m=(0, 0, 0.01), steps=19,
+                       start_deg=10, sweep_deg=150)
+    check_trajectory(r, j, csv)
+    csv2 = tmp_path / "i.csv"
+    plate = dict(body="plate", length_m=0.04, width_m=0.04, thickness_m=0.004)
+    j = grft_json("rft3d", "intrude", "--body", "plate", "--length-m", 0.04, "--width-m", 0.04, "--thickness-m", 0.004,
+                  "--start-m", "0,0,-0.01", "--gamma-deg", 60, "--distance-m", 0.03, "--steps", 11, "--csv", csv2)
+    r = grft.rft3d_intrude(**plate, start_m=(0, 0, -0.01), gamma_deg=60, distance_m=0.03, steps=11)
+    check_trajectory(r, j, csv2)
+    csv3 = tmp_path / "d.csv"
+    j = grft_json("rft3d", "intrude", "--body", "plate", "--length-m", 0.04, "--width-m", 0.04, "--thickness-m", 0.004,
+                  "--orientation-deg", "0,20,0", "--direction", "1,0,-2", "--distance-m", 0.03, "--steps", 5,
+                  "--csv", csv3)
+    r = grft.rft3d_intrude(**plate, orientation_deg=(0, 20, 0), direction=(1, 0, -2), distance_m=0.03, steps=5)
+    check_trajectory(r, j, csv3)
+
+
+def test_sink_matches_the_command():
+    j = grft_json("rft3d", "sink", "--body", "sphere", "--radius-m", 0.02, "--load-N", 5)
+    r = grft.rft3d_sink(body="sphere", radius_m=0.02, load_N=5)
+    for k in ("load_N", "sinkage_m", "reference_z_m", "converged", "evaluations", "active_elements",
+              "active_area_m2", "submerged_area_m2"):
+        assert r[k] == j[k], k
+    assert r.force_N.tolist() == j["force_N"] and r.body == j["body"] and r.medium == j["medium"]
+
+
+def test_trajectory_errors():
+    with pytest.raises(grft.Error, match="--radius-m is required"):
+        grft.rft3d_wheel(body="wheel", width_m=0.03, sinkage_m=0.01)
+    with pytest.raises(grft.Error, match="give exactly one of --sinkage-m"):
+        grft.rft3d_wheel(**WHEEL, sinkage_m=0.01, load_N=5)
+    with pytest.raises(TypeError, match="axle_z_m"):
+        grft.rft3d_wheel(**WHEEL, sinkage_m=0.01, axle_z_m=0.1)
+    with pytest.raises(TypeError, match="keep_elements"):
+        grft.rft3d_leg(body="c-leg", radius_m=0.03, width_m=0.01, thickness_m=0.004, keep_elements=True)
+    with pytest.raises(grft.Error, match="distance_m is required"):
+        grft.rft3d_intrude(body="sphere", radius_m=0.01, gamma_deg=90)
+    with pytest.raises(grft.Error, match="exactly one of gamma_deg"):
+        grft.rft3d_intrude(body="sphere", radius_m=0.01, distance_m=0.01)
+    with pytest.raises(grft.Error, match="must not be zero"):
+        grft.rft3d_intrude(body="sphere", radius_m=0.01, distance_m=0.01, direction=(0, 0, 0))
+    with pytest.raises(grft.Error, match="above the free surface"):
+        grft.rft3d_intrude(body="sphere", radius_m=0.01, distance_m=0.01, gamma_deg=-90, start_m=(0, 0, 1))
+    with pytest.raises(TypeError, match="did you mean 'sweep_deg'"):
+        grft.rft3d_leg(body="c-leg", radius_m=0.03, width_m=0.01, thickness_m=0.004, swep_deg=90)
+    with pytest.raises(grft.Error, match="load_N is required"):
+        grft.rft3d_sink(body="sphere", radius_m=0.02)
+    p = inspect.signature(grft.rft3d_wheel).parameters
+    assert p["steps"].default == 360 and p["phases"].default == 16 and "axle_z_m" not in p
+    assert inspect.signature(grft.rft3d_leg).parameters["steps"].default == 181
+    assert inspect.signature(grft.rft3d_intrude).parameters["steps"].default == 101

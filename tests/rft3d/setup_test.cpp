@@ -8,6 +8,7 @@
 #include <string>
 
 #include "grft/core/error.hpp"
+#include "grft/core/units.hpp"
 
 namespace grft::rft3d {
 namespace {
@@ -109,6 +110,64 @@ TEST(Rft3dSetup, AlphaMapFitWithGenericComparisonAndProvenance) {
   for (const auto& [k, v] : f.set.provenance) has_command = has_command || (k == "fit_command" && v == "the command");
   EXPECT_TRUE(has_command);
   EXPECT_EQ(f.fit.parameters, FitAlpha(AlphaSamplesFromTable(t), o).parameters);
+}
+
+TEST(Rft3dSetup, WheelRollsAtTheSinkageOrTheLoad) {
+  BodySpec b;
+  b.body = "wheel";
+  b.radius_m = 0.05;
+  b.width_m = 0.03;
+  const BodySetup body = MakeBody(b);
+  const MediumSetup m = MakeMedium(MediumSpec{}, EvaluateOptions{});
+  WheelRolling w = DefaultWheelRolling();
+  EXPECT_EQ(w.steps, 360);
+  w.steps = 12;
+  w.slip = 0.2;
+  WheelInputs in;
+  EXPECT_THROW(CheckWheelInputs(b, in), Error);  // neither sinkage nor load
+  in.sinkage_m = 0.01;
+  const TrajectoryRun run = RollWheel(body, m, b, w, in);
+  // The same trajectory as the motion built by hand.
+  WheelRolling direct = w;
+  direct.radius_m = 0.05;
+  direct.duration_s = 2 * kPi / w.angular_speed_rad_s;
+  direct.axle_z_m = 0.0 + 0.05 - 0.01;
+  const Trajectory t = RunTrajectory(body.body, *m.law, direct, m.options);
+  EXPECT_EQ(run.wheel.axle_z_m, direct.axle_z_m);
+  ASSERT_EQ(run.trajectory.samples.size(), t.samples.size());
+  EXPECT_EQ(run.trajectory.samples[5].forces.force_N, t.samples[5].forces.force_N);
+  EXPECT_EQ(std::get<double>(run.info.Get("drawbar_pull_N")), MeanForces(t).force_N.x());
+  in.sinkage_m = std::nan("");
+  in.load_N = 5;
+  in.phases = 4;
+  const TrajectoryRun loaded = RollWheel(body, m, b, w, in);
+  EXPECT_TRUE(std::get<bool>(loaded.info.Get("sinkage_converged")));
+  EXPECT_NEAR(MeanForces(loaded.trajectory).force_N.z(), 5.0, 0.5);
+}
+
+TEST(Rft3dSetup, IntrusionDirectionAndSubmergedTrajectories) {
+  const Vec3 down = IntrusionDirection(90, nullptr, "");
+  EXPECT_NEAR(down.z(), -1.0, 1e-15);
+  const Vec3 d(3, 0, -4);
+  EXPECT_EQ(IntrusionDirection(std::nan(""), &d, "3,0,-4"), d.normalized());
+  EXPECT_THROW(IntrusionDirection(std::nan(""), nullptr, ""), Error);
+  const Vec3 zero = Vec3::Zero();
+  EXPECT_THROW(IntrusionDirection(std::nan(""), &zero, "0,0,0"), Error);
+  EXPECT_THROW(IntrusionDirection(200, nullptr, ""), Error);
+  BodySpec b;
+  b.body = "sphere";
+  b.radius_m = 0.01;
+  const BodySetup body = MakeBody(b);
+  const MediumSetup m = MakeMedium(MediumSpec{}, EvaluateOptions{});
+  LinearIntrusion li = DefaultLinearIntrusion();
+  EXPECT_EQ(li.steps, 101);
+  li.steps = 3;
+  li.start.position_m = Vec3(0, 0, 1);
+  li.direction = Vec3::UnitX();
+  EXPECT_THROW(RequireSubmerged(RunTrajectory(body.body, *m.law, li, m.options), m.options), Error);
+  li.start.position_m = Vec3(0, 0, -0.05);
+  EXPECT_NO_THROW(RequireSubmerged(RunTrajectory(body.body, *m.law, li, m.options), m.options));
+  EXPECT_EQ(DefaultLegRotation().steps, 181);
 }
 
 }  // namespace

@@ -78,27 +78,15 @@ struct Rft3dFlags {
   // force / intrude / sink
   std::string position = "0,0,-0.05", orientation = "0,0,0", velocity, angular_velocity = "0,0,0";
   // wheel: --slip, --angular-speed-rad-s, --steps
-  rft3d::WheelRolling wheel = [] {
-    rft3d::WheelRolling w;
-    w.steps = 360;
-    return w;
-  }();
+  rft3d::WheelRolling wheel = rft3d::DefaultWheelRolling();
   double sinkage_m = kNaN, load_N = kNaN, duration_s = kNaN;
   int phases = 16;
   // leg: --angular-speed-rad-s, --steps
-  rft3d::LegRotation leg = [] {
-    rft3d::LegRotation l;
-    l.steps = 181;
-    return l;
-  }();
+  rft3d::LegRotation leg = rft3d::DefaultLegRotation();
   std::string hip = "0,0,0", hip_velocity = "0,0,0";
   double start_deg = 0.0, sweep_deg = 180.0;
   // intrude: --speed-m-s, --steps
-  rft3d::LinearIntrusion intrude = [] {
-    rft3d::LinearIntrusion li;
-    li.steps = 101;
-    return li;
-  }();
+  rft3d::LinearIntrusion intrude = rft3d::DefaultLinearIntrusion();
   std::string start = "0,0,0", direction;
   double gamma_deg = kNaN, distance_m = kNaN;
 };
@@ -197,11 +185,7 @@ Eigen::Matrix3d OrientationFrom(const std::string& spec) {
 void WriteTrajectoryOutputs(const Rft3dFlags& f, const rft3d::Body& body, const rft3d::ElementLaw& law,
                             const rft3d::EvaluateOptions& options, const rft3d::Trajectory& t,
                             const nlohmann::json& info, const std::string& x_label, bool x_is_angle) {
-  bool any = false;
-  for (const auto& s : t.samples) any = any || s.forces.submerged_area_m2 > 0;
-  if (!any)
-    throw Error("the body is above the free surface (z = " + FormatNumber(options.surface_z_m) +
-                " m) at every step of the trajectory");
+  rft3d::RequireSubmerged(t, options);
   // Everything computed before anything is written.
   std::string csv, vtk;
   if (!f.out.csv.empty()) {
@@ -309,44 +293,23 @@ void CheckTrajectoryOutputs(const Rft3dFlags& f) {
 
 void RunWheel(const Rft3dFlags& f) {
   CheckTrajectoryOutputs(f);
-  if (f.body.mesh.empty() && f.body.body.empty()) throw Error("give the wheel: --body wheel ... or --mesh FILE");
-  if (std::isnan(f.body.radius_m)) throw Error("--radius-m is required (the rim radius R of the slip)");
-  if (std::isnan(f.sinkage_m) == std::isnan(f.load_N))
-    throw Error("give exactly one of --sinkage-m D (rim depth below the surface) or --load-N W");
-  nlohmann::json binfo;
-  const rft3d::Body body = MakeBodyFromFlags(f.body, &binfo);
-  MediumSetup m = MakeMediumFromFlags(f.medium, f.evaluate);
-  rft3d::WheelRolling w = f.wheel;
-  w.radius_m = f.body.radius_m;
-  w.duration_s = std::isnan(f.duration_s) ? 2 * kPi / w.angular_speed_rad_s : f.duration_s;
-  std::string err;
-  w.axle_z_m = 0.0;
-  if (!w.IsValid(&err)) throw Error(err);
-  nlohmann::json info{{"body", binfo}, {"medium", m.info}};
-  if (!std::isnan(f.load_N)) {
-    const rft3d::SinkageResult s =
-        rft3d::WheelSinkage(body, *m.law, w, std::max(0, f.body.grousers), f.phases, f.load_N, m.options);
-    w.axle_z_m = s.reference_z_m;
-    info["load_N"] = f.load_N;
-    info["sinkage_m"] = s.sinkage_m;
-    info["sinkage_converged"] = s.converged;
-  } else {
-    RequireInRange(f.sinkage_m, -100.0, 100.0, "--sinkage-m");
-    w.axle_z_m = m.options.surface_z_m + w.radius_m - f.sinkage_m;
-    info["sinkage_m"] = f.sinkage_m;
-  }
-  info["slip"] = w.slip;
-  info["angular_speed_rad_s"] = w.angular_speed_rad_s;
-  info["forward_speed_m_s"] = (1 - w.slip) * w.angular_speed_rad_s * w.radius_m;
-  info["axle_z_m"] = w.axle_z_m;
-  const rft3d::Trajectory t = rft3d::RunTrajectory(body, *m.law, w, m.options);
-  const rft3d::ForceResult mean = rft3d::MeanForces(t);
-  info["drawbar_pull_N"] = mean.force_N.x();
-  info["driving_torque_N_m"] = -mean.torque_N_m.y();
+  rft3d::WheelInputs in;
+  in.sinkage_m = f.sinkage_m;
+  in.load_N = f.load_N;
+  in.duration_s = f.duration_s;
+  in.phases = f.phases;
+  rft3d::CheckWheelInputs(f.body, in);
+  rft3d::BodySetup body = rft3d::MakeBody(f.body);
+  const rft3d::MediumSetup m = rft3d::MakeMedium(f.medium, f.evaluate);
+  // The axle from the sinkage or the load, the trajectory, drawbar pull and
+  // torque: rft3d/setup.hpp (shared with the Python module).
+  const rft3d::TrajectoryRun run = rft3d::RollWheel(body, m, f.body, f.wheel, in);
+  nlohmann::json info{{"body", ToJson(body.info)}, {"medium", ToJson(m.info)}};
+  info.update(ToJson(run.info));
   info["options"] = OptionsJson(f, m.options);
-  info["options"]["motion"] = schema::ToJson(w);
+  info["options"]["motion"] = schema::ToJson(run.wheel);
   info["options"]["motion"]["phases"] = f.phases;
-  WriteTrajectoryOutputs(f, body, *m.law, m.options, t, info, "wheel rotation (deg)", true);
+  WriteTrajectoryOutputs(f, body.body, *m.law, m.options, run.trajectory, info, "wheel rotation (deg)", true);
 }
 
 void RunLeg(const Rft3dFlags& f) {
@@ -379,12 +342,10 @@ void RunIntrude(const Rft3dFlags& f) {
   li.start.position_m = ParseVec3(f.start, "--start-m");
   li.start.rotation = OrientationFrom(f.orientation);
   if (!std::isnan(f.gamma_deg)) {
-    RequireInRange(f.gamma_deg, -180.0, 180.0, "--gamma-deg");
-    li.direction = Vec3(std::cos(f.gamma_deg * kDeg), 0.0, -std::sin(f.gamma_deg * kDeg));
+    li.direction = rft3d::IntrusionDirection(f.gamma_deg, nullptr, "");
   } else {
     const Vec3 d = ParseVec3(f.direction, "--direction");
-    if (!(d.norm() > 0)) throw Error("--direction " + f.direction + ": must not be zero");
-    li.direction = d.normalized();
+    li.direction = rft3d::IntrusionDirection(f.gamma_deg, &d, f.direction);
   }
   li.distance_m = f.distance_m;
   const rft3d::Trajectory t = rft3d::RunTrajectory(body, *m.law, li, m.options);

@@ -7,7 +7,9 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <filesystem>
 #include <set>
 #include <string>
@@ -19,6 +21,7 @@
 #include "grft/core/units.hpp"
 #include "grft/rft3d/alpha_fit.hpp"
 #include "grft/rft3d/law.hpp"
+#include "grft/rft3d/motion.hpp"
 #include "grft/rft3d/rft3d.hpp"
 #include "grft/rft3d/setup.hpp"
 #include "py_arrays.hpp"
@@ -139,6 +142,272 @@ pyb::dict Rft3dForcePy(const pyb::kwargs& kw) {
   return out;
 }
 
+// ---- trajectories and sinkage ---------------------------------------------
+
+/// Keys of a motion struct the command sets itself (and so does this
+/// module): refused as keywords.
+void RefuseKeys(const pyb::kwargs& kw, const std::vector<std::string>& keys, const std::string& function,
+                const std::string& why) {
+  for (const auto& k : keys)
+    if (kw.contains(k.c_str()))
+      throw pyb::type_error(function + "() got an unexpected keyword argument '" + k + "' (" + why + ")");
+}
+
+pyb::list Without(const pyb::list& fields, const std::vector<std::string>& skip) {
+  pyb::list out;
+  for (const auto& f : fields) {
+    const std::string k = f.cast<pyb::tuple>()[0].cast<std::string>();
+    if (std::find(skip.begin(), skip.end(), k) == skip.end()) out.append(f);
+  }
+  return out;
+}
+
+pyb::tuple Row(const char* key, const char* type, const std::string& def, const char* doc) {
+  return pyb::make_tuple(key, type, def, doc, "");
+}
+
+/// Body, medium and the evaluation options from the keywords, built
+/// (the caller reads its own keywords first and refuses unknown ones after).
+struct Scene {
+  rft3d::BodySpec body;
+  rft3d::MediumSpec medium;
+  rft3d::EvaluateOptions evaluate;
+};
+
+Scene ReadScene(const pyb::kwargs& kw, std::set<std::string>* used, std::vector<std::string>* known,
+                const std::string& function) {
+  // Per-element detail is for one evaluation (rft3d_force), not a trajectory.
+  RefuseKeys(kw, {"keep_elements"}, function, "per-element detail is given by rft3d_force only");
+  Scene s;
+  ReadKwargs(kw, used, s.body);
+  ReadKwargs(kw, used, s.medium);
+  ReadKwargs(kw, used, s.evaluate);
+  for (const auto& k : KeywordsOf<rft3d::BodySpec>()) known->push_back(k);
+  for (const auto& k : KeywordsOf<rft3d::MediumSpec>()) known->push_back(k);
+  for (const auto& k : KeywordsOf<rft3d::EvaluateOptions>()) known->push_back(k);
+  return s;
+}
+
+pyb::dict SceneOptions(const Scene& s, const rft3d::EvaluateOptions& used) {
+  pyb::dict o;
+  o["body"] = ToDict(s.body);
+  o["medium"] = ToDict(s.medium);
+  o["evaluate"] = ToDict(used);
+  return o;
+}
+
+/// The trajectory as the command's --json (motion, steps, mean, first, last)
+/// and its --csv columns as arrays (time_s, angle_deg, position_m (n, 3),
+/// force_N, torque_N_m (n, 3), active_elements).
+pyb::dict TrajectoryDict(const rft3d::Trajectory& t) {
+  const auto n = static_cast<pyb::ssize_t>(t.samples.size());
+  pyb::array_t<double> time(n), angle(n), pos({n, pyb::ssize_t{3}}), force({n, pyb::ssize_t{3}}),
+      torque({n, pyb::ssize_t{3}});
+  pyb::array_t<std::int64_t> active(n);
+  auto P = pos.mutable_unchecked<2>(), F = force.mutable_unchecked<2>(), T = torque.mutable_unchecked<2>();
+  for (pyb::ssize_t i = 0; i < n; ++i) {
+    const auto& s = t.samples[static_cast<std::size_t>(i)];
+    time.mutable_data()[i] = s.time_s;
+    angle.mutable_data()[i] = s.angle_rad / kDeg;
+    for (int k = 0; k < 3; ++k) {
+      P(i, k) = s.pose.position_m[k];
+      F(i, k) = s.forces.force_N[k];
+      T(i, k) = s.forces.torque_N_m[k];
+    }
+    active.mutable_data()[i] = s.forces.active_elements;
+  }
+  pyb::dict d;
+  d["motion"] = t.description;
+  d["steps"] = t.samples.size();
+  d["mean"] = ForcesDict(rft3d::MeanForces(t));
+  d["first"] = ForcesDict(t.samples.front().forces);
+  d["last"] = ForcesDict(t.samples.back().forces);
+  d["time_s"] = time;
+  d["angle_deg"] = angle;
+  d["position_m"] = pos;
+  d["force_N"] = force;
+  d["torque_N_m"] = torque;
+  d["active_elements"] = active;
+  return d;
+}
+
+double NumberKw(const pyb::object& h, const char* name, double fallback) {
+  return h.is_none() ? fallback : ToDouble(h, name);
+}
+
+pyb::dict Rft3dWheelPy(const pyb::kwargs& kw) {
+  RefuseKeys(kw, {"axle_z_m"}, "rft3d_wheel", "the axle follows from sinkage_m or load_N");
+  std::set<std::string> used;
+  std::vector<std::string> known{"sinkage_m", "load_N", "phases"};
+  Scene sc = ReadScene(kw, &used, &known, "rft3d_wheel");
+  rft3d::WheelRolling w = rft3d::DefaultWheelRolling();
+  ReadKwargs(kw, &used, w);
+  for (const auto& k : KeywordsOf<rft3d::WheelRolling>()) known.push_back(k);
+  rft3d::WheelInputs in;
+  in.sinkage_m = NumberKw(TakeKw(kw, &used, "sinkage_m"), "sinkage_m", in.sinkage_m);
+  in.load_N = NumberKw(TakeKw(kw, &used, "load_N"), "load_N", in.load_N);
+  if (kw.contains("duration_s")) in.duration_s = w.duration_s;
+  const pyb::object phases = TakeKw(kw, &used, "phases");
+  if (!phases.is_none()) {
+    if (pyb::isinstance<pyb::bool_>(phases) || !pyb::isinstance<pyb::int_>(phases))
+      throw Error("phases must be an integer");
+    in.phases = phases.cast<int>();
+  }
+  RefuseUnknownKwargs(kw, used, known, "rft3d_wheel");
+  rft3d::CheckWheelInputs(sc.body, in);
+  rft3d::BodySetup b;
+  rft3d::MediumSetup m;
+  rft3d::TrajectoryRun run;
+  {
+    pyb::gil_scoped_release release;
+    b = rft3d::MakeBody(sc.body);
+    m = rft3d::MakeMedium(sc.medium, sc.evaluate);
+    run = rft3d::RollWheel(b, m, sc.body, w, in);
+    rft3d::RequireSubmerged(run.trajectory, m.options);
+  }
+  pyb::dict out = TrajectoryDict(run.trajectory);
+  out["body"] = RecordToDict(b.info);
+  out["medium"] = RecordToDict(m.info);
+  for (const auto& [k, v] : RecordToDict(run.info)) out[k] = v;
+  pyb::dict opts = SceneOptions(sc, m.options);
+  pyb::dict motion = ToDict(run.wheel);
+  motion["phases"] = in.phases;
+  opts["motion"] = motion;
+  out["options"] = opts;
+  return out;
+}
+
+// The leg's and the intrusion's vectors and degrees, with the command's defaults.
+const Eigen::Vector3d kOrigin = Eigen::Vector3d::Zero();
+constexpr double kLegStartDeg = 0.0, kLegSweepDeg = 180.0;
+
+pyb::dict Rft3dLegPy(const pyb::kwargs& kw) {
+  RefuseKeys(kw, {"start_angle_rad", "sweep_rad"}, "rft3d_leg", "give start_deg and sweep_deg");
+  std::set<std::string> used;
+  std::vector<std::string> known{"hip_m", "hip_velocity_m_s", "start_deg", "sweep_deg"};
+  Scene sc = ReadScene(kw, &used, &known, "rft3d_leg");
+  rft3d::LegRotation leg = rft3d::DefaultLegRotation();
+  ReadKwargs(kw, &used, leg);
+  for (const auto& k : KeywordsOf<rft3d::LegRotation>()) known.push_back(k);
+  const pyb::object hip = TakeKw(kw, &used, "hip_m"), hipv = TakeKw(kw, &used, "hip_velocity_m_s");
+  const double start_deg = NumberKw(TakeKw(kw, &used, "start_deg"), "start_deg", kLegStartDeg);
+  const double sweep_deg = NumberKw(TakeKw(kw, &used, "sweep_deg"), "sweep_deg", kLegSweepDeg);
+  RefuseUnknownKwargs(kw, used, known, "rft3d_leg");
+  rft3d::BodySetup b;
+  rft3d::MediumSetup m;
+  rft3d::Trajectory t;
+  {
+    pyb::gil_scoped_release release;
+    b = rft3d::MakeBody(sc.body);
+    m = rft3d::MakeMedium(sc.medium, sc.evaluate);
+  }
+  leg.hip_m = Vec3Or(hip, "hip_m", kOrigin);
+  leg.hip_velocity_m_s = Vec3Or(hipv, "hip_velocity_m_s", kOrigin);
+  leg.start_angle_rad = start_deg * kDeg;
+  leg.sweep_rad = sweep_deg * kDeg;
+  {
+    pyb::gil_scoped_release release;
+    t = rft3d::RunTrajectory(b.body, *m.law, leg, m.options);
+    rft3d::RequireSubmerged(t, m.options);
+  }
+  pyb::dict out = TrajectoryDict(t);
+  out["body"] = RecordToDict(b.info);
+  out["medium"] = RecordToDict(m.info);
+  pyb::dict opts = SceneOptions(sc, m.options);
+  pyb::dict motion = ToDict(leg);
+  motion["hip_m"] = ToArray(leg.hip_m);
+  motion["hip_velocity_m_s"] = ToArray(leg.hip_velocity_m_s);
+  opts["motion"] = motion;
+  out["options"] = opts;
+  return out;
+}
+
+pyb::dict Rft3dIntrudePy(const pyb::kwargs& kw) {
+  std::set<std::string> used;
+  std::vector<std::string> known{"start_m", "orientation_deg", "gamma_deg", "direction"};
+  Scene sc = ReadScene(kw, &used, &known, "rft3d_intrude");
+  rft3d::LinearIntrusion li = rft3d::DefaultLinearIntrusion();
+  const bool distance_given = kw.contains("distance_m");
+  ReadKwargs(kw, &used, li);
+  for (const auto& k : KeywordsOf<rft3d::LinearIntrusion>()) known.push_back(k);
+  const pyb::object start = TakeKw(kw, &used, "start_m"), ori = TakeKw(kw, &used, "orientation_deg"),
+                    gamma = TakeKw(kw, &used, "gamma_deg"), dir = TakeKw(kw, &used, "direction");
+  RefuseUnknownKwargs(kw, used, known, "rft3d_intrude");
+  if (!distance_given) throw Error("distance_m is required");
+  const double gamma_deg = gamma.is_none() ? std::numeric_limits<double>::quiet_NaN() : ToDouble(gamma, "gamma_deg");
+  if (gamma.is_none() == dir.is_none())
+    throw Error("give exactly one of gamma_deg (direction (cos G, 0, -sin G)) or direction (x, y, z)");
+  rft3d::BodySetup b;
+  rft3d::MediumSetup m;
+  {
+    pyb::gil_scoped_release release;
+    b = rft3d::MakeBody(sc.body);
+    m = rft3d::MakeMedium(sc.medium, sc.evaluate);
+  }
+  li.start.position_m = Vec3Or(start, "start_m", kOrigin);
+  const Eigen::Vector3d rpy = Vec3Or(ori, "orientation_deg", kZero);
+  li.start.rotation = rft3d::Pose::FromRollPitchYaw(rpy.x() * kDeg, rpy.y() * kDeg, rpy.z() * kDeg);
+  if (!dir.is_none()) {
+    const Eigen::Vector3d d = Vec3Arg(dir, "direction");
+    li.direction = rft3d::IntrusionDirection(gamma_deg, &d, std::string(pyb::str(dir)));
+  } else {
+    li.direction = rft3d::IntrusionDirection(gamma_deg, nullptr, "");
+  }
+  rft3d::Trajectory t;
+  {
+    pyb::gil_scoped_release release;
+    t = rft3d::RunTrajectory(b.body, *m.law, li, m.options);
+    rft3d::RequireSubmerged(t, m.options);
+  }
+  pyb::dict out = TrajectoryDict(t);
+  out["body"] = RecordToDict(b.info);
+  out["medium"] = RecordToDict(m.info);
+  pyb::dict opts = SceneOptions(sc, m.options);
+  pyb::dict motion = ToDict(li);
+  motion["start_m"] = ToArray(li.start.position_m);
+  motion["orientation_deg"] = ToArray(rpy);
+  motion["direction"] = ToArray(li.direction);
+  opts["motion"] = motion;
+  out["options"] = opts;
+  return out;
+}
+
+pyb::dict Rft3dSinkPy(const pyb::kwargs& kw) {
+  std::set<std::string> used;
+  std::vector<std::string> known{"load_N", "orientation_deg"};
+  Scene sc = ReadScene(kw, &used, &known, "rft3d_sink");
+  const pyb::object load = TakeKw(kw, &used, "load_N"), ori = TakeKw(kw, &used, "orientation_deg");
+  RefuseUnknownKwargs(kw, used, known, "rft3d_sink");
+  if (load.is_none()) throw Error("load_N is required");
+  const double load_N = ToDouble(load, "load_N");
+  rft3d::BodySetup b;
+  rft3d::MediumSetup m;
+  {
+    pyb::gil_scoped_release release;
+    b = rft3d::MakeBody(sc.body);
+    m = rft3d::MakeMedium(sc.medium, sc.evaluate);
+  }
+  const Eigen::Vector3d rpy = Vec3Or(ori, "orientation_deg", kZero);
+  const Eigen::Matrix3d R = rft3d::Pose::FromRollPitchYaw(rpy.x() * kDeg, rpy.y() * kDeg, rpy.z() * kDeg);
+  rft3d::SinkageResult s;
+  {
+    pyb::gil_scoped_release release;
+    s = rft3d::FootSinkage(b.body, *m.law, R, load_N, m.options);
+  }
+  pyb::dict out = ForcesDict(s.forces);
+  out["body"] = RecordToDict(b.info);
+  out["medium"] = RecordToDict(m.info);
+  out["load_N"] = load_N;
+  out["sinkage_m"] = s.sinkage_m;
+  out["reference_z_m"] = s.reference_z_m;
+  out["converged"] = s.converged;
+  out["message"] = s.message;
+  out["evaluations"] = s.evaluations;
+  out["orientation_deg"] = ToArray(rpy);
+  out["options"] = SceneOptions(sc, m.options);
+  return out;
+}
+
 pyb::dict FitDict(const rft3d::AlphaFitResult& r) {
   pyb::dict p, e;
   for (std::size_t i = 0; i < r.parameter_names.size(); ++i) {
@@ -253,6 +522,56 @@ void BindRft3d(pyb::module_& m) {
     return l;
   });
   m.def("_rft3d_fit", &Rft3dFitPy);
+  auto scene = [] {
+    pyb::list l = FieldsOf<rft3d::BodySpec>();
+    for (const auto& f : FieldsOf<rft3d::MediumSpec>()) l.append(f);
+    for (const auto& f : Without(FieldsOf<rft3d::EvaluateOptions>(), {"keep_elements"})) l.append(f);
+    return l;
+  };
+  m.def("_rft3d_wheel", &Rft3dWheelPy);
+  m.def("_rft3d_wheel_fields", [scene] {
+    pyb::list l = scene();
+    for (const auto& f : Without(FieldsOf(rft3d::DefaultWheelRolling()), {"radius_m", "axle_z_m", "duration_s"}))
+      l.append(f);
+    l.append(Row("duration_s", "optional number", "one revolution", "trajectory length [s] (default: one revolution)"));
+    l.append(Row("sinkage_m", "optional number", "none", "rim depth below the surface [m] (or load_N)"));
+    l.append(Row("load_N", "optional number", "none", "vertical load: solve the sinkage that carries it [N]"));
+    l.append(Row("phases", "integer", std::to_string(rft3d::WheelInputs{}.phases),
+                 "rotation phases averaged per grouser pitch for load_N"));
+    return l;
+  });
+  m.def("_rft3d_leg", &Rft3dLegPy);
+  m.def("_rft3d_leg_fields", [scene] {
+    pyb::list l = scene();
+    for (const auto& f : Without(FieldsOf(rft3d::DefaultLegRotation()), {"start_angle_rad", "sweep_rad"})) l.append(f);
+    l.append(Row("hip_m", "numbers", Text(kOrigin), "x, y, z of the hip (the body's origin) [m]"));
+    l.append(Row("hip_velocity_m_s", "numbers", Text(kOrigin), "velocity of the hip [m/s]"));
+    l.append(Row("start_deg", "number", schema::FormatDefault(kLegStartDeg), "body rotation about +y at the start [deg]"));
+    l.append(Row("sweep_deg", "number", schema::FormatDefault(kLegSweepDeg), "total rotation [deg]"));
+    return l;
+  });
+  m.def("_rft3d_intrude", &Rft3dIntrudePy);
+  m.def("_rft3d_intrude_fields", [scene] {
+    pyb::list l = scene();
+    for (const auto& f : FieldsOf(rft3d::DefaultLinearIntrusion())) {
+      if (f.cast<pyb::tuple>()[0].cast<std::string>() == "distance_m")
+        l.append(Row("distance_m", "optional number", "required", "distance travelled [m] (required)"));
+      else
+        l.append(f);
+    }
+    l.append(Row("start_m", "numbers", Text(kOrigin), "x, y, z of the reference point at the start [m]"));
+    l.append(Row("orientation_deg", "numbers", Text(kZero), "roll, pitch, yaw [deg]"));
+    l.append(Row("gamma_deg", "optional number", "none", "direction (cos g, 0, -sin g): 90 straight down [deg]"));
+    l.append(Row("direction", "optional number", "none", "x, y, z direction instead of gamma_deg"));
+    return l;
+  });
+  m.def("_rft3d_sink", &Rft3dSinkPy);
+  m.def("_rft3d_sink_fields", [scene] {
+    pyb::list l = scene();
+    l.append(Row("load_N", "optional number", "required", "the vertical load [N] (required)"));
+    l.append(Row("orientation_deg", "numbers", Text(kZero), "roll, pitch, yaw [deg]"));
+    return l;
+  });
   m.def("_rft3d_fit_fields", [] { return FieldsOf<rft3d::AlphaFitOptions>(); });
 }
 

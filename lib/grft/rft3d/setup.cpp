@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "grft/core/error.hpp"
+#include "grft/core/units.hpp"
 #include "grft/rft3d/mesh_io.hpp"
 
 namespace grft::rft3d {
@@ -163,6 +164,80 @@ ForceResult EvaluateSubmergedForces(const Body& body, const ElementLaw& law, con
     throw Error("the body is entirely above the free surface (z = " + FormatNumber(options.surface_z_m) +
                 " m): lower --position-m or raise --surface-z-m");
   return r;
+}
+
+WheelRolling DefaultWheelRolling() {
+  WheelRolling w;
+  w.steps = 360;
+  return w;
+}
+
+LegRotation DefaultLegRotation() {
+  LegRotation l;
+  l.steps = 181;
+  return l;
+}
+
+LinearIntrusion DefaultLinearIntrusion() {
+  LinearIntrusion li;
+  li.steps = 101;
+  return li;
+}
+
+void CheckWheelInputs(const BodySpec& body, const WheelInputs& in) {
+  if (body.mesh.empty() && body.body.empty()) throw Error("give the wheel: --body wheel ... or --mesh FILE");
+  if (std::isnan(body.radius_m)) throw Error("--radius-m is required (the rim radius R of the slip)");
+  if (std::isnan(in.sinkage_m) == std::isnan(in.load_N))
+    throw Error("give exactly one of --sinkage-m D (rim depth below the surface) or --load-N W");
+}
+
+TrajectoryRun RollWheel(const BodySetup& body, const MediumSetup& m, const BodySpec& spec, WheelRolling w,
+                        const WheelInputs& in) {
+  CheckWheelInputs(spec, in);
+  TrajectoryRun run;
+  Record& info = run.info;
+  w.radius_m = spec.radius_m;
+  w.duration_s = std::isnan(in.duration_s) ? 2 * kPi / w.angular_speed_rad_s : in.duration_s;
+  std::string err;
+  w.axle_z_m = 0.0;
+  if (!w.IsValid(&err)) throw Error(err);
+  if (!std::isnan(in.load_N)) {
+    const SinkageResult s = WheelSinkage(body.body, *m.law, w, std::max(0, spec.grousers), in.phases, in.load_N, m.options);
+    w.axle_z_m = s.reference_z_m;
+    info.Set("load_N", in.load_N).Set("sinkage_m", s.sinkage_m).Set("sinkage_converged", s.converged);
+  } else {
+    RequireInRange(in.sinkage_m, -100.0, 100.0, "--sinkage-m");
+    w.axle_z_m = m.options.surface_z_m + w.radius_m - in.sinkage_m;
+    info.Set("sinkage_m", in.sinkage_m);
+  }
+  info.Set("slip", w.slip)
+      .Set("angular_speed_rad_s", w.angular_speed_rad_s)
+      .Set("forward_speed_m_s", (1 - w.slip) * w.angular_speed_rad_s * w.radius_m)
+      .Set("axle_z_m", w.axle_z_m);
+  run.trajectory = RunTrajectory(body.body, *m.law, w, m.options);
+  run.wheel = w;
+  const ForceResult mean = MeanForces(run.trajectory);
+  info.Set("drawbar_pull_N", mean.force_N.x()).Set("driving_torque_N_m", -mean.torque_N_m.y());
+  return run;
+}
+
+Vec3 IntrusionDirection(double gamma_deg, const Vec3* direction, const std::string& direction_text) {
+  if (std::isnan(gamma_deg) == (direction == nullptr))
+    throw Error("give exactly one of --gamma-deg G (direction (cos G, 0, -sin G)) or --direction X,Y,Z");
+  if (!std::isnan(gamma_deg)) {
+    RequireInRange(gamma_deg, -180.0, 180.0, "--gamma-deg");
+    return Vec3(std::cos(gamma_deg * kDeg), 0.0, -std::sin(gamma_deg * kDeg));
+  }
+  if (!(direction->norm() > 0)) throw Error("--direction " + direction_text + ": must not be zero");
+  return direction->normalized();
+}
+
+void RequireSubmerged(const Trajectory& t, const EvaluateOptions& options) {
+  bool any = false;
+  for (const auto& s : t.samples) any = any || s.forces.submerged_area_m2 > 0;
+  if (!any)
+    throw Error("the body is above the free surface (z = " + FormatNumber(options.surface_z_m) +
+                " m) at every step of the trajectory");
 }
 
 AlphaMapFit FitAlphaMap(const Table& t, const AlphaFitOptions& o, const std::string& table_name,

@@ -22,6 +22,7 @@
 #include "grft/rft3d/alpha_fit.hpp"
 #include "grft/rft3d/body.hpp"
 #include "grft/rft3d/law.hpp"
+#include "grft/rft3d/motion.hpp"
 #include "grft/rft3d/rft3d.hpp"
 
 namespace grft::rft3d {
@@ -121,6 +122,53 @@ MediumSetup MakeMedium(const MediumSpec& spec, const EvaluateOptions& evaluate);
 /// submerged area: a pose given wrong, not a zero force).
 ForceResult EvaluateSubmergedForces(const Body& body, const ElementLaw& law, const Pose& pose,
                                     const Twist& twist, const EvaluateOptions& options);
+
+// ---- trajectories (grft rft3d wheel | leg | intrude) ----------------------
+
+/// The motions with the command's numbers of steps (360 per wheel
+/// revolution, 181 leg angles, 101 intrusion samples).
+WheelRolling DefaultWheelRolling();
+LegRotation DefaultLegRotation();
+LinearIntrusion DefaultLinearIntrusion();
+
+/// What a rolling wheel needs besides WheelRolling's slip, speed and steps:
+/// exactly one of the rim's sinkage below the surface or the load it
+/// carries (its sinkage then solved, averaged over `phases` rotation angles
+/// per grouser pitch); duration NaN: one revolution.
+struct WheelInputs {
+  double sinkage_m = std::numeric_limits<double>::quiet_NaN();
+  double load_N = std::numeric_limits<double>::quiet_NaN();
+  double duration_s = std::numeric_limits<double>::quiet_NaN();
+  int phases = 16;
+};
+
+/// The checks made before a body is built: a body, its rim radius, and
+/// exactly one of sinkage and load. @throws grft::Error naming the flag.
+void CheckWheelInputs(const BodySpec& body, const WheelInputs& in);
+
+struct TrajectoryRun {
+  Trajectory trajectory;
+  /// wheel: load_N (with a load), sinkage_m, sinkage_converged, slip,
+  /// angular_speed_rad_s, forward_speed_m_s, axle_z_m, drawbar_pull_N,
+  /// driving_torque_N_m.
+  Record info;
+  WheelRolling wheel;  ///< the wheel as rolled (radius, duration, axle height resolved)
+};
+
+/// The wheel rolling (radius from the body spec), its axle at the given
+/// sinkage or at the one carrying the load. @throws grft::Error for invalid
+/// motion, and (RequireSubmerged) for a wheel never in the grains.
+TrajectoryRun RollWheel(const BodySetup& body, const MediumSetup& medium, const BodySpec& spec, WheelRolling wheel,
+                        const WheelInputs& in);
+
+/// The direction of a linear intrusion: (cos γ, 0, −sin γ) from γ in
+/// [−180°, 180°] (NaN: not given), or `direction` normalised (nullptr: not
+/// given; `direction_text` names it in errors). @throws grft::Error unless
+/// exactly one is given, or for a zero direction.
+Vec3 IntrusionDirection(double gamma_deg, const Vec3* direction, const std::string& direction_text);
+
+/// Refuses a trajectory during which the body is never below the surface.
+void RequireSubmerged(const Trajectory& t, const EvaluateOptions& options);
 
 /// The fit of `grft rft3d fit`: Li's form with `options`, the generic shape
 /// scaled (same covariance scaling) for comparison, and the set to write

@@ -16,10 +16,12 @@ Error.__module__ = "grft"
 ParameterSet.__module__ = "grft"
 
 from ._laws import (  # noqa: F401,E402
-    fit, lift, propagate, read_drag_table, rft3d_fit, rft3d_force, wedge_sweep, write_drag_table)
+    fit, lift, propagate, read_drag_table, rft3d_fit, rft3d_force, rft3d_intrude, rft3d_leg, rft3d_sink, rft3d_wheel,
+    wedge_sweep, write_drag_table)
 
 __all__ = ["Error", "ParameterSet", "li2013_alpha", "fit", "read_drag_table", "write_drag_table", "propagate",
-           "lift", "wedge_sweep", "rft3d_force", "rft3d_fit"]
+           "lift", "wedge_sweep", "rft3d_force", "rft3d_fit", "rft3d_wheel", "rft3d_leg", "rft3d_intrude",
+           "rft3d_sink"]
 
 
 def li2013_alpha(beta_rad, gamma_rad):

@@ -9,7 +9,7 @@ checked in C++ (shape, dtype, finiteness, ranges, unknown keywords)."""
 import os
 
 from . import _grft
-from ._api import wrap
+from ._api import _default, wrap
 from ._grft import Error, ParameterSet
 
 _DRAG_COLUMNS = ("psi_deg", "F_perp_N", "F_par_N", "F_perp_std_N", "F_par_std_N")
@@ -69,15 +69,8 @@ def _call_text(name, kw):
 
 def _nan_keys(cfields):
     """Declared numbers whose default is NaN, meaning 'not given' (depth_m,
-    the body's sizes, ...): shown as None, and None passed for them is
-    dropped so the library's own default applies."""
+    the body's sizes, ...): shown as None (and None is dropped, _signed)."""
     return {f[0] for f in cfields if f[1] == "number" and f[2] == "nan"}
-
-
-def _drop_none(kw, keys):
-    for k in [k for k in kw if k in keys and kw[k] is None]:
-        del kw[k]
-    return kw
 
 
 def _fields(cfields, extra, first=()):
@@ -87,6 +80,17 @@ def _fields(cfields, extra, first=()):
                for f in cfields]
     head = [f for name in first for f in cfields if f[0] == name]
     return head + list(extra) + [f for f in cfields if f[0] not in first]
+
+
+def _signed(impl, name, positional, rows, doc, kind):
+    """wrap() (a real signature from the rows) around impl, where None for a
+    keyword whose default is None means 'not given' and is dropped."""
+    none = {r[0] for r in rows if _default(r[1], r[2]) is None}
+
+    def call(*args, **kw):
+        return impl(*args, **{k: v for k, v in kw.items() if v is not None or k not in none})
+
+    return wrap(call, name, positional, rows, doc, kind=kind)
 
 
 def _row(key, doc, typ="optional number", default="none", allowed=""):
@@ -127,7 +131,7 @@ def _fit_impl(**kw):
     return _grft._fit(**kw)
 
 
-fit = wrap(
+fit = _signed(
     _fit_impl, "fit", [],
     _fields(_grft._fit_fields(), [
         _row("psi_deg", "angles between the intruder's axis and its velocity [deg], 1-D"),
@@ -186,7 +190,7 @@ def _propagate_impl(set, **kw):
     return _grft._propagate(set, **kw)
 
 
-propagate = wrap(
+propagate = _signed(
     _propagate_impl, "propagate", ["set"], _grft._propagate_fields(),
     """The standard error of the wave efficiency eta and of the speed per cycle
 from a parameter set's [covariance] (e.g. written by grft.fit), as `grft
@@ -211,12 +215,7 @@ def _lift_law_args(kw):
             kw[k] = _table_arg(kw[k], names, k)
 
 
-_LIFT_NAN = _nan_keys(_grft._lift_fields())
-_RFT3D_NAN = _nan_keys(_grft._rft3d_force_fields())
-
-
 def _lift_impl(**kw):
-    _drop_none(kw, _LIFT_NAN)
     kw.setdefault("shape", "cylinder")
     if isinstance(kw["shape"], os.PathLike):
         kw["shape"] = os.fspath(kw["shape"])
@@ -234,7 +233,7 @@ _LAW_ROWS = [
     _row("fit_gamma", "with fit_wedge: fit gamma too", "boolean", "false"),
 ]
 
-lift = wrap(
+lift = _signed(
     _lift_impl, "lift", [],
     _fields(_grft._lift_fields(), [
         _row("shape", "cross-section: cylinder | square | half-cylinder-flat-down | half-cylinder-flat-up | "
@@ -253,12 +252,11 @@ and the options used. --no-depth-correction is depth_correction=False.""",
 
 
 def _sweep_impl(alpha_deg, **kw):
-    _drop_none(kw, _LIFT_NAN)
     _lift_law_args(kw)
     return _grft._wedge_sweep(alpha_deg=alpha_deg, **kw)
 
 
-wedge_sweep = wrap(
+wedge_sweep = _signed(
     _sweep_impl, "wedge_sweep", ["alpha_deg"],
     _fields(_grft._lift_fields(), [
         _row("size_m", "the wedges' height H [m] (required)"),
@@ -281,12 +279,11 @@ def _paths(kw, keys):
 
 
 def _rft3d_force_impl(**kw):
-    _drop_none(kw, _RFT3D_NAN)
     _paths(kw, ("mesh", "medium", "plate_stress"))
     return _grft._rft3d_force(**kw)
 
 
-rft3d_force = wrap(
+rft3d_force = _signed(
     _rft3d_force_impl, "rft3d_force", [],
     _fields(_grft._rft3d_force_fields(), [], first=("body",)),
     """The force and torque (about the body's reference point, world frame) of
@@ -301,6 +298,58 @@ twist; with keep_elements=True also elements (per-element arrays).""",
     kind="Rft3dForceResult")
 
 
+def _trajectory(cname, name, doc, kind):
+    cfunc = getattr(_grft, "_" + cname)
+    cfields = getattr(_grft, "_" + cname + "_fields")()
+
+    def impl(**kw):
+        _paths(kw, ("mesh", "medium", "plate_stress"))
+        return cfunc(**kw)
+
+    return _signed(impl, name, [], _fields(cfields, [], first=("body",)), doc, kind)
+
+
+_TRAJECTORY_DOC = """
+Returns a {kind}: the command's --json fields (motion, steps, mean, first,
+last: force_N, torque_N_m, active_elements, active_area_m2,
+submerged_area_m2; body, medium{extra}) and its --csv columns as arrays:
+time_s, angle_deg, position_m (n x 3), force_N (n x 3), torque_N_m (n x 3,
+about the body's reference point), active_elements."""
+
+rft3d_wheel = _trajectory(
+    "rft3d_wheel", "rft3d_wheel",
+    """A wheel rolling with slip through the 3D RFT, as `grft rft3d wheel
+--json`: body= wheel (or a mesh) with radius_m (the rim radius of the
+slip), at sinkage_m below the surface or carrying load_N (its sinkage
+solved), for one revolution unless duration_s is given.""" + _TRAJECTORY_DOC.format(
+        kind="TrajectoryResult", extra="; slip, forward_speed_m_s, axle_z_m, sinkage_m, drawbar_pull_N, "
+                                       "driving_torque_N_m"),
+    "TrajectoryResult")
+
+rft3d_leg = _trajectory(
+    "rft3d_leg", "rft3d_leg",
+    """A leg rotating about its hip (the C-leg of Li 2013), as `grft rft3d leg
+--json`: the body turns by sweep_deg about +y through hip_m from start_deg,
+at angular_speed_rad_s, the hip moving at hip_velocity_m_s.""" + _TRAJECTORY_DOC.format(
+        kind="TrajectoryResult", extra=""),
+    "TrajectoryResult")
+
+rft3d_intrude = _trajectory(
+    "rft3d_intrude", "rft3d_intrude",
+    """A body translating along a line (a plate intruding at angle gamma), as
+`grft rft3d intrude --json`: from start_m at orientation_deg, distance_m
+along (cos gamma, 0, -sin gamma) or along direction.""" + _TRAJECTORY_DOC.format(
+        kind="TrajectoryResult", extra=""),
+    "TrajectoryResult")
+
+rft3d_sink = _trajectory(
+    "rft3d_sink", "rft3d_sink",
+    """The depth at which a body pushed straight down carries load_N, as `grft
+rft3d sink --json`: sinkage_m (of its lowest point below the surface),
+reference_z_m, converged, evaluations and the forces at equilibrium.""",
+    "SinkResult")
+
+
 def _rft3d_fit_impl(**kw):
     _refuse_internal("rft3d_fit", kw)
     call = _call_text("grft.rft3d_fit", kw)
@@ -311,7 +360,7 @@ def _rft3d_fit_impl(**kw):
     return _grft._rft3d_fit(**kw)
 
 
-rft3d_fit = wrap(
+rft3d_fit = _signed(
     _rft3d_fit_impl, "rft3d_fit", [],
     _fields(_grft._rft3d_fit_fields(), [
         _row("table", "the alpha map: a CSV path or a dict (or DataFrame) of arrays beta_deg, gamma_deg, "
