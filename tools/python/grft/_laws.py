@@ -90,7 +90,9 @@ def _signed(impl, name, positional, rows, doc, kind):
     def call(*args, **kw):
         return impl(*args, **{k: v for k, v in kw.items() if v is not None or k not in none})
 
-    return wrap(call, name, positional, rows, doc, kind=kind)
+    f = wrap(call, name, positional, rows, doc, kind=kind)
+    f.__module__ = "grft"
+    return f
 
 
 def _row(key, doc, typ="optional number", default="none", allowed=""):
