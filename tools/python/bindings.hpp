@@ -9,4 +9,6 @@ void BindAll(pybind11::module_& m);
 void BindLift(pybind11::module_& m);
 void BindRft(pybind11::module_& m);
 void BindDem(pybind11::module_& m);
+void BindFit(pybind11::module_& m);
+void BindRft3d(pybind11::module_& m);
 }  // namespace grft::py
