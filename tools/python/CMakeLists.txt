@@ -11,13 +11,18 @@ set_target_properties(grft_python PROPERTIES OUTPUT_NAME _grft
                       LIBRARY_OUTPUT_DIRECTORY ${GRFT_PY_DIR})
 target_include_directories(grft_python PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(grft_python PRIVATE grft::grft grft_warnings)
-# The pure-Python part, copied next to the extension at build time.
+# The pure-Python part, copied next to the extension whenever a file changes.
 file(GLOB GRFT_PY_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/grft/*.py)
+set(GRFT_PY_COPIES)
 foreach(f ${GRFT_PY_FILES})
   get_filename_component(name ${f} NAME)
-  add_custom_command(TARGET grft_python POST_BUILD
-    COMMAND ${CMAKE_COMMAND} -E copy_if_different ${f} ${GRFT_PY_DIR}/${name})
+  add_custom_command(OUTPUT ${GRFT_PY_DIR}/${name}
+    COMMAND ${CMAKE_COMMAND} -E copy_if_different ${f} ${GRFT_PY_DIR}/${name}
+    DEPENDS ${f} VERBATIM)
+  list(APPEND GRFT_PY_COPIES ${GRFT_PY_DIR}/${name})
 endforeach()
+add_custom_target(grft_python_files ALL DEPENDS ${GRFT_PY_COPIES})
+add_dependencies(grft_python grft_python_files)
 # Install: <prefix>/lib/python3/dist-packages on Debian (the interpreter's
 # platlib relative to its prefix), or GRFT_PYTHON_INSTALL_DIR.
 if(NOT GRFT_PYTHON_INSTALL_DIR)

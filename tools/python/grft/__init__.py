@@ -63,3 +63,38 @@ points in `tracked` ({fraction of L: (x_m, y_m)}).""",
     kind="Swim")
 
 __all__ += ["predict", "sweep", "swim"]
+
+
+def _dem_run(scene, set=None, series=None, progress=None, **options):
+    return _grft._dem_run(scene, set, series, progress, **options)
+
+
+dem_run = _api.wrap(
+    _dem_run, "dem_run", ["scene", "set", "series", "progress"], _grft._fields_dem_run(),
+    """Runs a DEM experiment scene (data/scenes/*.toml; grft dem run SCENE.toml):
+`set` overrides swept parameters ({"psi_deg": 30}), `series` writes the force
+time series (CSV), `progress(done, total)` is called as the run goes. The
+GIL is released; Ctrl-C raises KeyboardInterrupt and writes nothing.
+Returns the fields of `grft dem run SCENE --json` with the series as arrays.""",
+    kind="DemRun")
+
+
+def dem_bed_info(path):
+    """N, volume fraction, height and kinetic energy of a bed or checkpoint
+    file (grft dem info)."""
+    return _api.Result(_grft._dem_bed_info(path), "BedInfo")
+
+
+def read_table(path):
+    """A grft CSV table: Result with `columns` ({name: NumPy array}),
+    `metadata` ({key: text}) and `rows`. Errors name the file and line."""
+    return _api.Result(_grft._read_table(path), "Table")
+
+
+def write_table(path, columns, metadata=None):
+    """Writes {name: 1-D array} (equal lengths, finite numbers) and optional
+    {key: text} metadata as a grft CSV table, whole or not at all."""
+    _grft._write_table(path, dict(columns), metadata)
+
+
+__all__ += ["dem_run", "dem_bed_info", "read_table", "write_table"]
