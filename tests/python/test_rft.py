@@ -144,3 +144,40 @@ def test_sweeps_release_the_gil_and_overlap():
     (a0, b0), (a1, b1) = spans
     overlap = min(b0, b1) - max(a0, a1)
     assert overlap > 0.3 * one, (overlap, one)
+
+
+@pytest.mark.parametrize("kw, args", [
+    (dict(vars="amplitude_ratio", bounds="amplitude_ratio=0.05:0.6"),
+     ["--vars", "amplitude_ratio", "--bounds", "amplitude_ratio=0.05:0.6"]),
+    (dict(vars="amplitude_ratio", head="flat", objective="efficiency", max_evaluations=40,
+          local_max_evaluations=60),
+     ["--vars", "amplitude_ratio", "--head", "flat", "--objective", "efficiency", "--max-evaluations", "40",
+      "--local-max-evaluations", "60"]),
+    (dict(vars="amplitude_ratio", model="time-resolved", max_evaluations=8, local_max_evaluations=8,
+          steps_per_cycle=20, elements=20, global_="crs2", seed=3),
+     ["--vars", "amplitude_ratio", "--model", "time-resolved", "--max-evaluations", "8",
+      "--local-max-evaluations", "8", "--steps-per-cycle", "20", "--elements", "20", "--global", "crs2",
+      "--seed", "3"]),
+])
+def test_optimize_matches_the_command_bitwise(kw, args):
+    j = grft_json("optimize", "--law", LP, *args)
+    r = grft.optimize(LP, **kw)
+    assert r.variables == j["variables"]
+    assert r.objective_value == j["objective_value"]
+    assert r.evaluations == j["evaluations"]
+    for k, v in j["metrics"].items():
+        assert r.metrics[k] == v or (v is None and np.isnan(r.metrics[k])), k
+
+
+def test_optimize_constraints_and_errors():
+    r = grft.optimize(LP, vars="amplitude_ratio", model="time-resolved", max_evaluations=8, local_max_evaluations=8,
+                      steps_per_cycle=20, elements=20, constraints={"max_lateral_excursion_m": 0.02})
+    assert r.constraints[0]["name"] == "max_lateral_excursion_m" and r.constraints[0]["limit"] == 0.02
+    with pytest.raises(grft.Error, match="vars = 'speed': allowed: amplitude_ratio"):
+        grft.optimize(LP, vars="speed")
+    with pytest.raises(grft.Error, match="constraint = 'max_speed': allowed"):
+        grft.optimize(LP, constraints={"max_speed": 1})
+    with pytest.raises(TypeError, match="did you mean 'objective'"):
+        grft.optimize(LP, objectve="speed")
+    with pytest.raises(TypeError, match="joint_amplitude_deg"):
+        grft.optimize(LP, joint_amplitude_deg=30)

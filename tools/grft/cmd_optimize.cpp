@@ -16,6 +16,7 @@
 #include "grft/core/units.hpp"
 #include "grft/forcelaw/parameter_set.hpp"
 #include "grft/optimize/gait.hpp"
+#include "grft/optimize/request.hpp"
 #include "plot.hpp"
 #include "schema_cli.hpp"
 
@@ -24,81 +25,18 @@ namespace grft::cli {
 namespace {
 namespace opt = grft::optimize;
 
-// The --constraint names: the SI kinds in the CLI's units (degrees for the
-// joint angle).
-inline constexpr EnumTable<opt::ConstraintKind, 4> kCliConstraintNames{
-    {{{opt::ConstraintKind::MAX_JOINT_ANGLE, "max_joint_angle_deg"},
-      {opt::ConstraintKind::MAX_RMS_TORQUE, "max_rms_torque_Nm"},
-      {opt::ConstraintKind::MAX_PEAK_TORQUE, "max_peak_torque_Nm"},
-      {opt::ConstraintKind::MAX_LATERAL_EXCURSION, "max_lateral_excursion_m"}}}};
-
-void DefaultBounds(opt::Variable v, kinematics::BodyKind body, int robot_elements, double* lo,
-                   double* hi);
-
-// "amplitude_ratio=0.05:0.6, periods=0.5:2, ..." from DefaultBounds.
-const std::string& DefaultBoundsText() {
-  static const std::string text = [] {
-    std::string t;
-    for (const auto& row : opt::kVariableNames.rows) {
-      double lo = 0, hi = 0;
-      DefaultBounds(row.value, kinematics::BodyKind::SINUSOID, 49, &lo, &hi);
-      t += (t.empty() ? "" : ", ") + std::string(row.name) + "=" + FormatNumber(lo) + ":" + FormatNumber(hi);
-    }
-    double lo = 0, hi = 0;
-    DefaultBounds(opt::Variable::SEGMENTS, kinematics::BodyKind::ROBOT_EQ32, 49, &lo, &hi);
-    return "NAME=LO:HI,... (defaults " + t + "; robot segments=" + FormatNumber(lo) + ":" +
-           FormatNumber(hi) + ")";
-  }();
-  return text;
-}
-
-const std::string& VarsDoc() {
-  static const std::string text =
-      "decision variables, comma-separated: " + EnumAllowed<opt::Variable>() + " (beta0 in rad)";
-  return text;
-}
-
 struct OptimizeFlags {
   std::string law;
-  opt::Objective objective = opt::Objective::SPEED;
-  std::string vars = "amplitude_ratio";
-  std::string bounds;
-  std::vector<std::string> constraints;  // --constraint, repeatable (not a declared field)
-  opt::Model model = opt::Model::CYCLE_AVERAGED;
-  rft::SwimmerOptions swimmer;
-  rft::TimeResolvedSettings body;
-  opt::GlobalAlgorithm global = opt::GlobalAlgorithm::DIRECT_L;
-  opt::LocalAlgorithm local = opt::LocalAlgorithm::AUTO;
-  std::optional<double> max_evaluations;
-  int local_max_evaluations = 300;
-  std::uint64_t seed = 1;
+  opt::GaitRequest request;  // constraints: --constraint, repeatable (bound by hand)
   bool json = false;
   std::string plot;
   std::string plot_grid = "";
   std::string landscape_csv;
 
-  OptimizeFlags() {
-    // An optimization runs the time-resolved model hundreds of times: fewer
-    // force points and steps than grft swim (docs/cli.md, "Swimmer flags").
-    body.elements = 40;
-    body.steps_per_cycle = 40;
-  }
-
   template <class Archive>
   void Describe(Archive& a) {
     a.Visit("law", law, kLawSpec);
-    a.Visit("objective", objective, schema::Doc("what to optimize"));
-    a.Visit("vars", vars, schema::Doc(VarsDoc()));
-    a.Visit("bounds", bounds, schema::Doc(DefaultBoundsText()));
-    a.Visit("model", model, schema::Doc("RFT model"));
-    swimmer.Describe(a);
-    body.Describe(a);
-    a.Visit("global", global, schema::Doc("global phase (NLopt)"));
-    a.Visit("local", local, schema::Doc("local polish (NLopt; auto: BOBYQA, COBYLA with constraints)"));
-    a.Visit("max_evaluations", max_evaluations,
-            schema::Doc("global evaluation budget").Range(1, 1e7).DefaultDoc("60 per variable"));
-    a.Visit("local_max_evaluations", local_max_evaluations, schema::Doc("local budget").Range(1, 1e7));
-    a.Visit("seed", seed, schema::Doc("seed for crs2/mlsl"));
+    request.Describe(a);
   }
 };
 
@@ -110,59 +48,11 @@ double ParseNumber(const std::string& s, const std::string& what) {
   return v;
 }
 
-std::vector<std::string> Split(const std::string& s, char sep) {
-  std::vector<std::string> out;
-  std::stringstream ss(s);
-  std::string item;
-  while (std::getline(ss, item, sep))
-    if (!item.empty()) out.push_back(item);
-  return out;
-}
-
-// Default search ranges per variable.
-void DefaultBounds(opt::Variable v, kinematics::BodyKind body, int robot_elements, double* lo,
-                   double* hi) {
-  switch (v) {
-    case opt::Variable::AMPLITUDE_RATIO: *lo = 0.05; *hi = 0.6; return;
-    case opt::Variable::PERIODS: *lo = 0.5; *hi = 2.0; return;
-    case opt::Variable::BETA0: *lo = 0.05; *hi = 1.0; return;
-    case opt::Variable::SEGMENTS:
-      *lo = body == kinematics::BodyKind::ROBOT_EQ32 ? 1 : 2;
-      *hi = body == kinematics::BodyKind::ROBOT_EQ32 ? std::min(24, robot_elements - 1) : 16;
-      return;
-    case opt::Variable::HEAD_SCALE: *lo = 0.0; *hi = 1.0; return;
-  }
-}
-
-struct CliConstraint {
-  std::string flag_name;  // as given, with its unit
-  double flag_value;
-  opt::GaitConstraint c;
-};
-
-CliConstraint ParseConstraint(const std::string& spec) {
-  const auto eq = spec.find('=');
-  if (eq == std::string::npos)
-    throw Error("--constraint '" + spec + "': expected NAME=VALUE, e.g. max_joint_angle_deg=60");
-  const std::string name = spec.substr(0, eq);
-  const double v = ParseNumber(spec.substr(eq + 1), "--constraint " + name);
-  CliConstraint c{name, v, {kCliConstraintNames.Parse(name, "--constraint"), v}};
-  if (c.c.kind == opt::ConstraintKind::MAX_JOINT_ANGLE) c.c.limit = v * kPi / 180;
-  if (!(v > 0))
-    throw Error("--constraint " + name + "=" + FormatNumber(v) +
-                " is infeasible: the limit must be > 0");
-  return c;
-}
-
 std::string Fmt(double v, int precision = 6) {
   std::ostringstream os;
   os.precision(precision);
   os << v;
   return os.str();
-}
-
-double ToCliUnits(const CliConstraint& c, double si) {
-  return c.c.kind == opt::ConstraintKind::MAX_JOINT_ANGLE ? RadToDeg(si) : si;
 }
 
 void PlotLandscape(const std::string& path, const std::string& csv, const std::string& title,
@@ -229,11 +119,10 @@ void RunOptimize(const OptimizeFlags& f) {
   // Validate everything before computing.
   if (!f.plot.empty()) CheckPlotPath(f.plot);
   int nq = 0, nxi = 0;
-  opt::GaitProblem p;
-  p.model = f.model;
+  const opt::Model model_kind = f.request.model;
   if (f.plot_grid.empty()) {
-    nq = p.model == opt::Model::TIME_RESOLVED ? 23 : 56;
-    nxi = p.model == opt::Model::TIME_RESOLVED ? 16 : 31;
+    nq = model_kind == opt::Model::TIME_RESOLVED ? 23 : 56;
+    nxi = model_kind == opt::Model::TIME_RESOLVED ? 16 : 31;
   } else {
     const auto x = f.plot_grid.find('x');
     if (x == std::string::npos) throw Error("--plot-grid " + f.plot_grid + ": expected NQxNXI, e.g. 25x16");
@@ -242,54 +131,12 @@ void RunOptimize(const OptimizeFlags& f) {
     if (nq < 2 || nq > 1000 || nxi < 2 || nxi > 1000)
       throw Error("--plot-grid " + f.plot_grid + ": each count must be in [2, 1000]");
   }
-  p.objective = f.objective;
-  const auto names = Split(f.vars, ',');
-  if (names.empty()) throw Error("--vars: give at least one of " + EnumAllowed<opt::Variable>());
-  std::map<std::string, std::pair<double, double>> given;
-  for (const std::string& item : Split(f.bounds, ',')) {
-    const auto eq = item.find('='), colon = item.find(':');
-    if (eq == std::string::npos || colon == std::string::npos || colon < eq)
-      throw Error("--bounds '" + item + "': expected NAME=LO:HI, e.g. amplitude_ratio=0.05:0.6");
-    const std::string name = item.substr(0, eq);
-    ParseEnum<opt::Variable>(name, "--bounds");  // names the allowed values
-    given[name] = {ParseNumber(item.substr(eq + 1, colon - eq - 1), "--bounds " + name),
-                   ParseNumber(item.substr(colon + 1), "--bounds " + name)};
-  }
-  for (const std::string& n : names) {
-    opt::VariableBound b;
-    b.variable = ParseEnum<opt::Variable>(n, "--vars");
-    DefaultBounds(b.variable, f.body.body, f.body.robot_elements, &b.lower, &b.upper);
-    if (auto it = given.find(n); it != given.end()) {
-      b.lower = it->second.first;
-      b.upper = it->second.second;
-      given.erase(it);
-    }
-    p.variables.push_back(b);
-  }
-  if (!given.empty())
-    throw Error("--bounds " + given.begin()->first + ": not among --vars " + f.vars);
-  std::vector<CliConstraint> cons;
-  for (const std::string& spec : f.constraints)
-    for (const std::string& item : Split(spec, ',')) {
-      cons.push_back(ParseConstraint(item));
-      p.constraints.push_back(cons.back().c);
-    }
-  if (f.max_evaluations && *f.max_evaluations != std::floor(*f.max_evaluations))
-    throw Error("--max-evaluations = " + FormatNumber(*f.max_evaluations) + " is not an integer");
   const forcelaw::ParameterSet set = forcelaw::LoadParameterSet(f.law);
-  CheckHeadCap(f.swimmer.head, set, f.law);
-  opt::SetSwimmer(f.swimmer, f.body, set.body, &p);
-  std::string err;
-  if (!p.IsValid(&err)) throw Error(err);
-  opt::Options o;
-  o.global_algorithm = f.global;
-  o.local_algorithm = f.local;
-  o.global_max_evaluations = f.max_evaluations ? static_cast<int>(*f.max_evaluations)
-                                               : static_cast<int>(60 * p.variables.size());
-  o.local_max_evaluations = f.local_max_evaluations;
-  if (p.model == opt::Model::TIME_RESOLVED) o.local_xtol = 1e-5;
-  o.seed = f.seed;
-  if (!o.IsValid(&err)) throw Error(err);
+  CheckHeadCap(f.request.swimmer.head, set, f.law);
+  const opt::PreparedGait prepared = opt::PrepareGait(f.request, set, "--");
+  const opt::GaitProblem& p = prepared.problem;
+  const opt::Options& o = prepared.options;
+  const std::vector<opt::RequestedConstraint>& cons = prepared.constraints;
   const std::string model(EnumName(p.model)), objective(EnumName(p.objective)),
       head(EnumName(p.head)), body(EnumName(p.body));
 
@@ -304,7 +151,7 @@ void RunOptimize(const OptimizeFlags& f) {
       if (p.body != kinematics::BodyKind::SINUSOID) t << " N = " << r.optimum.segments;
     }
     t << ", head " << head << ": " << objective;
-    for (const auto& c : cons) t << ", " << c.flag_name << " <= " << Fmt(c.flag_value);
+    for (const auto& c : cons) t << ", " << c.name << " <= " << Fmt(c.limit);
     PlotLandscape(f.plot, f.landscape_csv, t.str(), set.law, p, r, nq, nxi);
   }
   const std::string qty = opt::ObjectiveQuantity(p.objective);
@@ -354,12 +201,12 @@ void RunOptimize(const OptimizeFlags& f) {
     nlohmann::json cj = nlohmann::json::array(), active = nlohmann::json::array();
     for (std::size_t i = 0; i < cons.size(); ++i) {
       const opt::ConstraintReport& c = res.constraints[i];
-      cj.push_back({{"name", cons[i].flag_name},
-                    {"limit", cons[i].flag_value},
-                    {"value", JsonNumber(ToCliUnits(cons[i], c.value))},
+      cj.push_back({{"name", cons[i].name},
+                    {"limit", cons[i].limit},
+                    {"value", JsonNumber(cons[i].ToRequestUnits(c.value))},
                     {"active", c.active},
                     {"satisfied", c.satisfied}});
-      if (c.active) active.push_back(cons[i].flag_name);
+      if (c.active) active.push_back(cons[i].name);
     }
     j["constraints"] = cj;
     j["active_constraints"] = active;
@@ -390,12 +237,12 @@ void RunOptimize(const OptimizeFlags& f) {
     j["segment_trials"] = trials;
     if (!f.plot.empty()) j["plot"] = f.plot;
     OptimizeFlags used = f;
-    used.swimmer = f.swimmer.Resolved(set.body);
-    if (p.body != kinematics::BodyKind::SINUSOID) used.body.segments = p.fixed.segments;
-    used.max_evaluations = o.global_max_evaluations;
+    used.request.swimmer = f.request.swimmer.Resolved(set.body);
+    if (p.body != kinematics::BodyKind::SINUSOID) used.request.body.segments = p.fixed.segments;
+    used.request.max_evaluations = o.global_max_evaluations;
     j["options"] = schema::ToJson(used);
     j["options"].erase("joint_amplitude_deg");  // not a flag here
-    j["options"]["constraint"] = f.constraints;
+    j["options"]["constraint"] = f.request.constraints;
     std::cout << j.dump(2) << "\n";
   } else {
     std::ostringstream os;
@@ -420,8 +267,8 @@ void RunOptimize(const OptimizeFlags& f) {
          << " deg\n";
     for (std::size_t i = 0; i < cons.size(); ++i) {
       const opt::ConstraintReport& c = res.constraints[i];
-      os << "constraint           " << cons[i].flag_name << " <= " << Fmt(cons[i].flag_value)
-         << ": " << Fmt(ToCliUnits(cons[i], c.value)) << (c.active ? " (active)" : " (inactive)")
+      os << "constraint           " << cons[i].name << " <= " << Fmt(cons[i].limit)
+         << ": " << Fmt(cons[i].ToRequestUnits(c.value)) << (c.active ? " (active)" : " (inactive)")
          << (c.satisfied ? "" : " VIOLATED") << "\n";
     }
     os << "status               " << EnumName(res.status) << " (" << res.message << ")\n"
@@ -441,9 +288,9 @@ void AddOptimizeCommand(CLI::App& app) {
   BindSelection sel;
   sel.skip = {"joint_amplitude_deg"};  // the robot's beta0 is a variable here (--vars beta0)
   BindFlags(cmd, *f, sel);
-  cmd->add_option("--constraint", f->constraints,
+  cmd->add_option("--constraint", f->request.constraints,
                   "NAME=LIMIT, repeatable or comma-separated: " +
-                      kCliConstraintNames.Allowed());
+                      opt::kConstraintRequestNames.Allowed());
   cmd->add_flag("--json", f->json, "print JSON instead of a table");
   cmd->add_option("--plot", f->plot, "landscape heat map over A/lambda and xi (FILE.png|svg)");
   cmd->add_option("--landscape-csv", f->landscape_csv,

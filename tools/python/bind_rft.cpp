@@ -14,6 +14,8 @@
 #include "grft/rft/cycle_averaged.hpp"
 #include "grft/rft/swimmer.hpp"
 #include "grft/rft/time_resolved.hpp"
+#include "grft/optimize/gait.hpp"
+#include "grft/optimize/request.hpp"
 #include "py_schema.hpp"
 
 namespace grft::py {
@@ -283,9 +285,114 @@ pyb::dict SwimCall(const pyb::object& law, const pyb::kwargs& kw) {
   return d;
 }
 
+pyb::dict OptimizeCall(const pyb::object& law, const pyb::object& constraints, const pyb::kwargs& kw) {
+  namespace opt = grft::optimize;
+  if (kw.contains("joint_amplitude_deg"))
+    throw pyb::type_error("optimize() got an unexpected keyword argument 'joint_amplitude_deg' (the "
+                          "robot's beta0 is a decision variable here: vars='beta0')");
+  opt::GaitRequest req = ReadAll<opt::GaitRequest>(kw, "optimize");
+  // constraints: {"max_joint_angle_deg": 60, ...} or ["NAME=LIMIT", ...]
+  if (!constraints.is_none()) {
+    if (pyb::isinstance<pyb::dict>(constraints)) {
+      for (const auto& [name, limit] : constraints.cast<pyb::dict>()) {
+        const std::string n = pyb::str(name);
+        req.constraints.push_back(n + "=" + FormatNumber(ToDouble(limit, "constraints['" + n + "']")));
+      }
+    } else if (pyb::isinstance<pyb::str>(constraints)) {
+      req.constraints.push_back(constraints.cast<std::string>());
+    } else {
+      for (const auto& item : pyb::iter(constraints)) {
+        if (!pyb::isinstance<pyb::str>(item)) throw Error("constraints: give a dict {name: limit} or NAME=LIMIT strings");
+        req.constraints.push_back(item.cast<std::string>());
+      }
+    }
+  }
+  const forcelaw::ParameterSet set = LawArgument(law);
+  CheckHead(req.swimmer.head, set);
+  const opt::PreparedGait prepared = opt::PrepareGait(req, set, "");
+  const opt::GaitProblem& p = prepared.problem;
+  opt::GaitResult g;
+  {
+    pyb::gil_scoped_release release;
+    g = opt::OptimizeGait(set.law, p, prepared.options);
+  }
+  const opt::Result& res = g.result;
+  pyb::dict d;
+  d["status"] = std::string(EnumName(res.status));
+  d["message"] = res.message;
+  d["model"] = std::string(EnumName(p.model));
+  d["objective"] = std::string(EnumName(p.objective));
+  d["objective_quantity"] = opt::ObjectiveQuantity(p.objective);
+  d["objective_value"] = res.objective;
+  d["body_length_m"] = p.body_length_m;
+  d["body_height_m"] = p.body_height_m;
+  pyb::dict vars, bounds;
+  for (std::size_t i = 0; i < res.x.size(); ++i) {
+    vars[pyb::str(res.variable_names[i])] = res.x[i];
+    bounds[pyb::str(res.variable_names[i])] = pyb::make_tuple(p.variables[i].lower, p.variables[i].upper);
+  }
+  d["variables"] = vars;
+  d["bounds"] = bounds;
+  pyb::dict gait;
+  gait["amplitude_ratio"] = g.optimum.amplitude_ratio;
+  gait["periods"] = g.optimum.periods;
+  gait["head_scale"] = g.optimum.head_scale;
+  gait["segments"] = g.optimum.segments;
+  gait["beta0_rad"] = g.optimum.beta0_rad;
+  d["gait"] = gait;
+  const opt::GaitMetrics& m = g.metrics;
+  pyb::dict metrics;
+  metrics["speed_per_cycle"] = m.speed_per_cycle;
+  metrics["wave_efficiency"] = m.wave_efficiency;
+  metrics["mean_speed_m_s"] = m.mean_speed_m_s;
+  metrics["actuator_power_W"] = m.actuator_power_W;
+  metrics["cost_of_transport_J_per_m"] = m.cost_of_transport_J_per_m;
+  metrics["speed_per_power_m_per_J"] = m.speed_per_power_m_per_J;
+  metrics["max_joint_angle_deg"] = RadToDeg(m.max_joint_angle_rad);
+  metrics["max_rms_torque_Nm"] = m.max_rms_torque_Nm;
+  metrics["max_peak_torque_Nm"] = m.max_peak_torque_Nm;
+  metrics["max_lateral_excursion_m"] = m.max_lateral_excursion_m;
+  metrics["yaw_amplitude_deg"] = m.yaw_amplitude_deg;
+  metrics["wavelength_m"] = m.wavelength_m;
+  d["metrics"] = metrics;
+  pyb::list cons;
+  for (std::size_t i = 0; i < prepared.constraints.size(); ++i) {
+    const auto& c = res.constraints[i];
+    pyb::dict e;
+    e["name"] = prepared.constraints[i].name;
+    e["limit"] = prepared.constraints[i].limit;
+    e["value"] = prepared.constraints[i].ToRequestUnits(c.value);
+    e["active"] = c.active;
+    e["satisfied"] = c.satisfied;
+    cons.append(e);
+  }
+  d["constraints"] = cons;
+  d["evaluations"] = res.evaluations;
+  d["global_evaluations"] = res.global_evaluations;
+  d["local_evaluations"] = res.local_evaluations;
+  d["failed_evaluations"] = res.failed_evaluations;
+  std::vector<double> path_obj;
+  for (const auto& s : res.path) path_obj.push_back(s.objective);
+  d["path_objective"] = Column(path_obj);
+  opt::GaitRequest used = req;
+  used.swimmer = req.swimmer.Resolved(set.body);
+  used.max_evaluations = prepared.options.global_max_evaluations;
+  pyb::dict options = ToDict(used);
+  options["constraints"] = req.constraints;
+  d["options"] = options;
+  return d;
+}
+
 }  // namespace
 
 void BindRft(pyb::module_& m) {
+  m.def("_optimize", &OptimizeCall, pyb::arg("law"), pyb::arg("constraints") = pyb::none());
+  m.def("_fields_optimize", [] {
+    pyb::list out;
+    for (const auto& f : FieldsOf<grft::optimize::GaitRequest>())
+      if (f.cast<pyb::tuple>()[0].cast<std::string>() != "joint_amplitude_deg") out.append(f);
+    return out;
+  });
   m.def("_predict", &Predict, pyb::arg("law"));
   m.def("_sweep", &Sweep, pyb::arg("law"), pyb::arg("amplitude_ratio"));
   m.def("_swim", &SwimCall, pyb::arg("law"));

@@ -22,11 +22,16 @@ namespace grft::py {
 
 namespace pyb = pybind11;
 
-/// "body_length_m" for section "body", field "length_m".
+/// "body_length_m" for section "body", field "length_m"; a name that is a
+/// Python keyword gets a trailing underscore (the flag --global is global_).
 inline std::string KeywordName(std::string_view prefix, std::string_view field) {
   std::string out = schema::Join(prefix, field);
   for (char& c : out)
     if (c == '.') c = '_';
+  static const char* const kPythonKeywords[] = {"global", "lambda", "class", "from", "import", "in",
+                                                "is", "not", "and", "or", "pass", "def", "return"};
+  for (const char* k : kPythonKeywords)
+    if (out == k) return out + "_";
   return out;
 }
 

@@ -70,7 +70,7 @@ def _dem_run(scene, set=None, series=None, progress=None, **options):
 
 
 dem_run = _api.wrap(
-    _dem_run, "dem_run", ["scene", "set", "series", "progress"], _grft._fields_dem_run(),
+    _dem_run, "dem_run", ["scene", ("set", None), ("series", None), ("progress", None)], _grft._fields_dem_run(),
     """Runs a DEM experiment scene (data/scenes/*.toml; grft dem run SCENE.toml):
 `set` overrides swept parameters ({"psi_deg": 30}), `series` writes the force
 time series (CSV), `progress(done, total)` is called as the run goes. The
@@ -98,3 +98,21 @@ def write_table(path, columns, metadata=None):
 
 
 __all__ += ["dem_run", "dem_bed_info", "read_table", "write_table"]
+
+
+def _optimize(law, constraints=None, **options):
+    return _grft._optimize(law, constraints, **options)
+
+
+optimize = _api.wrap(
+    _optimize, "optimize", ["law", ("constraints", None)], _grft._fields_optimize(),
+    """Gait optimization, NLopt global then local (grft optimize): maximize
+or minimize `objective` over the decision variables `vars` (comma-separated)
+within `bounds` ("NAME=LO:HI,..."), under `constraints` ({name: limit} in the
+names' units, e.g. {"max_joint_angle_deg": 60}). Returns the optimum
+(`variables`, `gait`), its `metrics`, the constraint report and the
+evaluation counts; the same optimization as the command (one library call,
+optimize::PrepareGait).""",
+    kind="Optimization")
+
+__all__ += ["optimize"]

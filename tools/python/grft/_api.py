@@ -55,13 +55,16 @@ class Result:
 
 def wrap(cfunc, name, positional, fields, doc, kind=None, extra=()):
     """A Python function calling cfunc(*args, **kwargs) whose signature lists
-    `positional` names and then every declared keyword (fields: the
+    `positional` names ("name" or ("name", default)) and then every declared keyword (fields: the
     [(keyword, type, default_text, doc, allowed)] of the C++ schema, plus
     `extra` ones written the same way), so help() shows them with their
     defaults; the C++ side checks them (and refuses unknown ones)."""
-    params = [inspect.Parameter(p, inspect.Parameter.POSITIONAL_OR_KEYWORD) for p in positional]
+    params = []
+    for p in positional:  # "name", or ("name", default)
+        name, default = (p, inspect.Parameter.empty) if isinstance(p, str) else p
+        params.append(inspect.Parameter(name, inspect.Parameter.POSITIONAL_OR_KEYWORD, default=default))
     lines = []
-    seen = set(positional)
+    seen = {p if isinstance(p, str) else p[0] for p in positional}
     for key, typ, default, fdoc, allowed in list(fields) + list(extra):
         if key in seen:
             continue
