@@ -181,3 +181,16 @@ def test_optimize_constraints_and_errors():
         grft.optimize(LP, objectve="speed")
     with pytest.raises(TypeError, match="joint_amplitude_deg"):
         grft.optimize(LP, joint_amplitude_deg=30)
+
+
+def test_regions_match_the_command_bitwise():
+    j = grft_json("regions", "--law", LP, "--amplitude-ratio", "0.05:0.5:0.05")
+    q = np.array([p["amplitude_ratio"] for p in j["points"]])
+    r = grft.regions(LP, q)
+    assert list(r.region) == [p["region"] for p in j["points"]]
+    assert list(r.eta_printed) == [p["eta_printed"] for p in j["points"]]
+    assert list(r.eta_best) == [p["eta_best"] for p in j["points"]]
+    assert list(r.eta_numerical) == [p["eta_numerical"] for p in j["points"]]
+    assert r.coefficients == j["coefficients"]
+    with pytest.raises(grft.Error, match="boundary"):
+        grft.regions(LP, q, boundary_12=0.3, boundary_23=0.2)

@@ -11,7 +11,9 @@
 #include "grft/core/units.hpp"
 #include "grft/forcelaw/parameter_set.hpp"
 #include "grft/kinematics/body_shape.hpp"
+#include "grft/rft/analytic_regions.hpp"
 #include "grft/rft/cycle_averaged.hpp"
+#include "grft/rft/stress_solve.hpp"
 #include "grft/rft/swimmer.hpp"
 #include "grft/rft/time_resolved.hpp"
 #include "grft/optimize/gait.hpp"
@@ -383,9 +385,104 @@ pyb::dict OptimizeCall(const pyb::object& law, const pyb::object& constraints, c
   return d;
 }
 
+/// grft.regions keywords (grft regions' flags but the range).
+struct RegionsKw {
+  rft::RegionSplit split = rft::RegionSplit::MEAN_PSI;
+  double boundary_12 = 0.05;
+  double boundary_23 = 0.15;
+  double psi_12_deg = 60;
+  double psi_23_deg = 20;
+  template <class A>
+  void Describe(A& a) {
+    a.Visit("split", split,
+            schema::Doc("region split: mean-psi (A/lambda boundaries -> psi by the mean |psi| of "
+                        "the solution) | fixed-psi (psi boundaries -> A/lambda) | fixed-both"));
+    a.Visit("boundary_12", boundary_12, schema::Doc("region 1|2 boundary in A/lambda"));
+    a.Visit("boundary_23", boundary_23, schema::Doc("region 2|3 boundary in A/lambda"));
+    a.Visit("psi_12_deg", psi_12_deg, schema::Doc("region 1|2 boundary in psi, deg"));
+    a.Visit("psi_23_deg", psi_23_deg, schema::Doc("region 2|3 boundary in psi, deg"));
+  }
+};
+
+pyb::dict Regions(const pyb::object& law, const pyb::object& ratios_arg, const pyb::kwargs& kw) {
+  const RegionsKw k = ReadAll<RegionsKw>(kw, "regions");
+  pyb::array a = pyb::array::ensure(ratios_arg);
+  if (!a || a.ndim() != 1 || (a.dtype().kind() != 'f' && a.dtype().kind() != 'i'))
+    throw Error("amplitude_ratio must be a 1-D array of numbers");
+  const Array ratios = Array::ensure(a);
+  for (pyb::ssize_t i = 0; i < ratios.size(); ++i)
+    if (!(ratios.data()[i] >= 1e-6 && ratios.data()[i] <= kinematics::kMaxAmplitudeRatio))
+      throw Error("amplitude_ratio[" + std::to_string(i) + "] = " + FormatNumber(ratios.data()[i]) +
+                  " is outside [1e-06, " + FormatNumber(kinematics::kMaxAmplitudeRatio) + "]");
+  constexpr double kDegPerRad = 180.0 / kPi;  // as grft regions, to the last digit
+  rft::RegionOptions o;
+  o.split = k.split;
+  o.boundary_12_amplitude_ratio = k.boundary_12;
+  o.boundary_23_amplitude_ratio = k.boundary_23;
+  o.boundary_12_psi = k.psi_12_deg / kDegPerRad;
+  o.boundary_23_psi = k.psi_23_deg / kDegPerRad;
+  std::string err;
+  if (!o.IsValid(&err)) throw Error(err);
+  const forcelaw::ParameterSet set = LawArgument(law);
+  const rft::StressFunction stress = rft::BodyStressOf(set.law);
+  const pyb::ssize_t n = ratios.size();
+  Array printed(n), best(n), numerical(n), psi(n);
+  pyb::array_t<int> region(n);
+  rft::RegionModel m;
+  {
+    pyb::gil_scoped_release release;
+    m = rft::BuildRegionModel(stress, o);
+    if (m.status == rft::RegionStatus::OK)
+      for (pyb::ssize_t i = 0; i < n; ++i) {
+        rft::Waveform w;
+        w.amplitude_ratio = ratios.data()[i];
+        w.body_length_m = set.body.length_m;
+        w.body_height_m = set.body.height_m;
+        const rft::Result r = rft::Solve(set.law, w, rft::Options{});  // NH, lateral
+        const rft::AnalyticResult p = rft::PredictAnalytic(m, w, rft::AnalyticBranch::PRINTED);
+        const rft::AnalyticResult b = rft::PredictAnalytic(m, w, rft::AnalyticBranch::BEST);
+        region.mutable_data()[i] = p.region;
+        printed.mutable_data()[i] = p.wave_efficiency;
+        best.mutable_data()[i] = b.wave_efficiency;
+        numerical.mutable_data()[i] = r.wave_efficiency;
+        psi.mutable_data()[i] = rft::SolveStress(stress, ratios.data()[i]).mean_abs_psi * kDegPerRad;
+      }
+  }
+  if (m.status != rft::RegionStatus::OK) throw Error(set.name + ": " + m.message);
+  pyb::dict d;
+  d["amplitude_ratio"] = Array(ratios);
+  d["region"] = region;
+  d["eta_printed"] = printed;
+  d["eta_best"] = best;
+  d["eta_numerical"] = numerical;
+  d["mean_abs_psi_deg"] = psi;
+  d["split"] = std::string(EnumName(m.split));
+  pyb::dict bounds;
+  bounds["amplitude_12"] = m.bounds.amplitude_12;
+  bounds["amplitude_23"] = m.bounds.amplitude_23;
+  bounds["psi_12_deg"] = m.bounds.psi_12 * kDegPerRad;
+  bounds["psi_23_deg"] = m.bounds.psi_23 * kDegPerRad;
+  d["bounds"] = bounds;
+  const auto& c = m.coefficients;
+  pyb::dict co;
+  co["C1_S_perp_Pa"] = c.C1_S_perp;
+  co["C1_par_Pa_per_rad"] = c.C1_par;
+  co["C2_S_perp_Pa"] = c.C2_S_perp;
+  co["C2_perp_Pa_per_rad"] = c.C2_perp;
+  co["C2_S_par_Pa"] = c.C2_S_par;
+  co["C3_perp_Pa_per_rad"] = c.C3_perp;
+  co["C3_S_par_Pa"] = c.C3_S_par;
+  co["C3_par_Pa_per_rad"] = c.C3_par;
+  d["coefficients"] = co;
+  d["options"] = ToDict(k);
+  return d;
+}
+
 }  // namespace
 
 void BindRft(pyb::module_& m) {
+  m.def("_regions", &Regions, pyb::arg("law"), pyb::arg("amplitude_ratio"));
+  m.def("_fields_regions", [] { return FieldsOf<RegionsKw>(); });
   m.def("_optimize", &OptimizeCall, pyb::arg("law"), pyb::arg("constraints") = pyb::none());
   m.def("_fields_optimize", [] {
     pyb::list out;

@@ -116,3 +116,14 @@ optimize::PrepareGait).""",
     kind="Optimization")
 
 __all__ += ["optimize"]
+
+
+regions = _api.wrap(
+    _grft._regions, "regions", ["law", "amplitude_ratio"], _grft._fields_regions(),
+    """The analytic region solutions of Sec. 2.5 (Eq. 15-28) against the
+numerical eta of Eq. 9 over an array of A/lambda (grft regions): per point
+the region, eta_printed, eta_best, eta_numerical and the mean |psi|; the
+piecewise-linear coefficients and the region bounds.""",
+    kind="Regions")
+
+__all__ += ["regions"]
