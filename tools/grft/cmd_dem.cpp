@@ -137,6 +137,7 @@ void RunInfo(const InfoFlags& f) {
     nlohmann::json j = InfoJson(sim, info);
     j["kind"] = EnumName(st.kind);
     j["format_version"] = dem::kStateFormatVersion;
+    j["options"] = {{"bed", f.bed}};  // dem info's one input
     std::cout << j.dump(2) << "\n";
   } else {
     std::cout << "file                 " << f.bed << " ("
@@ -398,6 +399,11 @@ void RunTable(const TableFlags& f) {
     j["bed"] = r.bed_path;
     j["volume_fraction"] = JsonNumber(r.volume_fraction);
     j["columns"] = r.columns;
+    // The configuration: the scene with its --set overrides (the swept
+    // parameters hold the base scene's values), the sweeps and the set-up.
+    nlohmann::json options = {{"scene", schema::ToJson(plan.base)}, {"sweep", plan.SweepText()}};
+    if (plan.base.bed.prepared()) options["medium"] = schema::ToJson(plan.base.bed.medium);
+    j["options"] = options;
     std::cout << j.dump(2) << "\n";
   } else {
     std::string what;

@@ -17,6 +17,7 @@
 #include "dem_cli_util.hpp"
 #include "commands.hpp"
 #include "grft/core/error.hpp"
+#include "grft/core/schema_json.hpp"
 #include "grft/core/table.hpp"
 #include "grft/dem/drag_table.hpp"
 #include "grft/dem/experiment.hpp"
@@ -80,6 +81,7 @@ void ExportCmd(const SceneFlags& f) {
     j["last_step"] = info.last_step;
     j["dt_s"] = prep.sim.dt();
     j["run"] = "cd " + f.out + " && lmp -in " + dem::kLammpsDeckFile;
+    j["options"] = {{"scene", schema::ToJson(sc)}, {"set_up", schema::ToJson(SetUp(f))}};
     std::cout << j.dump(2) << "\n";
   } else {
     std::cout << "wrote " << info.deck.string() << ", " << info.data.string() << ", "
