@@ -81,21 +81,7 @@ std::vector<double> ParseRange(const std::string& spec, const std::string& flag)
 }
 
 CLI::Validator FiniteIn(double lo, double hi) {
-  const std::string range = "[" + FormatNumber(lo) + ", " + FormatNumber(hi) + "]";
-  return CLI::Validator(
-      [lo, hi, range](std::string& in) -> std::string {
-        double v = std::nan("");
-        std::size_t pos = 0;
-        try {
-          v = std::stod(in, &pos);
-        } catch (const std::exception&) {
-          pos = 0;
-        }
-        if (pos != in.size() || !std::isfinite(v)) return "'" + in.substr(0, 40) + "' is not a finite number";
-        if (!(v >= lo && v <= hi)) return FormatNumber(v) + " is outside " + range;
-        return "";
-      },
-      "in " + range);
+  return SpecCheck(schema::Doc("").Range(lo, hi), false);  // one finite-number check (schema_cli)
 }
 
 void Emit(const std::string& text, const std::string& path) {

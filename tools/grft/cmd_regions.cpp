@@ -28,11 +28,7 @@ constexpr double kDegPerRad = 180.0 / kPi;
 struct RegionsFlags {
   std::string law;
   std::string range = "0.005:0.6:0.005";
-  rft::RegionSplit split = rft::RegionSplit::MEAN_PSI;
-  double boundary_12 = 0.05;
-  double boundary_23 = 0.15;
-  double psi_12_deg = 60;
-  double psi_23_deg = 20;
+  rft::RegionRequest regions;
   bool json = false;
   std::string plot;
   std::string plot_law;
@@ -41,13 +37,7 @@ struct RegionsFlags {
   void Describe(Archive& a) {
     a.Visit("law", law, kLawSpec);
     a.Visit("amplitude_ratio", range, schema::Doc("A/lambda range FROM:TO:STEP"));
-    a.Visit("split", split,
-            schema::Doc("region split: mean-psi (A/lambda boundaries -> psi by the mean |psi| of "
-                        "the solution) | fixed-psi (psi boundaries -> A/lambda) | fixed-both"));
-    a.Visit("boundary_12", boundary_12, schema::Doc("region 1|2 boundary in A/lambda"));
-    a.Visit("boundary_23", boundary_23, schema::Doc("region 2|3 boundary in A/lambda"));
-    a.Visit("psi_12_deg", psi_12_deg, schema::Doc("region 1|2 boundary in psi, deg"));
-    a.Visit("psi_23_deg", psi_23_deg, schema::Doc("region 2|3 boundary in psi, deg"));
+    regions.Describe(a);
   }
 };
 
@@ -143,24 +133,20 @@ void RunRegions(const RegionsFlags& f) {
   const std::vector<double> ratios = ParseRange(f.range, "--amplitude-ratio");
   for (double q : ratios)
     RequireInRange(q, 1e-6, kinematics::kMaxAmplitudeRatio, "--amplitude-ratio");
-  rft::RegionOptions o;
-  o.split = f.split;
-  o.boundary_12_amplitude_ratio = f.boundary_12;
-  o.boundary_23_amplitude_ratio = f.boundary_23;
-  o.boundary_12_psi = f.psi_12_deg / kDegPerRad;
-  o.boundary_23_psi = f.psi_23_deg / kDegPerRad;
+  const rft::RegionOptions o = f.regions.ToOptions();
+  const rft::RegionRequest& g = f.regions;
   std::string err;
   if (!o.IsValid(&err)) {
     // Name the flags, not the fields.
-    if (!(f.boundary_12 >= 1e-3 && f.boundary_12 <= 10))
-      throw Error("--boundary-12 " + FormatNumber(f.boundary_12) + " is outside [0.001, 10]");
-    if (!(f.boundary_23 > f.boundary_12 && f.boundary_23 <= 10))
-      throw Error("--boundary-23 " + FormatNumber(f.boundary_23) + " is outside (" +
-                  FormatNumber(f.boundary_12) + ", 10] (must exceed --boundary-12)");
-    if (!(f.psi_23_deg > 0 && f.psi_23_deg < 90))
-      throw Error("--psi-23-deg " + FormatNumber(f.psi_23_deg) + " is outside (0, 90)");
-    throw Error("--psi-12-deg " + FormatNumber(f.psi_12_deg) + " is outside (" +
-                FormatNumber(f.psi_23_deg) + ", 90) (must exceed --psi-23-deg)");
+    if (!(g.boundary_12 >= 1e-3 && g.boundary_12 <= 10))
+      throw Error("--boundary-12 " + FormatNumber(g.boundary_12) + " is outside [0.001, 10]");
+    if (!(g.boundary_23 > g.boundary_12 && g.boundary_23 <= 10))
+      throw Error("--boundary-23 " + FormatNumber(g.boundary_23) + " is outside (" +
+                  FormatNumber(g.boundary_12) + ", 10] (must exceed --boundary-12)");
+    if (!(g.psi_23_deg > 0 && g.psi_23_deg < 90))
+      throw Error("--psi-23-deg " + FormatNumber(g.psi_23_deg) + " is outside (0, 90)");
+    throw Error("--psi-12-deg " + FormatNumber(g.psi_12_deg) + " is outside (" +
+                FormatNumber(g.psi_23_deg) + ", 90) (must exceed --psi-23-deg)");
   }
   const forcelaw::ParameterSet set = forcelaw::LoadParameterSet(f.law);
   const rft::StressFunction law = rft::BodyStressOf(set.law);

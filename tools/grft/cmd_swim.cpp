@@ -135,16 +135,14 @@ void RunSwim(const SwimFlags& f) {
   if (f.track.empty()) throw Error("--track: give at least one fraction in [0, 1]");
   const forcelaw::ParameterSet set = forcelaw::LoadParameterSet(f.law);
   CheckHeadCap(f.swimmer.head, set, f.law);
-  const kinematics::BodyShapeOptions so = rft::MakeBodyShapeOptions(f.swimmer, f.body, set.body);
   rft::SwimOptions base;
   base.cycles = f.cycles;
   base.recoil = f.recoil;
   base.tracked_points = f.track;
   base.record_history = true;
-  const rft::SwimOptions opt = rft::MakeSwimOptions(f.swimmer, f.body, set.body, base);
-  std::string err;
-  if (!so.IsValid(&err)) throw Error(err);
-  if (!opt.IsValid(&err)) throw Error(err);
+  const rft::SwimSetup setup = rft::MakeSwimSetup(f.swimmer, f.body, set.body, base);
+  const kinematics::BodyShapeOptions& so = setup.shape;
+  const rft::SwimOptions& opt = setup.options;
   const std::string body(EnumName(so.kind)), head(EnumName(opt.head));
 
   const kinematics::BodyShape shape(so);

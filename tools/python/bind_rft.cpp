@@ -194,16 +194,14 @@ pyb::dict SwimCall(const pyb::object& law, const pyb::kwargs& kw) {
   if (k.track.empty()) throw Error("track: give at least one fraction in [0, 1]");
   const forcelaw::ParameterSet set = LawArgument(law);
   CheckHead(k.swimmer.head, set);
-  const kinematics::BodyShapeOptions so = rft::MakeBodyShapeOptions(k.swimmer, k.body, set.body);
   rft::SwimOptions base;
   base.cycles = k.cycles;
   base.recoil = k.recoil;
   base.tracked_points = k.track;
   base.record_history = true;
-  const rft::SwimOptions opt = rft::MakeSwimOptions(k.swimmer, k.body, set.body, base);
-  std::string err;
-  if (!so.IsValid(&err)) throw Error(err);
-  if (!opt.IsValid(&err)) throw Error(err);
+  const rft::SwimSetup setup = rft::MakeSwimSetup(k.swimmer, k.body, set.body, base);
+  const kinematics::BodyShapeOptions& so = setup.shape;
+  const rft::SwimOptions& opt = setup.options;
   const kinematics::BodyShape shape(so);
   const rft::ElementLaw table(set.law);
   rft::SwimResult r;
@@ -385,27 +383,8 @@ pyb::dict OptimizeCall(const pyb::object& law, const pyb::object& constraints, c
   return d;
 }
 
-/// grft.regions keywords (grft regions' flags but the range).
-struct RegionsKw {
-  rft::RegionSplit split = rft::RegionSplit::MEAN_PSI;
-  double boundary_12 = 0.05;
-  double boundary_23 = 0.15;
-  double psi_12_deg = 60;
-  double psi_23_deg = 20;
-  template <class A>
-  void Describe(A& a) {
-    a.Visit("split", split,
-            schema::Doc("region split: mean-psi (A/lambda boundaries -> psi by the mean |psi| of "
-                        "the solution) | fixed-psi (psi boundaries -> A/lambda) | fixed-both"));
-    a.Visit("boundary_12", boundary_12, schema::Doc("region 1|2 boundary in A/lambda"));
-    a.Visit("boundary_23", boundary_23, schema::Doc("region 2|3 boundary in A/lambda"));
-    a.Visit("psi_12_deg", psi_12_deg, schema::Doc("region 1|2 boundary in psi, deg"));
-    a.Visit("psi_23_deg", psi_23_deg, schema::Doc("region 2|3 boundary in psi, deg"));
-  }
-};
-
 pyb::dict Regions(const pyb::object& law, const pyb::object& ratios_arg, const pyb::kwargs& kw) {
-  const RegionsKw k = ReadAll<RegionsKw>(kw, "regions");
+  const rft::RegionRequest k = ReadAll<rft::RegionRequest>(kw, "regions");
   pyb::array a = pyb::array::ensure(ratios_arg);
   if (!a || a.ndim() != 1 || (a.dtype().kind() != 'f' && a.dtype().kind() != 'i'))
     throw Error("amplitude_ratio must be a 1-D array of numbers");
@@ -415,12 +394,7 @@ pyb::dict Regions(const pyb::object& law, const pyb::object& ratios_arg, const p
       throw Error("amplitude_ratio[" + std::to_string(i) + "] = " + FormatNumber(ratios.data()[i]) +
                   " is outside [1e-06, " + FormatNumber(kinematics::kMaxAmplitudeRatio) + "]");
   constexpr double kDegPerRad = 180.0 / kPi;  // as grft regions, to the last digit
-  rft::RegionOptions o;
-  o.split = k.split;
-  o.boundary_12_amplitude_ratio = k.boundary_12;
-  o.boundary_23_amplitude_ratio = k.boundary_23;
-  o.boundary_12_psi = k.psi_12_deg / kDegPerRad;
-  o.boundary_23_psi = k.psi_23_deg / kDegPerRad;
+  const rft::RegionOptions o = k.ToOptions();
   std::string err;
   if (!o.IsValid(&err)) throw Error(err);
   const forcelaw::ParameterSet set = LawArgument(law);
@@ -482,7 +456,7 @@ pyb::dict Regions(const pyb::object& law, const pyb::object& ratios_arg, const p
 
 void BindRft(pyb::module_& m) {
   m.def("_regions", &Regions, pyb::arg("law"), pyb::arg("amplitude_ratio"));
-  m.def("_fields_regions", [] { return FieldsOf<RegionsKw>(); });
+  m.def("_fields_regions", [] { return FieldsOf<rft::RegionRequest>(); });
   m.def("_optimize", &OptimizeCall, pyb::arg("law"), pyb::arg("constraints") = pyb::none());
   m.def("_fields_optimize", [] {
     pyb::list out;

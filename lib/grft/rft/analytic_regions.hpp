@@ -43,6 +43,7 @@
 #include <string>
 
 #include "grft/core/enum_table.hpp"
+#include "grft/core/schema.hpp"
 #include "grft/core/units.hpp"
 #include "grft/rft/stress_solve.hpp"
 
@@ -145,6 +146,38 @@ struct RegionOptions {
   StressSolveOptions solve;
   /// Field, value, allowed range in the message.
   bool IsValid(std::string* error) const;
+};
+
+/// The region split as a user gives it (grft regions' flags, grft.regions'
+/// keywords): ψ boundaries in degrees; ToOptions converts.
+struct RegionRequest {
+  RegionSplit split = RegionSplit::MEAN_PSI;
+  double boundary_12 = 0.05;
+  double boundary_23 = 0.15;
+  double psi_12_deg = 60;
+  double psi_23_deg = 20;
+
+  template <class Archive>
+  void Describe(Archive& a) {
+    a.Visit("split", split,
+            schema::Doc("region split: mean-psi (A/lambda boundaries -> psi by the mean |psi| of "
+                        "the solution) | fixed-psi (psi boundaries -> A/lambda) | fixed-both"));
+    a.Visit("boundary_12", boundary_12, schema::Doc("region 1|2 boundary in A/lambda"));
+    a.Visit("boundary_23", boundary_23, schema::Doc("region 2|3 boundary in A/lambda"));
+    a.Visit("psi_12_deg", psi_12_deg, schema::Doc("region 1|2 boundary in psi, deg"));
+    a.Visit("psi_23_deg", psi_23_deg, schema::Doc("region 2|3 boundary in psi, deg"));
+  }
+  /// The solver options (ψ in rad, as ψ_deg / (180/π)).
+  RegionOptions ToOptions() const {
+    constexpr double kDegPerRad = 180.0 / kPi;
+    RegionOptions o;
+    o.split = split;
+    o.boundary_12_amplitude_ratio = boundary_12;
+    o.boundary_23_amplitude_ratio = boundary_23;
+    o.boundary_12_psi = psi_12_deg / kDegPerRad;
+    o.boundary_23_psi = psi_23_deg / kDegPerRad;
+    return o;
+  }
 };
 
 /// Region boundaries, in both A/λ and ψ (ψ₁₂ > ψ₂₃ since they are

@@ -81,4 +81,13 @@ SwimOptions MakeSwimOptions(const SwimmerOptions& s, const TimeResolvedSettings&
   return base;
 }
 
+SwimSetup MakeSwimSetup(const SwimmerOptions& s, const TimeResolvedSettings& t,
+                        const forcelaw::BodyDefaults& set_body, const SwimOptions& base) {
+  SwimSetup out{MakeBodyShapeOptions(s, t, set_body), MakeSwimOptions(s, t, set_body, base)};
+  std::string err;
+  if (!out.shape.IsValid(&err)) throw Error(err);
+  if (!out.options.IsValid(&err)) throw Error(err);
+  return out;
+}
+
 }  // namespace grft::rft

@@ -145,4 +145,16 @@ kinematics::BodyShapeOptions MakeBodyShapeOptions(const SwimmerOptions& s, const
 SwimOptions MakeSwimOptions(const SwimmerOptions& s, const TimeResolvedSettings& t,
                             const forcelaw::BodyDefaults& set_body, SwimOptions base = {});
 
+/// Everything a time-resolved run needs besides the law: the body shape and
+/// the solver options, both checked.
+struct SwimSetup {
+  kinematics::BodyShapeOptions shape;
+  SwimOptions options;
+};
+/// MakeBodyShapeOptions and MakeSwimOptions on `base` (cycles, recoil,
+/// tracked points, history), checked. @throws grft::Error with the first
+/// invalid field.
+SwimSetup MakeSwimSetup(const SwimmerOptions& s, const TimeResolvedSettings& t,
+                        const forcelaw::BodyDefaults& set_body, const SwimOptions& base);
+
 }  // namespace grft::rft
