@@ -278,6 +278,7 @@ void BindAll(pyb::module_& m) {
   BindDem(m);
   BindFit(m);
   BindRft3d(m);
+  BindBench(m);
 }
 
 }  // namespace grft::py

@@ -11,4 +11,5 @@ void BindRft(pybind11::module_& m);
 void BindDem(pybind11::module_& m);
 void BindFit(pybind11::module_& m);
 void BindRft3d(pybind11::module_& m);
+void BindBench(pybind11::module_& m);
 }  // namespace grft::py
