@@ -23,11 +23,15 @@ foreach(f ${GRFT_PY_FILES})
 endforeach()
 add_custom_target(grft_python_files ALL DEPENDS ${GRFT_PY_COPIES})
 add_dependencies(grft_python grft_python_files)
-# Install: <prefix>/lib/python3/dist-packages on Debian (the interpreter's
-# platlib relative to its prefix), or GRFT_PYTHON_INSTALL_DIR.
+# Install: the interpreter's platlib relative to the install prefix
+# (lib/python3.11/dist-packages with Debian's python3, so --prefix /usr/local
+# lands on its sys.path), or GRFT_PYTHON_INSTALL_DIR. Debian's default scheme
+# (posix_local) writes {platbase}/local/lib/...: that "local/" is the
+# /usr -> /usr/local step, which the install prefix already makes, so it is
+# dropped (kept, --prefix /usr/local installed into /usr/local/local/lib/...).
 if(NOT GRFT_PYTHON_INSTALL_DIR)
   execute_process(COMMAND ${Python3_EXECUTABLE} -c
-    "import sysconfig; print(sysconfig.get_path('platlib', vars={'platbase': '.', 'base': '.'}))"
+    "import sysconfig; p = sysconfig.get_path('platlib', vars={'platbase': '/P', 'base': '/P'})[3:]; print(p[6:] if p.startswith('local/') else p)"
     OUTPUT_VARIABLE GRFT_PYTHON_INSTALL_DIR OUTPUT_STRIP_TRAILING_WHITESPACE)
 endif()
 install(TARGETS grft_python LIBRARY DESTINATION ${GRFT_PYTHON_INSTALL_DIR}/grft)
