@@ -194,3 +194,36 @@ def test_regions_match_the_command_bitwise():
     assert r.coefficients == j["coefficients"]
     with pytest.raises(grft.Error, match="boundary"):
         grft.regions(LP, q, boundary_12=0.3, boundary_23=0.2)
+
+
+def test_sweep_reports_progress_and_stops_on_ctrl_c():
+    seen = []
+    q = np.linspace(0.02, 0.6, 50)
+    grft.sweep(LP, q, progress=lambda done, total: seen.append((done, total)))
+    assert seen and seen[-1] == (50.0, 50.0)
+
+    def interrupt(done, total):
+        raise KeyboardInterrupt
+    with pytest.raises(KeyboardInterrupt):
+        grft.sweep(LP, np.linspace(0.02, 0.6, 20000), progress=interrupt)
+
+
+def test_optimize_reports_progress_and_stops_on_ctrl_c():
+    import os
+    import signal
+    seen = []
+    r = grft.optimize(LP, vars="amplitude_ratio", progress=lambda d, t: seen.append(d))
+    assert seen and seen[-1] == r.evaluations
+    timer = threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGINT))
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        grft.optimize(LP, vars="amplitude_ratio", model="time-resolved", max_evaluations=100000,
+                      local_max_evaluations=100000, steps_per_cycle=100, elements=60)
+    timer.join()
+
+
+def test_parameter_set_takes_paths(tmp_path):
+    import pathlib
+    s = grft.ParameterSet.load(pathlib.Path(LP))
+    s.save(tmp_path / "copy.toml")
+    assert grft.ParameterSet.load(tmp_path / "copy.toml").parameters == s.parameters

@@ -18,6 +18,7 @@
 #include "grft/rft/time_resolved.hpp"
 #include "grft/optimize/gait.hpp"
 #include "grft/optimize/request.hpp"
+#include "py_run.hpp"
 #include "py_schema.hpp"
 
 namespace grft::py {
@@ -128,7 +129,8 @@ pyb::dict Predict(const pyb::object& law, const pyb::kwargs& kw) {
   return d;
 }
 
-pyb::dict Sweep(const pyb::object& law, const pyb::object& ratios_arg, const pyb::kwargs& kw) {
+pyb::dict Sweep(const pyb::object& law, const pyb::object& ratios_arg, const pyb::object& progress,
+                const pyb::kwargs& kw) {
   if (kw.contains("amplitude_ratio"))
     throw pyb::type_error("sweep() takes the amplitude ratios as its second argument");
   const CycleAveragedKw k = ReadAll<CycleAveragedKw>(kw, "sweep");
@@ -147,15 +149,20 @@ pyb::dict Sweep(const pyb::object& law, const pyb::object& ratios_arg, const pyb
                   FormatNumber(kinematics::kMaxAmplitudeRatio) + "]");
   const rft::CycleAveragedSetup s = Setup(set, k);
   const auto n = ratios.size();
-  std::vector<rft::Result> results(static_cast<std::size_t>(n));
-  {
-    pyb::gil_scoped_release release;
-    for (pyb::ssize_t i = 0; i < n; ++i) {
-      rft::Waveform w = s.wave;
-      w.amplitude_ratio = q[i];
-      results[static_cast<std::size_t>(i)] = rft::Solve(s.set.law, w, s.options);
-    }
-  }
+  std::atomic<bool> stop{false};
+  const std::vector<rft::Result> results = RunInterruptible<std::vector<rft::Result>>(
+      [&](Progress& p) {
+        std::vector<rft::Result> out(static_cast<std::size_t>(n));
+        p.total = static_cast<double>(n);
+        for (pyb::ssize_t i = 0; i < n && !stop; ++i) {
+          rft::Waveform w = s.wave;
+          w.amplitude_ratio = q[i];
+          out[static_cast<std::size_t>(i)] = rft::Solve(s.set.law, w, s.options);
+          p.done = static_cast<double>(i + 1);
+        }
+        return out;
+      },
+      progress, [&stop] { stop = true; });
   Array eta(n), speed(n), lambda_over_l(n), thrust(n), drag(n), head(n);
   pyb::list status;
   for (pyb::ssize_t i = 0; i < n; ++i) {
@@ -285,7 +292,8 @@ pyb::dict SwimCall(const pyb::object& law, const pyb::kwargs& kw) {
   return d;
 }
 
-pyb::dict OptimizeCall(const pyb::object& law, const pyb::object& constraints, const pyb::kwargs& kw) {
+pyb::dict OptimizeCall(const pyb::object& law, const pyb::object& constraints, const pyb::object& progress,
+                       const pyb::kwargs& kw) {
   namespace opt = grft::optimize;
   if (kw.contains("joint_amplitude_deg"))
     throw pyb::type_error("optimize() got an unexpected keyword argument 'joint_amplitude_deg' (the "
@@ -311,11 +319,18 @@ pyb::dict OptimizeCall(const pyb::object& law, const pyb::object& constraints, c
   CheckHead(req.swimmer.head, set);
   const opt::PreparedGait prepared = opt::PrepareGait(req, set, "");
   const opt::GaitProblem& p = prepared.problem;
-  opt::GaitResult g;
-  {
-    pyb::gil_scoped_release release;
-    g = opt::OptimizeGait(set.law, p, prepared.options);
-  }
+  std::atomic<bool> stop{false};
+  const opt::GaitResult g = RunInterruptible<opt::GaitResult>(
+      [&](Progress& pr) {
+        opt::Options o = prepared.options;
+        pr.total = static_cast<double>(o.global_max_evaluations + o.local_max_evaluations);
+        o.on_evaluation = [&pr, &stop](int evals) {
+          pr.done = static_cast<double>(evals);
+          if (stop) throw Error("optimization stopped");
+        };
+        return opt::OptimizeGait(set.law, p, o);
+      },
+      progress, [&stop] { stop = true; });
   const opt::Result& res = g.result;
   pyb::dict d;
   d["status"] = std::string(EnumName(res.status));
@@ -457,7 +472,8 @@ pyb::dict Regions(const pyb::object& law, const pyb::object& ratios_arg, const p
 void BindRft(pyb::module_& m) {
   m.def("_regions", &Regions, pyb::arg("law"), pyb::arg("amplitude_ratio"));
   m.def("_fields_regions", [] { return FieldsOf<rft::RegionRequest>(); });
-  m.def("_optimize", &OptimizeCall, pyb::arg("law"), pyb::arg("constraints") = pyb::none());
+  m.def("_optimize", &OptimizeCall, pyb::arg("law"), pyb::arg("constraints") = pyb::none(),
+        pyb::arg("progress") = pyb::none());
   m.def("_fields_optimize", [] {
     pyb::list out;
     for (const auto& f : FieldsOf<grft::optimize::GaitRequest>())
@@ -465,7 +481,7 @@ void BindRft(pyb::module_& m) {
     return out;
   });
   m.def("_predict", &Predict, pyb::arg("law"));
-  m.def("_sweep", &Sweep, pyb::arg("law"), pyb::arg("amplitude_ratio"));
+  m.def("_sweep", &Sweep, pyb::arg("law"), pyb::arg("amplitude_ratio"), pyb::arg("progress") = pyb::none());
   m.def("_swim", &SwimCall, pyb::arg("law"));
   m.def("_fields_predict", [] { return FieldsOf<CycleAveragedKw>(); });
   m.def("_fields_swim", [] { return FieldsOf<SwimKw>(); });

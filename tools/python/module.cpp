@@ -105,7 +105,11 @@ void BindParameterSet(pyb::module_& m) {
 build from a dict with ParameterSet.from_dict(d) (the TOML layout as nested
 dicts; unknown keys are refused), write with save(path).)")
       .def_static(
-          "load", [](const std::string& path) { return forcelaw::LoadParameterSet(path); }, pyb::arg("path"),
+          "load",
+          [](const pyb::object& path) {
+            return forcelaw::LoadParameterSet(pyb::str(pyb::module_::import("os").attr("fspath")(path)).cast<std::string>());
+          },
+          pyb::arg("path"),
           "Reads a parameter set (TOML); raises grft.Error naming the file, line and key.")
       .def_static(
           "from_dict",
@@ -125,7 +129,11 @@ dicts; unknown keys are refused), write with save(path).)")
           "The set as nested dicts (the TOML layout).")
       .def("to_toml", [](const ParameterSet& s) { return forcelaw::ToToml(s); }, "The set as TOML text.")
       .def(
-          "save", [](const ParameterSet& s, const std::string& path) { WriteFileAtomic(path, forcelaw::ToToml(s)); },
+          "save",
+          [](const ParameterSet& s, const pyb::object& path) {
+            WriteFileAtomic(pyb::str(pyb::module_::import("os").attr("fspath")(path)).cast<std::string>(),
+                            forcelaw::ToToml(s));
+          },
           pyb::arg("path"), "Writes the set (whole or not at all).")
       .def_readwrite("name", &ParameterSet::name)
       .def_readwrite("description", &ParameterSet::description)

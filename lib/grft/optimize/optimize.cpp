@@ -176,6 +176,7 @@ struct Runner {
     cache_u.assign(u, u + n);
     cache_ok = true;
     ++evals;
+    if (o.on_evaluation) o.on_evaluation(evals);
     if (!Usable(cache_e)) {
       ++failed;
       return cache_e;

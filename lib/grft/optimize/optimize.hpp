@@ -98,6 +98,10 @@ struct Options {
   /// Seed of NLopt's generator (nlopt_srand) for CRS2 and MLSL; echoed in
   /// the result. DIRECT-L, BOBYQA and COBYLA are deterministic.
   std::uint64_t seed = 1;
+  /// Called after each model evaluation with the number so far (progress).
+  /// An exception it throws stops the optimization and propagates out of
+  /// Optimize (the Python module stops a run on Ctrl-C this way).
+  std::function<void(int)> on_evaluation;
 
   bool IsValid(std::string* error) const;
 };

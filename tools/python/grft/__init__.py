@@ -47,11 +47,17 @@ or a grft.ParameterSet). Returns a Result with the fields of
 `options`, the full configuration used.""",
     kind="Prediction")
 
+def _sweep(law, amplitude_ratio, progress=None, **options):
+    return _grft._sweep(law, amplitude_ratio, progress, **options)
+
+
 sweep = _api.wrap(
-    _grft._sweep, "sweep", ["law", "amplitude_ratio"], _grft._fields_predict(),
+    _sweep, "sweep", ["law", "amplitude_ratio", ("progress", None)], _grft._fields_predict(),
     """predict over an array of amplitude ratios A/lambda (grft sweep): the
 result's wave_efficiency, speed_per_cycle, thrust_N, ... are NumPy arrays of
-the same length. `amplitude_ratio` must be a 1-D array of numbers.""",
+the same length. `amplitude_ratio` must be a 1-D array of numbers.
+`progress(done, total)` is called as points are solved; the GIL is released
+and Ctrl-C stops the sweep (KeyboardInterrupt).""",
     kind="Sweep")
 
 swim = _api.wrap(
@@ -100,19 +106,21 @@ def write_table(path, columns, metadata=None):
 __all__ += ["dem_run", "dem_bed_info", "read_table", "write_table"]
 
 
-def _optimize(law, constraints=None, **options):
-    return _grft._optimize(law, constraints, **options)
+def _optimize(law, constraints=None, progress=None, **options):
+    return _grft._optimize(law, constraints, progress, **options)
 
 
 optimize = _api.wrap(
-    _optimize, "optimize", ["law", ("constraints", None)], _grft._fields_optimize(),
+    _optimize, "optimize", ["law", ("constraints", None), ("progress", None)], _grft._fields_optimize(),
     """Gait optimization, NLopt global then local (grft optimize): maximize
 or minimize `objective` over the decision variables `vars` (comma-separated)
 within `bounds` ("NAME=LO:HI,..."), under `constraints` ({name: limit} in the
 names' units, e.g. {"max_joint_angle_deg": 60}). Returns the optimum
 (`variables`, `gait`), its `metrics`, the constraint report and the
 evaluation counts; the same optimization as the command (one library call,
-optimize::PrepareGait).""",
+optimize::PrepareGait). `progress(evaluations, budget)` is called after each
+model evaluation; the GIL is released and Ctrl-C stops the run
+(KeyboardInterrupt).""",
     kind="Optimization")
 
 __all__ += ["optimize"]
