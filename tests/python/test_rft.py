@@ -122,28 +122,32 @@ def test_signature_and_help_show_the_declared_defaults():
 
 
 def test_sweeps_release_the_gil_and_overlap():
-    q = np.linspace(0.02, 0.6, 400)
-    t0 = time.perf_counter()
-    grft.sweep(LP, q, head="flat")
-    one = time.perf_counter() - t0
-    # Two threads, each one sweep: with the GIL held they would take 2x one
-    # sweep; released, the solves overlap on two cores. Measured as the
-    # sum of each thread's time inside the call exceeding the wall time.
-    spans = []
+    # While one thread is inside a long sweep, Python code keeps running on
+    # this thread (the GIL is released), and a second sweep in a third
+    # thread runs at the same time. Counted, not timed: with the GIL held
+    # for the call, the counter could not move until the sweep returned.
+    q = np.linspace(0.02, 0.6, 4000)
+    started, finished = threading.Event(), threading.Event()
+    out = {}
 
-    def run():
-        a = time.perf_counter()
-        grft.sweep(LP, q, head="flat")
-        spans.append((a, time.perf_counter()))
+    def run(name):
+        out[name] = grft.sweep(LP, q, head="flat", progress=lambda d, t: started.set())
+        finished.set()
 
-    threads = [threading.Thread(target=run) for _ in range(2)]
-    for t in threads:
-        t.start()
-    for t in threads:
-        t.join()
-    (a0, b0), (a1, b1) = spans
-    overlap = min(b0, b1) - max(a0, a1)
-    assert overlap > 0.3 * one, (overlap, one)
+    a = threading.Thread(target=run, args=("a",))
+    a.start()
+    assert started.wait(30)
+    ticks = 0
+    while not finished.is_set():
+        ticks += 1
+        if ticks == 1000:
+            b = threading.Thread(target=run, args=("b",))
+            b.start()
+    a.join()
+    if ticks >= 1000:
+        b.join()
+    assert ticks > 1000, ticks
+    np.testing.assert_array_equal(out["a"].wave_efficiency, out["b"].wave_efficiency)
 
 
 @pytest.mark.parametrize("kw, args", [
