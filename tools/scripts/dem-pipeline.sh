@@ -6,7 +6,7 @@
 #   tools/scripts/dem-pipeline.sh [--scene data/scenes/rod-drag-6mm-full.toml]
 #       [--sweep psi_deg=0:90:10] [--table data/dem/plastic-6mm-rod-drag.csv]
 #       [--base fits/plastic-6mm.toml] [--name plastic-6mm-dem] [--outdir out/dem-pipeline]
-#       [--threads 2] [--grft build/tools/grft/grft]
+#       [--threads 2] [--grft build/release/tools/grft/grft]
 #
 # With --table an existing table is used (its end-cap part is TABLE-endcap.csv);
 # otherwise `grft dem table` computes it (resumable: rerun after an
@@ -55,7 +55,7 @@ base=fits/plastic-6mm.toml
 name=plastic-6mm-dem
 outdir=out/dem-pipeline
 threads=2
-grft=${GRFT:-build/tools/grft/grft}
+grft=${GRFT:-build/release/tools/grft/grft}
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --scene) scene=$2; shift 2;;

@@ -239,7 +239,7 @@ lift = _signed(
     _lift_impl, "lift", [],
     _fields(_grft._lift_fields(), [
         _row("shape", "cross-section: cylinder | square | half-cylinder-flat-down | half-cylinder-flat-up | "
-                      "wedge:ANGLE_deg | polygon:FILE, or an (n, 2) array of vertices x_m, z_m", "string", "cylinder"),
+                      "wedge:ANGLE (deg) | polygon:FILE, or an (n, 2) array of vertices x_m, z_m", "string", "cylinder"),
         _row("size_m", "diameter / side / wedge height H [m] (not for polygons)"),
         _row("wedge_length_m", "mean length of wedge shapes (default 1.1 H; the forces do not depend on it)"),
     ] + _LAW_ROWS, first=()),
