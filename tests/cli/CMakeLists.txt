@@ -10,6 +10,14 @@ if(TARGET grft_exe)
   target_compile_definitions(test_swimmer_cli PRIVATE GRFT_EXE="$<TARGET_FILE:grft_exe>")
   target_include_directories(test_swimmer_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   add_dependencies(test_swimmer_cli grft_exe)
+  # Every `grft ...` command in README.md and docs/*.md: the fast ones run, the
+  # slow ones (`<!-- slow -->` before the block, DEM beds and runs) parse-checked
+  # against --help (issue 18).
+  add_test(NAME cli.docs_commands
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/docs_commands_test.py
+                   $<TARGET_FILE:grft_exe> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(cli.docs_commands PROPERTIES TIMEOUT 300
+    ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1")
 endif()
 if(TARGET grft_cli)
   # The command's flag binding from declared schemas (unit test of grft_cli).
