@@ -18,6 +18,13 @@ if(TARGET grft_exe)
                    $<TARGET_FILE:grft_exe> ${PROJECT_SOURCE_DIR})
   set_tests_properties(cli.docs_commands PROPERTIES TIMEOUT 300
     ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1")
+  # The numbers docs/validation.md quotes from fast commands, rerun and compared
+  # to the digits quoted, so a stale number fails.
+  add_test(NAME cli.validation_numbers
+           COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/scripts/validation-numbers.py
+                   $<TARGET_FILE:grft_exe> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(cli.validation_numbers PROPERTIES TIMEOUT 300
+    ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1")
 endif()
 if(TARGET grft_cli)
   # The command's flag binding from declared schemas (unit test of grft_cli).
