@@ -3,8 +3,8 @@
 
 Usage: docs_commands_test.py GRFT_EXE SOURCE_DIR [--list] [-v]
 
-The commands are the lines starting with `grft ` (continuation lines ending
-in a backslash joined on) inside ``` / ```sh / ```bash / ```shell blocks. Each
+The commands are the lines starting with `grft ` or `build/PRESET/tools/grft/grft `
+(also after `&&`; continuation lines ending in a backslash joined on) inside ``` / ```sh / ```bash / ```shell blocks. Each
 is one of:
 
   run            executed with `grft` replaced by GRFT_EXE, in a scratch
@@ -21,6 +21,8 @@ is one of:
                  fence is preceded by the line `<!-- slow -->`, and the
                  commands matched by SLOW below (bed preparation, DEM runs,
                  time-resolved optimization, LAMMPS).
+  (inline)       `grft ...` code spans in the prose: flags checked against
+                 --help as for skipped ones.
   skipped        placeholders (FILE, NAME, SET, `...`, `<...>`, `[...]`,
                  `a|b`, `$var`): not runnable as written; their flags are
                  still checked against --help where the subcommand is known.
@@ -43,6 +45,8 @@ SLOW = [
 # A token that is a placeholder rather than a value.
 PLACEHOLDER = re.compile(
     r"\.\.\.|[<>\[\]|$]|\b(FILE|NAME|DIR|SET|LAW|PLATE|SCENE|OUTLIER|ANGLE|TEXT|X)\b")
+BUILT = re.compile(r"^build/[A-Za-z0-9_-]+/tools/grft/grft ")
+INLINE = re.compile(r"`(grft [^`]+)`")
 FENCE = re.compile(r"^\s*```\s*([A-Za-z]*)")
 SHELL_INFOS = {"", "sh", "bash", "shell", "console"}
 SLOW_MARK = "<!-- slow -->"
@@ -73,9 +77,18 @@ def extract(path, rel):
             while text.endswith("\\") and i + 1 < len(lines):
                 i += 1
                 text = text[:-1].rstrip() + " " + lines[i].strip()
-            if text.startswith("grft "):
-                yield rel, start + 1, text, slow
+            for seg in re.split(r"\s&&\s", text):
+                seg = BUILT.sub("grft ", seg.strip(), count=1)
+                if seg.startswith("grft "):
+                    yield rel, start + 1, seg, slow
         i += 1
+
+
+def inline(path, rel):
+    """Yields (rel, line_no, command) for each `grft ...` code span in the prose."""
+    text = open(path, encoding="utf-8").read()
+    for m in INLINE.finditer(text):
+        yield rel, text.count("\n", 0, m.start()) + 1, " ".join(m.group(1).split())
 
 
 def words(cmd):
@@ -88,7 +101,7 @@ def words(cmd):
 def subcommand(argv):
     """['grft', 'dem', 'info', 'bed.grftbed'] -> ['dem', 'info']."""
     sub = []
-    for w in argv[1:3]:
+    for w in argv[1:4]:
         if re.fullmatch(r"[a-z][a-z0-9-]*", w):
             sub.append(w)
         else:
@@ -120,6 +133,9 @@ def check_flags(exe, argv):
     """Error text, or None when every --flag of argv is in its --help."""
     if not argv:
         return None
+    head = [w for w in argv[1:] if not w.startswith("-")][:3]
+    if "..." in head and not any(w.startswith("--") for w in argv[1:argv.index("...")]):
+        return None  # `grft rft3d ... --flag`: the subcommand is left out
     sub = subcommand(argv)
     # Only go one level down when the first word really is a group (dem, rft3d).
     while sub:
@@ -154,6 +170,9 @@ def main():
     commands = []
     for rel in files:
         commands.extend(extract(os.path.join(src, rel), rel))
+    spans = []
+    for rel in files:
+        spans.extend(inline(os.path.join(src, rel), rel))
     if "--list" in sys.argv:
         for rel, line, cmd, slow in commands:
             print(f"{classify(cmd, slow)[0]:5} {rel}:{line}: {cmd}")
@@ -204,11 +223,17 @@ def main():
                 e = check_flags(exe, argv)
                 if e:
                     failures.append(f"{where}: {e}\n    {cmd}")
+        for rel, line, cmd in spans:
+            argv = words(cmd)
+            err = check_flags(exe, argv) if argv else "not a shell command line"
+            if err:
+                failures.append(f"{rel}:{line}: {err}\n    `{cmd}`")
     finally:
         shutil.rmtree(scratch_root, ignore_errors=True)
 
     print(f"docs commands: {counts['run']} run, {counts['parse']} parse-checked "
-          f"(slow), {counts['skip']} skipped (placeholders; flags checked) "
+          f"(slow), {counts['skip']} skipped (placeholders; flags checked); "
+          f"{len(spans)} inline `grft ...` spans flags-checked; "
           f"in {time.monotonic() - t0:.1f} s")
     for f in failures:
         print("FAIL " + f)
