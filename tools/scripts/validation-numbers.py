@@ -9,7 +9,8 @@ Usage: tools/scripts/validation-numbers.py [GRFT_EXE] [SOURCE_DIR] [-v]
 Prints one line per mismatch (file:line, quoted, printed) and exits 1 when a
 quoted number is stale; -v prints every comparison. Run by ctest as
 cli.validation_numbers. Covered: the sweep table of Sec. 1 and the head-drag
-numbers under it, the region errors and coefficients of Sec. 2, the lift
+numbers under it, the region errors, coefficients and split sensitivity of
+Sec. 2, the fits of the synthetic tables in Sec. 3, the lift
 tables of Sec. 5 (wedge-model shapes, depth, wedge sweep, Li 2013). Numbers
 from DEM runs, fits and optimizations are not rerun here (minutes to hours).
 """
@@ -153,6 +154,48 @@ def check_all(c, doc):
             vs = [x for rr in res for x in (rr["rms_perp_Pa"], rr["rms_par_Pa"])]
             for q, v in zip(qs, vs):
                 c.compare(doc, line, f"{law} RMS residual", q, v)
+
+    # Sec. 2: sensitivity to the region split.
+    sec = "### Sensitivity to the region split"
+    for law in ["glass-3mm-lp", "glass-3mm-cp", "glass-0.3mm-lp", "glass-0.3mm-cp",
+                "plastic-6mm"]:
+        split = {k: c.json("regions", "--law", f"fits/{law}.toml", "--split", k)
+                 for k in ("mean-psi", "fixed-psi", "fixed-both")}
+
+        def max22(r):
+            return max(p["eta_printed"] for p in r["points"] if p["region"] == 2)
+        fp, fb = split["fixed-psi"], split["fixed-both"]
+        values = [[max22(split["mean-psi"])],
+                  [fp["bounds"]["amplitude_12"], fp["bounds"]["amplitude_23"]],
+                  [fp["max_abs_error"]["printed"][2]], [max22(fb)],
+                  [fb["max_abs_error"]["printed"][1]]]
+        cells, line = doc.row(sec, law)
+        for k, (cell, vs) in enumerate(zip(cells, values)):
+            for q, v in zip(NUM.findall(cell), vs):
+                c.compare(doc, line, f"{law} split column {k + 2}", q, v)
+
+    # Sec. 3: fits of the synthetic tables (value ± stderr per parameter, chi2/dof).
+    sec = "## 3. Fitting force laws"
+    fits = [("3 mm LP sidewall, 5 %, seed 1", "eq13", "sidewall", "glass-3mm-lp-sidewall-noise5pct-seed1"),
+            ("3 mm CP sidewall, 5 %, seed 3", "eq13", "sidewall", "glass-3mm-cp-sidewall-noise5pct-seed3"),
+            ("6 mm sidewall, 5 %, seed 4", "eq13", "sidewall", "plastic-6mm-sidewall-noise5pct-seed4"),
+            ("6 mm end cap, 5 %, seed 5", "eq13", "endcap", "plastic-6mm-endcap-noise5pct-seed5"),
+            ("0.3 mm LP totals (Eq. 11), 3 %, seed 6", "eq11", None, "glass-0.3mm-lp-eq11-total-noise3pct-seed6"),
+            ("0.3 mm CP totals (Eq. 11), 3 %, seed 7", "eq11", None, "glass-0.3mm-cp-eq11-total-noise3pct-seed7"),
+            ("viscous (Eq. 10), 2 %, seed 8", "eq10", None, "viscous-ratio-2-noise2pct-seed8")]
+    for label, model, part, data in fits:
+        cells, line = doc.row(sec, label)
+        args = ["fit", "--model", model, "--data", f"data/synthetic/{data}.csv"]
+        j = c.json(*args, *(["--part", part] if part else []))
+        values = [x for p in j["parameters"] for x in (p["value"], p["stderr"])]
+        if "ρ(C_S, γ)" in cells[0]:
+            values.append(j["correlation"][0][3])
+        quoted = NUM.findall(cells[0])
+        if len(quoted) != len(values):
+            raise KeyError(f"{doc.rel}:{line}: {len(quoted)} numbers for {len(values)} values")
+        for q, v in zip(quoted, values):
+            c.compare(doc, line, f"fit {data}", q, v)
+        c.compare(doc, line, f"fit {data} chi2/dof", cells[-1], j["reduced_chi2"])
 
     # Sec. 5: lift from the wedge-model table, by shape and by depth.
     sec = "### Lift on cylinder, square and half-cylinder"
