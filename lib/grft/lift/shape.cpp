@@ -190,7 +190,7 @@ std::string ShapeSpecAllowed() {
   std::string out;
   for (const auto& row : kShapeKindNames.rows) {
     out += (out.empty() ? "" : " | ") + std::string(row.name);
-    if (row.value == ShapeKind::WEDGE) out += ":ANGLE_deg";
+    if (row.value == ShapeKind::WEDGE) out += ":ANGLE";  // degrees, e.g. wedge:30
     if (row.value == ShapeKind::POLYGON) out += ":FILE";
   }
   return out;

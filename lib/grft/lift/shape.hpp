@@ -53,7 +53,7 @@ inline constexpr EnumTable<ShapeKind, 6> kShapeKindNames{
       {ShapeKind::WEDGE, "wedge"},
       {ShapeKind::POLYGON, "polygon"}}}};
 constexpr const auto& EnumNames(ShapeKind) { return kShapeKindNames; }
-/// "cylinder | square | ... | wedge:ANGLE_deg | polygon:FILE": the spellings
+/// "cylinder | square | ... | wedge:ANGLE | polygon:FILE" (ANGLE in degrees): the spellings
 /// FromSpec accepts, from the table.
 std::string ShapeSpecAllowed();
 
@@ -86,7 +86,7 @@ class Shape {
   static Shape PolygonFromCsv(const std::filesystem::path& path);
 
   /// Parses "cylinder", "square", "half-cylinder-flat-down",
-  /// "half-cylinder-flat-up", "wedge:ANGLE_deg" or "polygon:FILE".
+  /// "half-cylinder-flat-up", "wedge:ANGLE" (degrees) or "polygon:FILE".
   /// size_m is the diameter / side / height (ignored for polygons, which
   /// must not be given one: pass NaN); wedge_mean_length_m NaN selects
   /// 1.1 × size (the 25°..155° wedges of Fig. 48 all fit).
