@@ -243,7 +243,7 @@ TEST(Shape, AreasAndOrientation) {
 TEST(Shape, RejectsBadShapesWithClearMessages) {
   EXPECT_EQ(ErrorOf([] { Shape::FromSpec("triangle", 0.1, NAN); }),
             "--shape triangle: unknown shape (allowed: cylinder | square | half-cylinder-flat-down | "
-            "half-cylinder-flat-up | wedge:ANGLE_deg | polygon:FILE)");
+            "half-cylinder-flat-up | wedge:ANGLE | polygon:FILE)");
   EXPECT_EQ(ErrorOf([] { Shape::FromSpec("wedge:abc", 0.1, NAN); }),
             "--shape wedge:abc: 'abc' is not an angle in degrees (e.g. wedge:140)");
   EXPECT_EQ(ErrorOf([] { Shape::FromSpec("wedge:190", 0.1, NAN); }),
