@@ -286,3 +286,47 @@ TEST(FitCli, ErrorsNameTheProblemAndWriteNothing) {
 }
 
 }  // namespace
+
+namespace {
+// Repeated angles (issue 18): --repeated-angles average|keep|refuse, and
+// the report says what was merged.
+TEST(FitCli, RepeatedAnglesAreAveragedKeptOrRefusedAndReported) {
+  const fs::path d = TempDir();
+  const grft::fit::DragTable t =
+      grft::fit::ReadDragTable(kSrc + "/data/synthetic/glass-3mm-lp-sidewall-noise5pct-seed1.csv");
+  std::ostringstream csv;
+  csv.precision(17);
+  csv << "psi_deg,F_perp_N,F_par_N\n";
+  for (std::size_t i = 0; i < t.psi_deg.size(); ++i) {
+    csv << t.psi_deg[i] << "," << t.F_perp_N[i] << "," << t.F_par_N[i] << "\n";
+    if (i == 2 || i == 5) csv << t.psi_deg[i] << "," << t.F_perp_N[i] * 1.05 << "," << t.F_par_N[i] * 0.95 << "\n";
+  }
+  const fs::path p = d / "repeats.csv";
+  grft::WriteFileAtomic(p, csv.str());
+  const RunOut avg = Exec("fit --model eq13 --data " + p.string() + " --repeated-angles average --json");
+  ASSERT_EQ(avg.code, 0) << avg.out;
+  const auto j = nlohmann::json::parse(avg.out.substr(avg.out.find('{')));
+  EXPECT_EQ(j["repeated_angles"], "average");
+  EXPECT_EQ(j["rows_merged"], 4);
+  ASSERT_EQ(j["merged_angles"].size(), 2u);
+  EXPECT_DOUBLE_EQ(j["merged_angles"][0]["psi_deg"].get<double>(), t.psi_deg[2]);
+  EXPECT_EQ(j["merged_angles"][0]["rows"], 2);
+  EXPECT_EQ(j["points"], static_cast<int>(t.psi_deg.size()));
+  EXPECT_TRUE(j["weighted"].get<bool>());  // std of the mean from the scatter
+  const RunOut text = Exec("fit --model eq13 --data " + p.string() + " --repeated-angles average");
+  EXPECT_NE(text.out.find("repeated angles   averaged 4 rows into 2: 10 deg (2 rows), 25 deg (2 rows)"),
+            std::string::npos)
+      << text.out;
+  const RunOut keep = Exec("fit --model eq13 --data " + p.string() + " --json");  // default: keep
+  ASSERT_EQ(keep.code, 0) << keep.out;
+  const auto k = nlohmann::json::parse(keep.out.substr(keep.out.find('{')));
+  EXPECT_EQ(k["repeated_angles"], "keep");
+  EXPECT_EQ(k["points"], static_cast<int>(t.psi_deg.size()) + 2);
+  EXPECT_TRUE(k["merged_angles"].empty());
+  const RunOut refuse = Exec("fit --model eq13 --data " + p.string() + " --repeated-angles refuse");
+  EXPECT_EQ(refuse.code, 2) << refuse.out;
+  EXPECT_NE(refuse.out.find(p.string() + ":5: column 'psi_deg': duplicate angle 10 (first at line 4)"),
+            std::string::npos)
+      << refuse.out;
+}
+}  // namespace

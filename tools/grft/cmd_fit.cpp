@@ -152,7 +152,13 @@ void RunFit(const FitFlags& f) {
                 "set, e.g. --base fits/glass-3mm-lp.toml");
   }
   const std::string bytes = ReadFile(f.data);
-  const fit::DragTable table = fit::ParseDragTable(bytes, f.data);
+  // Repeated angles are read, then averaged, kept or refused as
+  // --repeated-angles says; the merged table is what is fitted and plotted.
+  std::vector<fit::MergedAngle> merged;
+  const fit::DragTable table = fit::ApplyRepeatedAngles(
+      fit::ParseDragTable(bytes, f.data, /*allow_repeats=*/true), o.repeated_angles, &merged);
+  int rows_merged = 0;
+  for (const auto& m : merged) rows_merged += m.rows;
   const std::string hash = "fnv1a64:" + Fnv1a64Hex(bytes);
 
   // The fit with its refusals and warnings (a cell orders of magnitude off
@@ -216,6 +222,12 @@ void RunFit(const FitFlags& f) {
     j["correlation"] = cor;
     j["covariance_scaling"] = EnumName(r.covariance_scaling_used);
     j["points"] = r.points;
+    j["repeated_angles"] = EnumName(o.repeated_angles);
+    nlohmann::json mj = nlohmann::json::array();
+    for (const auto& m : merged)
+      mj.push_back({{"psi_deg", m.psi_deg}, {"rows", m.rows}, {"lines", m.lines}});
+    j["merged_angles"] = mj;
+    j["rows_merged"] = rows_merged;
     j["dof"] = r.dof;
     j["weighted"] = table.has_std();
     j["rms_residual_N"] = JsonNumber(r.rms_residual_N);
@@ -274,6 +286,13 @@ void RunFit(const FitFlags& f) {
      << "starts            " << r.starts_agreeing << " of " << r.starts.size() << " agree (seed "
      << o.seed << ")\n"
      << "status            " << EnumName(r.status) << " (" << r.message << ")\n";
+  if (!merged.empty()) {
+    os << "repeated angles   averaged " << rows_merged << " rows into " << merged.size() << ":";
+    for (std::size_t i = 0; i < merged.size(); ++i)
+      os << (i ? "," : "") << " " << FormatNumber(merged[i].psi_deg) << " deg (" << merged[i].rows
+         << " rows)";
+    os << "\n";
+  }
   if (!f.out.empty()) os << "wrote             " << f.out << "\n";
   if (!from_base.empty()) {
     os << "from --base       " << f.base << " (not fitted):";

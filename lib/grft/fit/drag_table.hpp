@@ -14,6 +14,7 @@
 #include <utility>
 #include <vector>
 
+#include "grft/core/enum_table.hpp"
 #include "grft/core/table.hpp"
 
 namespace grft::fit {
@@ -41,15 +42,62 @@ struct DragTable {
   double MetaNumberOr(const std::string& key, double fallback, double lo, double hi) const;
 };
 
+/// What to do with several rows at the same angle ψ (docs/fit.md).
+enum class RepeatedAngles {
+  /// Merge them into one row: the mean, with the standard error of the mean
+  /// as its std (MergeRepeatedAngles).
+  AVERAGE,
+  /// Fit every row as an independent point.
+  KEEP,
+  /// Refuse the table, naming both lines.
+  REFUSE,
+};
+inline constexpr EnumTable<RepeatedAngles, 3> kRepeatedAnglesNames{
+    {{{RepeatedAngles::AVERAGE, "average"},
+      {RepeatedAngles::KEEP, "keep"},
+      {RepeatedAngles::REFUSE, "refuse"}}}};
+constexpr const auto& EnumNames(RepeatedAngles) { return kRepeatedAnglesNames; }
+
 /// Validates a parsed CSV table as a drag table. @throws grft::Error with
 /// "file:line: ..." for a missing column, an angle outside [0°, 90°], a
-/// duplicate angle, a standard deviation that is not > 0, a table with only
-/// one of the two std columns, or no rows. (ParseCsv already rejects cells
-/// that are not finite numbers, with file:line.)
-DragTable DragTableFromTable(const Table& table);
+/// duplicate angle (unless allow_repeats), a standard deviation that is not
+/// > 0, a table with only one of the two std columns, or no rows. (ParseCsv
+/// already rejects cells that are not finite numbers, with file:line.)
+DragTable DragTableFromTable(const Table& table, bool allow_repeats = false);
 /// ParseCsv + DragTableFromTable.
-DragTable ParseDragTable(const std::string& csv_text, const std::string& source);
-DragTable ReadDragTable(const std::filesystem::path& path);
+DragTable ParseDragTable(const std::string& csv_text, const std::string& source,
+                         bool allow_repeats = false);
+DragTable ReadDragTable(const std::filesystem::path& path, bool allow_repeats = false);
+
+/// One angle at which rows were merged.
+struct MergedAngle {
+  double psi_deg = 0;
+  int rows = 0;             ///< rows merged (≥ 2)
+  std::vector<int> lines;   ///< their source lines
+};
+
+/// The first repeated angle as "file:line: column 'psi_deg': duplicate angle
+/// ... (first at line ...)"; "" when every angle is distinct.
+std::string FirstRepeatedAngle(const DragTable& t);
+
+/// The table with the rows at each angle (within 1e-9 deg) merged, in the
+/// order of first appearance. The merged value is the mean of the rows; its
+/// std, per component:
+///  - with std columns: max(s/√n, √(Σσᵢ²)/n), the scatter's standard error
+///    or the propagated per-point std, whichever is larger (rows not merged
+///    keep their std);
+///  - without: s/√n, where s is the rows' sample std, or the pooled sample
+///    std of all merged angles s_p (Σ(x−x̄)² / Σ(n−1)) where s = 0; rows not
+///    merged get s_p. When s_p = 0 (every repeat identical) the table stays
+///    without std columns.
+/// `merged` (optional) receives the merged angles.
+DragTable MergeRepeatedAngles(const DragTable& t, std::vector<MergedAngle>* merged);
+
+/// The table as the mode wants it: AVERAGE → MergeRepeatedAngles, KEEP → as
+/// it is, REFUSE → as it is. @throws grft::Error (FirstRepeatedAngle) for
+/// REFUSE and a table with a repeated angle.
+DragTable ApplyRepeatedAngles(const DragTable& t, RepeatedAngles mode,
+                              std::vector<MergedAngle>* merged);
 
 /// The table as CSV (std columns only when present), metadata first.
 Table ToTable(const DragTable& t);

@@ -244,11 +244,12 @@ std::string ResolveSetup(const DragTable& t, const Options& o, ModelSetup* s) {
   return "";
 }
 
-Result Fit(const DragTable& table, const Options& options) {
+Result Fit(const DragTable& raw_table, const Options& options) {
   std::string err;
   if (!options.IsValid(&err)) throw Error("fit options: " + err);
   Result res;
   res.options = options;
+  const DragTable table = ApplyRepeatedAngles(raw_table, options.repeated_angles, &res.merged_angles);
   const std::vector<ParameterInfo> info = ModelParameters(options.model);
   const int n = static_cast<int>(info.size());
   const int m = static_cast<int>(table.size());

@@ -73,6 +73,12 @@ struct Options {
   std::optional<double> speed_m_s;
   std::optional<double> area_m2;
 
+  /// Rows at the same angle: merged into their mean and standard error
+  /// (AVERAGE), fitted as independent points (KEEP, the default: the least-
+  /// squares estimate of independent measurements, no noise level estimated
+  /// from a few repeats), or refused (REFUSE). docs/fit.md.
+  RepeatedAngles repeated_angles = RepeatedAngles::KEEP;
+
   Loss loss = Loss::NONE;
   /// Scale of the robust loss, in units of the scaled residual (σ when the
   /// table has std, N otherwise); residuals beyond it are down-weighted.
@@ -121,6 +127,9 @@ struct Options {
     a.Visit("area_m2", area_m2, Doc("eq10: area the stresses act on [m^2]")
                                     .Range(1e-9, 1e6)
                                     .DefaultDoc("the table's metadata area_m2, else 1"));
+    a.Visit("repeated_angles", repeated_angles,
+            Doc("rows at the same angle: average (mean and standard error), keep (independent "
+                "points) or refuse (docs/fit.md)"));
     a.Visit("loss", loss, Doc("robust loss"));
     a.Visit("loss_scale", loss_scale,
             Doc("robust loss scale, in std units (or N without std columns), > 0").Range(0, 1e12));
@@ -190,7 +199,10 @@ struct Result {
   Eigen::MatrixXd correlation;  ///< n × n
   CovarianceScaling covariance_scaling_used = CovarianceScaling::AUTO;
 
-  int points = 0;     ///< angles
+  /// AVERAGE: the angles whose rows were merged (the residuals and points
+  /// are then those of the merged table).
+  std::vector<MergedAngle> merged_angles;
+  int points = 0;     ///< rows fitted (angles, or rows with KEEP)
   int residuals = 0;  ///< 2 × points
   int dof = 0;        ///< residuals − parameters
   double cost = std::numeric_limits<double>::quiet_NaN();  ///< Ceres final cost (with loss)
@@ -213,7 +225,9 @@ struct Result {
 };
 
 /// Fits. Options are checked first. @throws grft::Error for invalid options
-/// (call Options::IsValid to avoid it); data problems are statuses.
+/// (call Options::IsValid to avoid it) and for a repeated angle under
+/// RepeatedAngles::REFUSE; other data problems are statuses. Repeated angles
+/// are merged first under AVERAGE (ApplyRepeatedAngles).
 Result Fit(const DragTable& table, const Options& options);
 
 /// Fills NaN geometry fields from the table's metadata; returns "" or the
