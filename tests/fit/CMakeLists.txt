@@ -1,4 +1,4 @@
-add_grft_test(test_fit SOURCES drag_table_test.cpp fit_test.cpp propagate_test.cpp checked_fit_test.cpp repeated_angles_test.cpp
+add_grft_test(test_fit SOURCES drag_table_test.cpp fit_test.cpp propagate_test.cpp checked_fit_test.cpp repeated_angles_test.cpp plausibility_test.cpp
               DEPENDS grft::fit)
 # End-to-end tests of `grft fit`, run against the built executable.
 if(TARGET grft_exe)

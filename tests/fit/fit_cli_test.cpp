@@ -330,3 +330,30 @@ TEST(FitCli, RepeatedAnglesAreAveragedKeptOrRefusedAndReported) {
       << refuse.out;
 }
 }  // namespace
+
+namespace {
+// Forces in mN under _N headers (issue 18): one warning line on stderr that
+// names the slip; none for the shipped tables.
+TEST(FitCli, UnitSlipWarningFiresOnMilliNewtonsOnly) {
+  const fs::path d = TempDir();
+  const grft::fit::DragTable t =
+      grft::fit::ReadDragTable(kSrc + "/data/synthetic/glass-3mm-lp-sidewall-noise5pct-seed1.csv");
+  std::ostringstream csv;
+  csv.precision(17);
+  csv << "# depth_m: 0.05\n# medium: glass beads\npsi_deg,F_perp_N,F_par_N\n";
+  for (std::size_t i = 0; i < t.psi_deg.size(); ++i)
+    csv << t.psi_deg[i] << "," << t.F_perp_N[i] * 1000 << "," << t.F_par_N[i] * 1000 << "\n";
+  const fs::path p = d / "millinewtons.csv";
+  grft::WriteFileAtomic(p, csv.str());
+  const RunOut r = Exec("fit --model eq13 --data " + p.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("grft: warning: " + p.string() + ": forces look ~1000x too large: mN entered as N?"),
+            std::string::npos)
+      << r.out;
+  for (const char* shipped : {"/data/dem/plastic-6mm-rod-drag.csv", "/data/synthetic/plastic-6mm-sidewall-noise5pct-seed4.csv"}) {
+    const RunOut q = Exec(std::string("fit --model eq13 --data ") + kSrc + shipped);
+    ASSERT_EQ(q.code, 0) << q.out;
+    EXPECT_EQ(q.out.find("forces look"), std::string::npos) << q.out;
+  }
+}
+}  // namespace

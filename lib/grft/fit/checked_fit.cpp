@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "grft/core/error.hpp"
+#include "grft/fit/plausibility.hpp"
 
 namespace grft::fit {
 
@@ -55,6 +56,15 @@ CheckedFit FitChecked(const DragTable& table, const Options& o, const std::strin
       << "--covariance-scaling residual would give standard errors " << std::sqrt(r.reduced_chi2)
       << "x these";
     c.warnings.push_back(w.str());
+  }
+  // Forces in mN under _N headers (issue 18): the fitted stress scale
+  // against rho g z at the table's depth (fit/plausibility.hpp).
+  if (const auto h = HydrostaticFromMetadata(table)) {
+    const auto law = FittedLaw(o.model, o.part, r.Values(), table, r.options.cylinder_radius_m.value_or(0));
+    if (law) {
+      const std::string w = UnitSlipWarning(*law, *h, where);
+      if (!w.empty()) c.warnings.push_back(w);
+    }
   }
   return c;
 }

@@ -23,7 +23,9 @@ std::string ExtremeCell(const DragTable& table, const std::string& where);
 struct CheckedFit {
   Result result;
   std::string extreme;                ///< ExtremeCell ("" when none)
-  std::vector<std::string> warnings;  ///< the extreme cell, a χ² at odds with the std columns
+  /// The extreme cell, a χ² at odds with the std columns, a stress scale
+  /// orders of magnitude off ρ g z at the table's depth_m (UnitSlipWarning).
+  std::vector<std::string> warnings;
 };
 
 /// Fit(table, options) with the command's refusals. @throws grft::Error for
