@@ -200,9 +200,12 @@ TEST(Optimize, BadInputGetsClearErrors) {
   };
   const std::string msg = ErrorOf([&] { Optimize(p, Options{}); });
   EXPECT_EQ(msg.rfind("infeasible constraints: none of the 200 points evaluated within the bounds "
-                      "satisfies them: radius2 <= 0.01 (smallest value found 1",
+                      "satisfies them: at the least-violating point found (x0 = ",
                       0),
             0u)
+      << msg;
+  EXPECT_NE(msg.find(") radius2 = 1 > limit 0.01; radius2 <= 0.01 (smallest value found 1 at x0 = "),
+            std::string::npos)
       << msg;
   EXPECT_NE(msg.find("relax the limits or widen the bounds"), std::string::npos);
   o = Options{};
@@ -210,6 +213,33 @@ TEST(Optimize, BadInputGetsClearErrors) {
   EXPECT_EQ(ErrorOf([&] { Optimize(p, o); }),
             "Options.local_algorithm = bobyqa takes bounds only; the problem has 1 constraints "
             "(use auto or cobyla)");
+}
+
+// Two constraints each met somewhere but never together (issue 18): the
+// message names both, with their values and limits at the least-violating
+// point, and says that each alone can be met.
+TEST(Optimize, ConstraintsInfeasibleOnlyTogetherAreEachNamed) {
+  Problem p = Rastrigin();
+  p.constraint_names = {"near_plus_one", "near_minus_one"};
+  p.constraint_limits = {1.5, 1.5};
+  p.evaluate = [](const std::vector<double>& x, Evaluation* e) {
+    e->objective = x[0] + x[1];
+    e->constraints = {1 + (x[0] - 1) * (x[0] - 1), 1 + (x[0] + 1) * (x[0] + 1)};
+  };
+  const std::string msg = ErrorOf([&] { Optimize(p, Options{}); });
+  EXPECT_EQ(msg.rfind("infeasible constraints: none of the ", 0), 0u) << msg;
+  EXPECT_NE(msg.find("at the least-violating point found (x0 = "), std::string::npos) << msg;
+  EXPECT_NE(msg.find(") near_plus_one = 2"), std::string::npos) << msg;
+  EXPECT_NE(msg.find(" > limit 1.5; near_minus_one = 2"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("each is met somewhere alone, not together; relax the limits"), std::string::npos) << msg;
+  EXPECT_EQ(msg.find("never met alone"), std::string::npos) << msg;
+  EXPECT_EQ(msg.find('\n'), std::string::npos);
+  // Local only (no global phase): the same detail.
+  Options o;
+  o.global_algorithm = GlobalAlgorithm::NONE;
+  const std::string local = ErrorOf([&] { Optimize(p, o); });
+  EXPECT_NE(local.find("near_plus_one = "), std::string::npos) << local;
+  EXPECT_NE(local.find("near_minus_one = "), std::string::npos) << local;
 }
 
 TEST(Optimize, ExceptionsFromTheModelPropagate) {

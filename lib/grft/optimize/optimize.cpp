@@ -120,6 +120,11 @@ struct Runner {
   Evaluation best_eval;
   std::vector<double> min_g;                 // smallest g_i seen
   std::vector<std::vector<double>> min_g_x;  // and where
+  // The least-violating point seen (smallest Σ relative violation): where
+  // constraints that are only infeasible together are named.
+  double least_v = std::numeric_limits<double>::infinity();
+  std::vector<double> least_x;
+  std::vector<double> least_g;
   std::vector<Improvement> path;
   // The last evaluated point (COBYLA asks for f and g at the same x).
   std::vector<double> cache_u;
@@ -188,7 +193,12 @@ struct Runner {
         min_g_x[i] = x_buf;
       }
     bool feasible = false;
-    Violation(cache_e, &feasible);
+    const double v = Violation(cache_e, &feasible);
+    if (v < least_v) {
+      least_v = v;
+      least_x = x_buf;
+      least_g = cache_e.constraints;
+    }
     const double s = sign * cache_e.objective;
     if (feasible && s < best_s) {
       have_feasible = true;
@@ -229,6 +239,51 @@ struct Runner {
     }
   }
 };
+
+// ": at the least-violating point found (x = ..., y = ...) NAME = v > limit c;
+// ...; NAME <= c (smallest value found v at x = ...; never met alone);" or
+// "each is met somewhere alone, not together;", so
+// that constraints infeasible only together are each named, with their
+// values and limits.
+std::string InfeasibleDetail(const Problem& problem, const Options& options, const Runner& run) {
+  std::ostringstream os;
+  os.precision(6);
+  const std::size_t n = problem.variable_names.size();
+  auto where = [&](const std::vector<double>& x) {
+    for (std::size_t k = 0; k < n && k < x.size(); ++k)
+      os << (k ? ", " : "") << problem.variable_names[k] << " = " << x[k];
+  };
+  if (!run.least_g.empty()) {
+    os << ": at the least-violating point found (";
+    where(run.least_x);
+    os << ")";
+    int named = 0;
+    for (std::size_t i = 0; i < run.m; ++i) {
+      const double c = problem.constraint_limits[i], g = run.least_g[i];
+      if ((g - c) / std::fabs(c) <= options.feasibility_tol) continue;
+      os << (named++ ? ";" : "") << " " << problem.constraint_names[i] << " = " << g << " > limit " << c;
+    }
+    os << ";";
+  } else {
+    os << ":";
+  }
+  // Each constraint's smallest value: which are infeasible alone, which
+  // only together.
+  bool any_alone = false;
+  for (std::size_t i = 0; i < run.m; ++i) {
+    if (run.min_g[i] <= problem.constraint_limits[i]) continue;
+    any_alone = true;
+    os << " " << problem.constraint_names[i] << " <= " << problem.constraint_limits[i]
+       << " (smallest value found " << run.min_g[i];
+    if (!run.min_g_x[i].empty()) {
+      os << " at ";
+      where(run.min_g_x[i]);
+    }
+    os << "; never met alone);";
+  }
+  if (!any_alone && run.m > 1) os << " each is met somewhere alone, not together;";
+  return os.str();
+}
 
 double PenalizedCallback(unsigned, const double* u, double*, void* data) {
   auto* r = static_cast<Runner*>(data);
@@ -355,18 +410,8 @@ Result Optimize(const Problem& problem, const Options& options) {
         throw Error(os.str());
       }
       os << "infeasible constraints: none of the " << run.evals
-         << " points evaluated within the bounds satisfies them:";
-      for (std::size_t i = 0; i < run.m; ++i) {
-        if (run.min_g[i] <= problem.constraint_limits[i]) continue;
-        os << " " << problem.constraint_names[i] << " <= " << problem.constraint_limits[i]
-           << " (smallest value found " << run.min_g[i];
-        if (!run.min_g_x[i].empty()) {
-          os << " at";
-          for (std::size_t k = 0; k < n; ++k)
-            os << (k ? ", " : " ") << problem.variable_names[k] << " = " << run.min_g_x[i][k];
-        }
-        os << ");";
-      }
+         << " points evaluated within the bounds satisfies them";
+      os << InfeasibleDetail(problem, options, run);
       os << " relax the limits or widen the bounds";
       throw Error(os.str());
     }
@@ -413,8 +458,8 @@ Result Optimize(const Problem& problem, const Options& options) {
   res.failed_evaluations = run.failed;
   if (!run.have_feasible)
     throw Error("infeasible constraints: none of the " + std::to_string(run.evals) +
-                " points evaluated from the start satisfies them; relax the limits, widen the "
-                "bounds or use a global algorithm");
+                " points evaluated from the start satisfies them" + InfeasibleDetail(problem, options, run) +
+                " relax the limits, widen the bounds or use a global algorithm");
 
   res.x = run.best_x;
   res.objective = run.best_eval.objective;
