@@ -71,7 +71,7 @@ TEST(DragTable, RejectsAngleOutsideZeroToNinety) {
 TEST(DragTable, RejectsDuplicateAngle) {
   EXPECT_EQ(ErrorOf("psi_deg,F_perp_N,F_par_N\n0,1,1\n30,1,1\n\n30,2,2\n"),
             "t.csv:5: column 'psi_deg': duplicate angle 30 (first at line 3); average repeated "
-            "measurements into one row with a std, or fit with --repeated-angles average|keep");
+            "measurements into one row with a std");
 }
 
 TEST(DragTable, RejectsNonPositiveStd) {

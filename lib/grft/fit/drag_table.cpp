@@ -73,8 +73,7 @@ DragTable DragTableFromTable(const Table& table, bool allow_repeats) {
         throw Error(Located(t.source, line,
                             "column 'psi_deg': duplicate angle " + FormatNumber(psi[r]) +
                                 " (first at line " + std::to_string(table.LineOfRow(q)) +
-                                "); average repeated measurements into one row with a std, or fit with "
-                                "--repeated-angles average|keep"));
+                                "); average repeated measurements into one row with a std"));
       }
     }
     t.psi_deg.push_back(psi[r]);
