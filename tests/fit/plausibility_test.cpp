@@ -57,6 +57,12 @@ TEST(UnitSlip, FiresOnATableInMilliNewtons) {
   EXPECT_EQ(SlipWarning(N), "");
   // No depth in the metadata: nothing to compare with, no warning.
   EXPECT_EQ(SlipWarning(FitChecked(Scaled(t, 1000, ""), o, "mN.csv")), "");
+  // A malformed depth: the fit stands, the check is skipped and said so.
+  const CheckedFit bad = FitChecked(Scaled(t, 1000, "# depth_m: 5 cm\n"), o, "mN.csv");
+  ASSERT_FALSE(bad.warnings.empty());
+  EXPECT_NE(bad.warnings.back().find("metadata 'depth_m': '5 cm' is not a number (unit-slip check skipped)"),
+            std::string::npos)
+      << bad.warnings.back();
   // kN entered as N (forces 1000x too small).
   const CheckedFit kN = FitChecked(Scaled(t, 1e-3, "# depth_m: 0.2\n# density_kg_m3: 1500\n"), o, "kN.csv");
   EXPECT_NE(SlipWarning(kN).find("too small: kN entered as N, or N as mN?"), std::string::npos) << SlipWarning(kN);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <sstream>
 #include <utility>
 
@@ -59,7 +60,15 @@ CheckedFit FitChecked(const DragTable& table, const Options& o, const std::strin
   }
   // Forces in mN under _N headers (issue 18): the fitted stress scale
   // against rho g z at the table's depth (fit/plausibility.hpp).
-  if (const auto h = HydrostaticFromMetadata(table)) {
+  // A malformed depth or density is informational metadata: the fit
+  // stands, the check is skipped with a warning that says why.
+  std::optional<Hydrostatic> hydro;
+  try {
+    hydro = HydrostaticFromMetadata(table);
+  } catch (const Error& e) {
+    c.warnings.push_back(std::string(e.what()) + " (unit-slip check skipped)");
+  }
+  if (const auto& h = hydro) {
     const auto law = FittedLaw(o.model, o.part, r.Values(), table, r.options.cylinder_radius_m.value_or(0));
     if (law) {
       const std::string w = UnitSlipWarning(*law, *h, where);
