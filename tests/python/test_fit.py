@@ -271,3 +271,24 @@ def test_a_long_fit_releases_the_gil():
     assert result["r"].starts == starts
     assert duration > 0.2
     assert max(gaps) < 0.5 * duration, (max(gaps), duration)
+
+
+def test_repeated_angles_follow_the_option_as_the_command_does(tmp_path):
+    import numpy as np
+    t = grft.read_drag_table(path("data", "synthetic", "glass-3mm-lp-sidewall-noise5pct-seed1.csv"))
+    cols = t["columns"] if "columns" in t.keys() else t
+    psi = np.concatenate([np.asarray(cols["psi_deg"]), np.asarray(cols["psi_deg"])[:3]])
+    fp = np.concatenate([np.asarray(cols["F_perp_N"]), 1.02 * np.asarray(cols["F_perp_N"])[:3]])
+    fa = np.concatenate([np.asarray(cols["F_par_N"]), 0.98 * np.asarray(cols["F_par_N"])[:3]])
+    base = grft.ParameterSet.load(path("fits", "glass-3mm-lp.toml"))
+    with pytest.raises(grft.Error, match="repeat"):
+        grft.fit(model="eq13", psi_deg=psi, F_perp_N=fp, F_par_N=fa, base=base, repeated_angles="refuse")
+    kept = grft.fit(model="eq13", psi_deg=psi, F_perp_N=fp, F_par_N=fa, base=base, repeated_angles="keep")
+    avg = grft.fit(model="eq13", psi_deg=psi, F_perp_N=fp, F_par_N=fa, base=base, repeated_angles="average")
+    assert kept.rows_merged == 0 and avg.rows_merged == 6
+    f = tmp_path / "rep.csv"
+    grft.write_table(str(f), {"psi_deg": psi, "F_perp_N": fp, "F_par_N": fa})
+    j = grft_json("fit", "--model", "eq13", "--data", str(f), "--base", path("fits", "glass-3mm-lp.toml"),
+                  "--repeated-angles", "average")
+    for p in j["parameters"]:
+        assert avg.parameters[p["name"]] == p["value"], p["name"]

@@ -64,7 +64,7 @@ Data DataFrom(const pyb::kwargs& kw, std::set<std::string>* used) {
       throw Error("give the drag table as data=PATH or as arrays (psi_deg, F_perp_N, F_par_N, ...), not both");
     d.name = path.cast<std::string>();
     const std::string bytes = ReadFile(d.name);
-    d.table = fit::ParseDragTable(bytes, d.name);
+    d.table = fit::ParseDragTable(bytes, d.name, /*allow_repeats=*/true);
     d.hash = "fnv1a64:" + Fnv1a64Hex(bytes);
     d.from_file = true;
     return d;
@@ -76,7 +76,7 @@ Data DataFrom(const pyb::kwargs& kw, std::set<std::string>* used) {
                            meta, kArrays);
   if (fp.is_none() || fa.is_none()) throw Error(std::string(fp.is_none() ? "F_perp_N" : "F_par_N") + " is required");
   d.name = kArrays;
-  d.table = fit::DragTableFromTable(t);
+  d.table = fit::DragTableFromTable(t, /*allow_repeats=*/true);
   d.hash = "fnv1a64:" + Fnv1a64Hex(fit::ToTable(d.table).ToCsv());
   return d;
 }
@@ -86,6 +86,10 @@ pyb::dict FitPy(const pyb::kwargs& kw) {
   fit::Options o;
   ReadKwargs(kw, &used, o);
   Data data = DataFrom(kw, &used);
+  // Repeated angles averaged, kept or refused as repeated_angles says (the
+  // command's --repeated-angles).
+  std::vector<fit::MergedAngle> merged;
+  data.table = fit::ApplyRepeatedAngles(data.table, o.repeated_angles, &merged);
   const pyb::object base_obj = Take(kw, &used, "base");
   const std::string base_name = StringOr(Take(kw, &used, "base_name"), "", "base_name");
   const std::string name = StringOr(Take(kw, &used, "name"), "fit", "name");
@@ -120,6 +124,9 @@ pyb::dict FitPy(const pyb::kwargs& kw) {
   if (o.model == fit::FitModel::EQ13) out["part"] = std::string(EnumName(o.part));
   out["data"] = data.from_file ? pyb::object(pyb::str(data.name)) : pyb::object(pyb::none());
   out["data_hash"] = data.hash;
+  int rows_merged = 0;
+  for (const auto& mg : merged) rows_merged += mg.rows;
+  out["rows_merged"] = rows_merged;
   pyb::dict values, errors;
   pyb::list names, details;
   for (const auto& p : r.parameters) {
