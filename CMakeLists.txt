@@ -94,7 +94,9 @@ find_package(pybind11 2.6 CONFIG QUIET)
 set(GRFT_PYTHON_DEFAULT OFF)
 # Not under the sanitizers: the interpreter that would load the module is
 # not built with them.
-if(Python3_FOUND AND Python3_NumPy_FOUND AND pybind11_FOUND AND NOT GRFT_SANITIZE)
+# Not in a library-only build (-DGRFT_BUILD_TOOLS=OFF): the module is a
+# client of the library like the command.
+if(Python3_FOUND AND Python3_NumPy_FOUND AND pybind11_FOUND AND NOT GRFT_SANITIZE AND GRFT_BUILD_TOOLS)
   set(GRFT_PYTHON_DEFAULT ON)
 endif()
 option(GRFT_PYTHON "Build the grft Python module (pybind11)" ${GRFT_PYTHON_DEFAULT})
