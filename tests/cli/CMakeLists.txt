@@ -28,5 +28,5 @@ if(TARGET grft_exe)
 endif()
 if(TARGET grft_cli)
   # The command's flag binding from declared schemas (unit test of grft_cli).
-  add_grft_test(test_schema_cli SOURCES schema_cli_test.cpp DEPENDS grft_cli)
+  add_grft_test(test_schema_cli SOURCES schema_cli_test.cpp plot_test.cpp DEPENDS grft_cli)
 endif()

@@ -73,6 +73,7 @@ void PlotLandscape(const std::string& path, const std::string& csv, const std::s
   opt::GaitEvaluator ev(law, grid);
   ev.SetFullMetrics(!problem.constraints.empty());  // constraint quantities at every cell
   std::ostringstream d0, d1, d2, d3, table;
+  std::vector<double> values;  // the map's finite cells, for the colour range
   d0.precision(8);
   table.precision(10);
   table << "# generator: grft optimize (landscape; other variables at the optimum)\n"
@@ -85,6 +86,7 @@ void PlotLandscape(const std::string& path, const std::string& csv, const std::s
       g.periods = x0 + (x1 - x0) * j / (nxi - 1);
       const opt::GaitMetrics m = ev.Evaluate(g);
       const double v = m.ok ? m.Objective(problem.objective) : std::nan("");
+      values.push_back(v);
       bool feasible = true;
       for (const auto& c : problem.constraints)
         feasible = feasible && m.Constraint(c.kind) <= c.limit * (1 + 1e-6);
@@ -100,9 +102,16 @@ void PlotLandscape(const std::string& path, const std::string& csv, const std::s
   d2 << 0.25 << ' ' << 1.0 << ' ' << 0.05 << "\n";
   const double dq = (q1 - q0) / (nq - 1) / 2, dx = (x1 - x0) / (nxi - 1) / 2;
   std::ostringstream gp;
-  gp << "set title '" << title << "' noenhanced\n"
+  // One extreme cell (a cost of transport of 1e6 J/m where the swimmer
+  // barely moves) must not set the colour scale: clip it to the 2-98 %
+  // quantiles and say so; the title wraps instead of running off the plot.
+  const ColourRange cr = RobustColourRange(values);
+  gp << "set title \"" << WrapTitle(title) << "\" noenhanced font ',10'\n"
      << "set xlabel 'A/{/Symbol l}'\nset ylabel '{/Symbol x} (periods along the body)'\n"
-     << "set cblabel '" << opt::ObjectiveQuantity(problem.objective) << "' noenhanced\n"
+     << "set cblabel '" << opt::ObjectiveQuantity(problem.objective)
+     << (cr.clipped ? " (colours clipped to the 2-98 % range)" : "") << "' noenhanced\n";
+  if (cr.clipped) gp << "set cbrange [" << Fmt(cr.lo, 8) << ":" << Fmt(cr.hi, 8) << "]\n";
+  gp
      << "set xrange [" << q0 - dq << ":" << q1 + dq << "]\nset yrange [" << x0 - dx << ":"
      << x1 + dx << "]\n"
      << "set palette rgbformulae 33,13,10\nset key outside bottom center horizontal\n"

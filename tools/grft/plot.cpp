@@ -1,5 +1,9 @@
 #include "plot.hpp"
 
+#include <cmath>
+
+#include <algorithm>
+
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -59,6 +63,60 @@ void RunGnuplot(const std::string& path, const std::string& script,
     fs::remove(tmp, ec);
     throw Error("--plot " + path + ": cannot rename the plot into place: " + ec.message());
   }
+}
+
+ColourRange RobustColourRange(const std::vector<double>& values, double lo_fraction, double hi_fraction) {
+  std::vector<double> v;
+  for (double x : values)
+    if (std::isfinite(x)) v.push_back(x);
+  ColourRange r;
+  if (v.empty()) return r;
+  std::sort(v.begin(), v.end());
+  auto quantile = [&](double f) {
+    const double pos = f * static_cast<double>(v.size() - 1);
+    const auto k = static_cast<std::size_t>(std::floor(pos));
+    const double t = pos - static_cast<double>(k);
+    return k + 1 < v.size() ? v[k] + t * (v[k + 1] - v[k]) : v[k];
+  };
+  r.lo = quantile(lo_fraction);
+  r.hi = quantile(hi_fraction);
+  if (!(r.hi > r.lo)) {  // a flat map: the full range, widened if need be
+    r.lo = v.front();
+    r.hi = v.back() > v.front() ? v.back() : v.front() + 1;
+    return r;
+  }
+  // Clip only when the tails stretch the scale: the full span more than
+  // three times the quantiles' (an ordinary map keeps its full range).
+  if (v.back() - v.front() > 3 * (r.hi - r.lo)) {
+    r.clipped = true;
+  } else {
+    r.lo = v.front();
+    r.hi = v.back();
+  }
+  return r;
+}
+
+std::string WrapTitle(const std::string& raw, std::size_t width) {
+  std::string title;
+  for (char c : raw) {
+    if (c == '"' || c == '\\') title += '\\';
+    title += c;
+  }
+  std::string out, line;
+  std::size_t start = 0;
+  while (start <= title.size()) {
+    std::size_t end = title.find(' ', start);
+    if (end == std::string::npos) end = title.size();
+    const std::string word = title.substr(start, end - start);
+    if (!line.empty() && line.size() + 1 + word.size() > width) {
+      out += (out.empty() ? "" : "\\n") + line;
+      line.clear();
+    }
+    line += (line.empty() ? "" : " ") + word;
+    start = end + 1;
+  }
+  if (!line.empty()) out += (out.empty() ? "" : "\\n") + line;
+  return out;
 }
 
 }  // namespace grft::cli

@@ -1,6 +1,7 @@
 // Plots drawn by gnuplot, written atomically to FILE.png or FILE.svg.
 #pragma once
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -17,5 +18,22 @@ void CheckPlotPath(const std::string& path);
 void RunGnuplot(const std::string& path, const std::string& script,
                 const std::vector<std::string>& data_blocks, int width_px = 900,
                 int height_px = 600);
+
+/// A colour range for a map that one extreme cell must not set: the
+/// [lo_fraction, hi_fraction] quantiles of the finite values (linear
+/// interpolation between order statistics) when the full span is more than
+/// three times theirs (`clipped`), else the full range. Empty or all-NaN
+/// input: {0, 1}; a flat map: [v, v + 1].
+struct ColourRange {
+  double lo = 0, hi = 1;
+  bool clipped = false;
+};
+ColourRange RobustColourRange(const std::vector<double>& values, double lo_fraction = 0.02,
+                              double hi_fraction = 0.98);
+
+/// A title broken at spaces into lines of at most `width` characters
+/// (gnuplot's "\n" inside a single-quoted string is literal, so the lines
+/// are joined with a real newline for a double-quoted title).
+std::string WrapTitle(const std::string& title, std::size_t width = 70);
 
 }  // namespace grft::cli
