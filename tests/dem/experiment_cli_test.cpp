@@ -271,3 +271,50 @@ TEST(DemExperimentCli, TwoSweepBadInputWritesNothing) {
 }
 
 }  // namespace
+
+// A long run says how to resume before it starts (after a SIGKILL it can
+// print nothing), and a stopped table run says it again (issue 18).
+TEST(DemExperimentCli, TableRunsSayHowToResumeBeforeAndAfterAStop) {
+  const fs::path out = fs::temp_directory_path() / "grft_resume_hint.csv";
+  fs::remove(out);
+  fs::remove(out.string() + ".partial.csv");
+  // Stopped by SIGTERM after 2 s, as a batch system would.
+  const std::string cmd = "timeout -s TERM 2 " + std::string(GRFT_EXE) + " dem table --scene " +
+                          Scene("rod-drag-6mm-ci") + " --sweep psi_deg=10,20,30,40,50,60,70,80,90 --out " +
+                          out.string() + kCache + " 2>&1";
+  Out o{0, ""};
+  FILE* p = popen(cmd.c_str(), "r");
+  ASSERT_NE(p, nullptr);
+  char buf[4096];
+  while (std::fgets(buf, sizeof buf, p)) o.text += buf;
+  const int st = pclose(p);
+  o.rc = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  EXPECT_NE(o.text.find("finished rows are kept in " + out.string() +
+                        ".partial.csv; if this run stops (even killed), rerun the same command to resume"),
+            std::string::npos)
+      << o.text;
+  if (o.rc != 0) {
+    EXPECT_NE(o.text.find("rerun the same command to resume"), std::string::npos) << o.text;
+  }
+  fs::remove(out);
+  fs::remove(out.string() + ".partial.csv");
+}
+
+TEST(DemExperimentCli, BedRunsSayHowToResumeBeforeTheyStart) {
+  const fs::path bed = fs::temp_directory_path() / "grft_resume_hint.grftbed";
+  const fs::path out = fs::temp_directory_path() / "grft_resume_hint_out.grftbed";
+  ASSERT_EQ(Sh("dem bed --medium " + std::string(GRFT_SOURCE_DIR) +
+               "/data/media/plastic-6mm.toml --box 0.036x0.036x0.02 --quiet --out " + bed.string())
+                .rc,
+            0);
+  const Out o = Sh("dem run " + bed.string() + " --steps 20 --out " + out.string());
+  ASSERT_EQ(o.rc, 0) << o.text;
+  EXPECT_NE(o.text.find("after a stop, resume with: grft dem run " + out.string() + ".ckpt --steps <steps left> --out " +
+                        out.string()),
+            std::string::npos)
+      << o.text;
+  EXPECT_NE(o.text.find("--checkpoint-every N keeps one as it runs"), std::string::npos) << o.text;
+  fs::remove(bed);
+  fs::remove(out);
+  fs::remove(out.string() + ".ckpt");
+}

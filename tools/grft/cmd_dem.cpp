@@ -170,6 +170,16 @@ void RunRun(const RunFlags& f) {
   ro.label = "dem run";
   std::string err;
   if (!ro.IsValid(&err)) throw Error(err);
+  // Say up front how to resume: after a SIGKILL nothing can be printed.
+  if (!f.quiet)
+    std::cerr << "[dem run] "
+              << (ro.checkpoint_every > 0
+                      ? "a checkpoint every " + std::to_string(ro.checkpoint_every) + " steps goes to " +
+                            ro.checkpoint_path
+                      : "a checkpoint goes to " + ro.checkpoint_path +
+                            " at the end or on Ctrl-C only (--checkpoint-every N keeps one as it runs)")
+              << "; after a stop, resume with: grft dem run " << ro.checkpoint_path
+              << " --steps <steps left> --out " << f.out << "\n";
   dem::InstallInterruptHandlers();
   const dem::RunResult r = dem::Run(sim, ro);
   if (r.status == dem::RunStatus::INTERRUPTED) {
@@ -379,6 +389,10 @@ void RunTable(const TableFlags& f) {
       std::cerr << "[" << plan.base.name << "] row " << row << " done ("
                 << FormatNumber(d.wall_seconds) << " s)\n";
     };
+  // Say up front how to resume: after a SIGKILL nothing can be printed.
+  if (!f.quiet)
+    std::cerr << "[" << plan.base.name << "] finished rows are kept in " << f.out
+              << ".partial.csv; if this run stops (even killed), rerun the same command to resume\n";
   dem::InstallInterruptHandlers();
   const dem::DragTableResult r = dem::RunDragTable(plan, o);
   if (r.status == dem::DragTableStatus::INTERRUPTED)
