@@ -64,6 +64,10 @@ R RunInterruptible(const std::function<R(Progress&)>& work, const pybind11::obje
     throw;
   }
   worker.join();
+  // The work may finish between two polls: the callback still sees the
+  // final count once.
+  if (!progress_callback.is_none() && static_cast<double>(progress.done) != last_done && !error)
+    progress_callback(static_cast<double>(progress.done), static_cast<double>(progress.total));
   if (error) std::rethrow_exception(error);
   return std::move(*result);
 }
