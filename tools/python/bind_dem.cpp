@@ -15,6 +15,7 @@
 #include "grft/dem/experiment.hpp"
 #include "grft/dem/io.hpp"
 #include "grft/dem/run.hpp"
+#include "py_arrays.hpp"
 #include "py_run.hpp"
 #include "py_schema.hpp"
 
@@ -24,21 +25,10 @@ namespace {
 
 using Array = pyb::array_t<double, pyb::array::c_style | pyb::array::forcecast>;
 
-Array Column(const std::vector<double>& v) {
-  Array a(static_cast<pyb::ssize_t>(v.size()));
-  std::copy(v.begin(), v.end(), a.mutable_data());
-  return a;
-}
-
-std::string PathArg(const pyb::handle& h, const std::string& name) {
-  if (pyb::isinstance<pyb::str>(h) || pyb::hasattr(h, "__fspath__")) return pyb::str(h).cast<std::string>();
-  throw Error(name + " must be a path");
-}
-
 pyb::dict ReadTable(const pyb::object& path) {
   const Table t = ReadCsv(PathArg(path, "path"));
   pyb::dict cols, meta;
-  for (const auto& c : t.columns()) cols[pyb::str(c)] = Column(t.Column(c));
+  for (const auto& c : t.columns()) cols[pyb::str(c)] = ToArray(t.Column(c));
   for (const auto& [k, v] : t.metadata()) meta[pyb::str(k)] = v;
   pyb::dict d;
   d["columns"] = cols;
@@ -101,20 +91,9 @@ pyb::dict BedInfo(const pyb::object& path) {
   return d;
 }
 
-struct DemRunKw {
-  dem::SetUpOptions set_up;
-  template <class A>
-  void Describe(A& a) {
-    set_up.Describe(a);
-  }
-};
-
 pyb::dict RunScene(const pyb::object& scene_path, const pyb::object& set, const pyb::object& series,
                    const pyb::object& progress, const pyb::kwargs& kw) {
-  DemRunKw k;
-  std::set<std::string> used;
-  ReadKwargs(kw, &used, k);
-  RefuseUnknownKwargs(kw, used, KeywordsOf<DemRunKw>(), "dem_run");
+  const dem::SetUpOptions k = ReadAllKwargs<dem::SetUpOptions>(kw, "dem_run");
   dem::ExperimentScene sc = dem::LoadExperimentScene(PathArg(scene_path, "scene"));
   if (!set.is_none()) {
     for (const auto& [name, value] : set.cast<pyb::dict>()) {
@@ -126,7 +105,7 @@ pyb::dict RunScene(const pyb::object& scene_path, const pyb::object& set, const 
   }
   std::string series_path;
   if (!series.is_none()) series_path = PathArg(series, "series");
-  dem::SetUpOptions so = k.set_up;
+  dem::SetUpOptions so = k;
   so.progress = false;
   dem::SetInterruptRequested(false);
   struct Out {
@@ -188,18 +167,18 @@ pyb::dict RunScene(const pyb::object& scene_path, const pyb::object& set, const 
   d["dt_s"] = out.dt_s;
   d["motion_steps"] = out.motion_steps;
   pyb::dict s;
-  s["time_s"] = Column(r.series.time_s);
-  s["travel_m"] = Column(r.series.travel_m);
+  s["time_s"] = ToArray(r.series.time_s);
+  s["travel_m"] = ToArray(r.series.travel_m);
   std::vector<double> fx, fy, fz;
   for (const auto& f : r.series.total_N) {
     fx.push_back(f.x);
     fy.push_back(f.y);
     fz.push_back(f.z);
   }
-  s["F_x_N"] = Column(fx);
-  s["F_y_N"] = Column(fy);
-  s["F_z_N"] = Column(fz);
-  s["contacts"] = Column(r.series.contacts);
+  s["F_x_N"] = ToArray(fx);
+  s["F_y_N"] = ToArray(fy);
+  s["F_z_N"] = ToArray(fz);
+  s["contacts"] = ToArray(r.series.contacts);
   d["series"] = s;
   if (!series_path.empty()) {
     Table t({"time_s", "travel_m", "F_x_N", "F_y_N", "F_z_N", "contacts"});
@@ -224,7 +203,7 @@ void BindDem(pyb::module_& m) {
   m.def("_dem_bed_info", &BedInfo, pyb::arg("path"));
   m.def("_dem_run", &RunScene, pyb::arg("scene"), pyb::arg("set") = pyb::none(),
         pyb::arg("series") = pyb::none(), pyb::arg("progress") = pyb::none());
-  m.def("_fields_dem_run", [] { return FieldsOf<DemRunKw>(); });
+  m.def("_fields_dem_run", [] { return FieldsOf<dem::SetUpOptions>(); });
 }
 
 }  // namespace grft::py

@@ -18,6 +18,7 @@
 #include "grft/rft/time_resolved.hpp"
 #include "grft/optimize/gait.hpp"
 #include "grft/optimize/request.hpp"
+#include "py_arrays.hpp"
 #include "py_run.hpp"
 #include "py_schema.hpp"
 
@@ -31,7 +32,7 @@ using Array = pyb::array_t<double, pyb::array::c_style | pyb::array::forcecast>;
 forcelaw::ParameterSet LawArgument(const pyb::handle& law) {
   if (pyb::isinstance<forcelaw::ParameterSet>(law)) return law.cast<forcelaw::ParameterSet>();
   if (pyb::isinstance<pyb::str>(law) || pyb::hasattr(law, "__fspath__"))
-    return forcelaw::LoadParameterSet(pyb::str(law).cast<std::string>());
+    return forcelaw::LoadParameterSet(PathArg(law, "law"));
   throw Error("law must be a path to a parameter set (TOML) or a grft.ParameterSet");
 }
 
@@ -74,17 +75,6 @@ struct SwimKw {
   }
 };
 
-template <class S>
-S ReadAll(const pyb::dict& kw, const std::string& function, std::set<std::string> also = {}) {
-  S s;
-  std::set<std::string> used = also;
-  ReadKwargs(kw, &used, s);
-  std::vector<std::string> known = KeywordsOf<S>();
-  known.insert(known.end(), also.begin(), also.end());
-  RefuseUnknownKwargs(kw, used, known, function);
-  return s;
-}
-
 pyb::dict ResultDict(const rft::Result& r) {
   pyb::dict d;
   d["status"] = std::string(EnumName(r.status));
@@ -111,7 +101,7 @@ rft::CycleAveragedSetup Setup(const forcelaw::ParameterSet& set, const CycleAver
 }
 
 pyb::dict Predict(const pyb::object& law, const pyb::kwargs& kw) {
-  const CycleAveragedKw k = ReadAll<CycleAveragedKw>(kw, "predict");
+  const CycleAveragedKw k = ReadAllKwargs<CycleAveragedKw>(kw, "predict");
   const forcelaw::ParameterSet set = LawArgument(law);
   const rft::CycleAveragedSetup s = Setup(set, k);
   rft::Result r;
@@ -133,7 +123,7 @@ pyb::dict Sweep(const pyb::object& law, const pyb::object& ratios_arg, const pyb
                 const pyb::kwargs& kw) {
   if (kw.contains("amplitude_ratio"))
     throw pyb::type_error("sweep() takes the amplitude ratios as its second argument");
-  const CycleAveragedKw k = ReadAll<CycleAveragedKw>(kw, "sweep");
+  const CycleAveragedKw k = ReadAllKwargs<CycleAveragedKw>(kw, "sweep");
   pyb::array a = pyb::array::ensure(ratios_arg);
   if (!a || a.ndim() != 1) throw Error("amplitude_ratio must be a 1-D array of numbers");
   if (a.dtype().kind() != 'f' && a.dtype().kind() != 'i' && a.dtype().kind() != 'u')
@@ -190,14 +180,8 @@ pyb::dict Sweep(const pyb::object& law, const pyb::object& ratios_arg, const pyb
   return d;
 }
 
-Array Column(const std::vector<double>& v) {
-  Array a(static_cast<pyb::ssize_t>(v.size()));
-  std::copy(v.begin(), v.end(), a.mutable_data());
-  return a;
-}
-
 pyb::dict SwimCall(const pyb::object& law, const pyb::kwargs& kw) {
-  const SwimKw k = ReadAll<SwimKw>(kw, "swim");
+  const SwimKw k = ReadAllKwargs<SwimKw>(kw, "swim");
   if (k.track.empty()) throw Error("track: give at least one fraction in [0, 1]");
   const forcelaw::ParameterSet set = LawArgument(law);
   CheckHead(k.swimmer.head, set);
@@ -253,19 +237,19 @@ pyb::dict SwimCall(const pyb::object& law, const pyb::kwargs& kw) {
       jt.push_back(r.joint_torque_rms_Nm[j]);
       jw.push_back(r.joint_power_W[j]);
     }
-  d["joint_position"] = Column(jp);
-  d["joint_torque_rms_Nm"] = Column(jt);
-  d["joint_power_W"] = Column(jw);
-  d["point_position"] = Column(r.point_position);
-  d["point_power_W"] = Column(r.point_power_W);
-  d["lateral_rms"] = Column(r.lateral_rms);
+  d["joint_position"] = ToArray(jp);
+  d["joint_torque_rms_Nm"] = ToArray(jt);
+  d["joint_power_W"] = ToArray(jw);
+  d["point_position"] = ToArray(r.point_position);
+  d["point_power_W"] = ToArray(r.point_power_W);
+  d["lateral_rms"] = ToArray(r.lateral_rms);
   // The time history, one array per column (grft swim --csv).
   pyb::dict h;
   auto col = [&](double rft::SwimStep::*m) {
     std::vector<double> v;
     v.reserve(r.history.size());
     for (const auto& s : r.history) v.push_back(s.*m);
-    return Column(v);
+    return ToArray(v);
   };
   h["time_s"] = col(&rft::SwimStep::time_s);
   h["x_m"] = col(&rft::SwimStep::x_m);
@@ -282,7 +266,7 @@ pyb::dict SwimCall(const pyb::object& law, const pyb::kwargs& kw) {
   d["history"] = h;
   pyb::dict tracked;
   for (std::size_t t = 0; t < r.tracked_points.size(); ++t)
-    tracked[pyb::float_(r.tracked_points[t])] = pyb::make_tuple(Column(r.tracked_x_m[t]), Column(r.tracked_y_m[t]));
+    tracked[pyb::float_(r.tracked_points[t])] = pyb::make_tuple(ToArray(r.tracked_x_m[t]), ToArray(r.tracked_y_m[t]));
   d["tracked"] = tracked;
   SwimKw used = k;
   used.swimmer = k.swimmer.Resolved(set.body);
@@ -298,7 +282,7 @@ pyb::dict OptimizeCall(const pyb::object& law, const pyb::object& constraints, c
   if (kw.contains("joint_amplitude_deg"))
     throw pyb::type_error("optimize() got an unexpected keyword argument 'joint_amplitude_deg' (the "
                           "robot's beta0 is a decision variable here: vars='beta0')");
-  opt::GaitRequest req = ReadAll<opt::GaitRequest>(kw, "optimize");
+  opt::GaitRequest req = ReadAllKwargs<opt::GaitRequest>(kw, "optimize");
   // constraints: {"max_joint_angle_deg": 60, ...} or ["NAME=LIMIT", ...]
   if (!constraints.is_none()) {
     if (pyb::isinstance<pyb::dict>(constraints)) {
@@ -388,7 +372,7 @@ pyb::dict OptimizeCall(const pyb::object& law, const pyb::object& constraints, c
   d["failed_evaluations"] = res.failed_evaluations;
   std::vector<double> path_obj;
   for (const auto& s : res.path) path_obj.push_back(s.objective);
-  d["path_objective"] = Column(path_obj);
+  d["path_objective"] = ToArray(path_obj);
   opt::GaitRequest used = req;
   used.swimmer = req.swimmer.Resolved(set.body);
   used.max_evaluations = prepared.options.global_max_evaluations;
@@ -399,7 +383,7 @@ pyb::dict OptimizeCall(const pyb::object& law, const pyb::object& constraints, c
 }
 
 pyb::dict Regions(const pyb::object& law, const pyb::object& ratios_arg, const pyb::kwargs& kw) {
-  const rft::RegionRequest k = ReadAll<rft::RegionRequest>(kw, "regions");
+  const rft::RegionRequest k = ReadAllKwargs<rft::RegionRequest>(kw, "regions");
   pyb::array a = pyb::array::ensure(ratios_arg);
   if (!a || a.ndim() != 1 || (a.dtype().kind() != 'f' && a.dtype().kind() != 'i'))
     throw Error("amplitude_ratio must be a 1-D array of numbers");

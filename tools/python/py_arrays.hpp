@@ -104,26 +104,30 @@ inline Table TableArg(const std::vector<std::pair<std::string, pyb::object>>& co
   return t;
 }
 
+/// A NumPy array holding a copy of v.
+inline pyb::array_t<double> ToArray(const std::vector<double>& v) {
+  pyb::array_t<double> a(static_cast<pyb::ssize_t>(v.size()));
+  std::copy(v.begin(), v.end(), a.mutable_data());
+  return a;
+}
+
+/// A path argument (str or os.PathLike) as a string; grft.Error naming
+/// `name` otherwise.
+inline std::string PathArg(const pyb::handle& h, const std::string& name) {
+  if (pyb::isinstance<pyb::str>(h) || pyb::hasattr(h, "__fspath__")) return pyb::str(h).cast<std::string>();
+  throw Error(name + " must be a path");
+}
+
 /// A table's columns as NumPy arrays and its metadata as a dict (in order).
 inline pyb::dict TableToDict(const Table& t) {
   pyb::dict out;
-  for (const auto& c : t.columns()) {
-    const auto& v = t.Column(c);
-    pyb::array_t<double> a(static_cast<pyb::ssize_t>(v.size()));
-    std::copy(v.begin(), v.end(), a.mutable_data());
-    out[c.c_str()] = a;
-  }
+  for (const auto& c : t.columns()) out[c.c_str()] = ToArray(t.Column(c));
   pyb::dict meta;
   for (const auto& [k, v] : t.metadata()) meta[k.c_str()] = v;
   out["metadata"] = meta;
   return out;
 }
 
-inline pyb::array_t<double> ToArray(const std::vector<double>& v) {
-  pyb::array_t<double> a(static_cast<pyb::ssize_t>(v.size()));
-  std::copy(v.begin(), v.end(), a.mutable_data());
-  return a;
-}
 
 inline pyb::array_t<double> ToArray(const Eigen::MatrixXd& m) {
   pyb::array_t<double> a({static_cast<pyb::ssize_t>(m.rows()), static_cast<pyb::ssize_t>(m.cols())});

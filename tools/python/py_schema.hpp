@@ -148,6 +148,18 @@ pyb::list FieldsOf(const S& s = S{}) {
   return out;
 }
 
+/// A struct read from `kw` when it is the call's only keyword set: its
+/// declared fields read, every other keyword refused (TypeError naming
+/// `function` and the closest keyword).
+template <class S>
+S ReadAllKwargs(const pyb::dict& kw, const std::string& function) {
+  S s;
+  std::set<std::string> used;
+  ReadKwargs(kw, &used, s);
+  RefuseUnknownKwargs(kw, used, KeywordsOf<S>(), function);
+  return s;
+}
+
 /// A dict of a struct's values under their keywords (enums by name).
 class DictWriter {
  public:
