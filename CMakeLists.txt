@@ -11,6 +11,7 @@ option(GRFT_WERROR "Treat compiler warnings as errors (CI turns this on)" OFF)
 option(GRFT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(GRFT_INITIALIZE_WITH_NAN "Initialise Eigen storage with NaN (debugging)" OFF)
 option(GRFT_OPENMP "Use OpenMP in the DEM" ON)
+option(GRFT_FUZZ "Build the libFuzzer harnesses of the input readers (clang; tests/fuzz)" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -59,6 +60,17 @@ if(GRFT_SANITIZE)
 endif()
 if(GRFT_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+# The fuzz build (preset "fuzz", tools/scripts/fuzz.sh): every library with
+# libFuzzer's coverage instrumentation and ASan + UBSan; the harness links
+# libFuzzer's main.
+if(GRFT_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "GRFT_FUZZ needs clang (libFuzzer): configure with the \"fuzz\" preset")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
                       -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
@@ -112,6 +124,11 @@ if(BUILD_TESTING)
   find_package(GTest REQUIRED)
   include(GoogleTest)
   add_subdirectory(tests)
+endif()
+
+# The fuzz preset builds no tests; with BUILD_TESTING tests/ adds tests/fuzz.
+if(GRFT_FUZZ AND NOT BUILD_TESTING)
+  add_subdirectory(tests/fuzz)
 endif()
 
 if(GRFT_BUILD_BENCHMARKS)

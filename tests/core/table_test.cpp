@@ -57,6 +57,23 @@ TEST(Table, DuplicateAndEmptyColumnsAreRejected) {
   EXPECT_EQ(ErrorOf("# only: metadata\n"), "drag.csv: no header row (empty table)");
 }
 
+// Fuzz finding (kind csv; tests/fuzz/corpus/csv/finding-bom-in-column-name.csv):
+// a byte-order mark that is not the file's first bytes stayed in the first
+// column's name; written back, it was the first bytes and was dropped, so
+// the table read back with another column name. NUL and other controls in a
+// name are refused for the same reason.
+TEST(Table, ControlCharactersAndByteOrderMarksInColumnNamesAreRejected) {
+  EXPECT_EQ(ErrorOf(" \xEF\xBB\xBFpsi_deg,F_N\n1,2\n"),
+            "drag.csv:1: column name '\\uFEFFpsi_deg' holds a control character or a "
+            "byte-order mark");
+  // The NUL is written out (what() would end at it).
+  EXPECT_EQ(ErrorOf(std::string("psi\0deg,F_N\n1,2\n", 16)),
+            "drag.csv:1: column name 'psi\\x00deg' holds a control character or a "
+            "byte-order mark");
+  // A mark at the start of the file is still dropped (spreadsheets write one).
+  EXPECT_EQ(grft::ParseCsv("\xEF\xBB\xBFpsi_deg,F_N\n1,2\n", "drag.csv").columns()[0], "psi_deg");
+}
+
 TEST(Table, MissingColumnNamesWhatExists) {
   const Table t = ParseCsv("psi_deg,F_N\n1,2\n", "drag.csv");
   try {

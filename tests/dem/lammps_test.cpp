@@ -118,6 +118,47 @@ TEST(DemLammps, LogWithoutLoopTimeIsAnError) {
   EXPECT_EQ(i.atoms, 30);
 }
 
+// Fuzz finding (tools/scripts/fuzz.sh, kind lammps-log): a count too large
+// for int, or "1.2.3" (the regex admits it), escaped as std::out_of_range /
+// std::invalid_argument from std::stoi / std::stod.
+TEST(DemLammps, LogNumbersOutOfRangeAreErrors) {
+  EXPECT_EQ(ErrorOf([&] {
+              ParseLammpsLog("Loop time of 12.5 on 2888888888888888 procs for 1 steps with 2 atoms\n",
+                             "log");
+            }),
+            "log: 'Loop time of ...' line: processes '2888888888888888' is not a number in [0, 1000000000]");
+  EXPECT_EQ(ErrorOf([&] {
+              ParseLammpsLog("Loop time of 1.2.3 on 2 procs for 1 steps with 2 atoms\n", "log");
+            }),
+            "log: 'Loop time of ...' line: loop time '1.2.3' is not a number in [0, 1e+12]");
+}
+
+// Found while writing the fuzz harness (kind lammps-meta): a cap face
+// outside the body's faces, or not an integer, was silently dropped, so the
+// end-cap force of an import summed fewer faces than the export declared.
+TEST(DemLammps, ExportMetaRefusesCapFacesOutsideTheBody) {
+  const fs::path d = TmpDir("meta_caps");
+  auto meta = [&](const std::string& caps) {
+    grft::WriteFileAtomic(d / kLammpsMetaFile,
+                          "name = \"x\"\ndt_s = 1e-5\nfirst_step = 0\nlast_step = 100\n"
+                          "sample_every = 10\nwindow_start_s = 0\nwindow_end_s = 1\nblocks = 10\n"
+                          "atoms = 5\nbody_mass_kg = 0.1\nfaces = 6\ncap_faces = " +
+                              caps + "\ndrag_direction = [1, 0, 0]\nbody_axis = [0, 1, 0]\n");
+  };
+  meta("[2, 3]");
+  EXPECT_EQ(ReadLammpsExportMeta(d).cap_faces, (std::vector<int>{2, 3}));
+  const std::string where = (d / kLammpsMetaFile).string() + ":12: key 'cap_faces': ";
+  meta("[2, 6]");
+  EXPECT_EQ(ErrorOf([&] { ReadLammpsExportMeta(d); }),
+            where + "each entry must be a face number in [0, 6) (faces = 6)");
+  meta("[2.5]");
+  EXPECT_EQ(ErrorOf([&] { ReadLammpsExportMeta(d); }),
+            where + "each entry must be a face number in [0, 6) (faces = 6)");
+  meta("3");
+  EXPECT_EQ(ErrorOf([&] { ReadLammpsExportMeta(d); }), where + "must be an array of face numbers");
+  fs::remove_all(d);
+}
+
 TEST(DemLammps, MissingLmpIsAClearError) {
   EXPECT_EQ(ErrorOf([] { FindLmp("/nonexistent/lmp"); }),
             "LAMMPS executable not found: --lmp = '/nonexistent/lmp' does not exist or is not "

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -67,6 +68,21 @@ TEST(ParameterSet, RoundTripsThroughToml) {
   ASSERT_EQ(a.size(), b.size());
   for (std::size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i].value, b[i].value) << a[i].name;
   EXPECT_EQ(q.provenance, p.provenance);
+}
+
+// Provenance keys are free-form: a quoted key ("measured by", "a.b") was
+// written back bare, which TOML reads as two words or as a table.
+TEST(ParameterSet, QuotedProvenanceKeysRoundTrip) {
+  auto p = LoadParameterSet(kFits + "glass-3mm-cp.toml");
+  p.provenance = {{"measured by", "lab 2"}, {"a.b", "dotted"}, {"ünï", "x"}, {"plain_key-1", "y"}};
+  const std::string text = ToToml(p);
+  EXPECT_NE(text.find("\"measured by\" = \"lab 2\""), std::string::npos) << text;
+  EXPECT_NE(text.find("\nplain_key-1 = \"y\""), std::string::npos) << text;
+  // (TOML tables are read back in key order.)
+  auto read = ParseParameterSet(text, "round-trip").provenance, want = p.provenance;
+  std::sort(read.begin(), read.end());
+  std::sort(want.begin(), want.end());
+  EXPECT_EQ(read, want);
 }
 
 TEST(ParameterSet, OutOfRangeValueNamesFileLineKeyAndRange) {

@@ -12,4 +12,4 @@ $SUDO apt-get install -y -qq --no-install-recommends \
   libboost-dev libgtest-dev libgmock-dev googletest libbenchmark-dev \
   libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libassimp-dev gnuplot-nox \
   pybind11-dev python3-dev python3-numpy python3-pytest \
-  libomp-dev lammps >/dev/null
+  libomp-dev lammps clang libclang-rt-14-dev >/dev/null

@@ -3,14 +3,16 @@
 #   1. Release build (warnings as errors) and every test;
 #   2. the same tests under AddressSanitizer + UndefinedBehaviorSanitizer;
 #   3. install into a temporary prefix;
-#   4. the library alone (-DGRFT_BUILD_TOOLS=OFF): configure (tests on, so
+#   4. the libFuzzer harnesses of every input reader (clang, ASan + UBSan),
+#      60 s over all input kinds (tools/scripts/fuzz.sh, docs/fuzzing.md);
+#   5. the library alone (-DGRFT_BUILD_TOOLS=OFF): configure (tests on, so
 #      their CMakeLists must not need the command), build, install, and
 #      build a downstream project against that install that does
 #      find_package(grft) and links grft::grft, then run it.
 # With ccache on the PATH every build goes through it; the library-only build
 # dir sits at the depth of build/release, so with CCACHE_BASEDIR at the repo
 # root its compile lines are the release build's and its objects cache hits.
-# Usage: bash tools/scripts/test-all.sh [--skip-asan]
+# Usage: bash tools/scripts/test-all.sh [--skip-asan] [--skip-fuzz]
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 jobs=$(nproc 2>/dev/null || echo 2)
@@ -28,7 +30,16 @@ cmake --preset release >/dev/null
 cmake --build --preset release -j "$jobs"
 ctest --preset release
 
-if [ "${1:-}" != "--skip-asan" ]; then
+skip_asan=0 skip_fuzz=0
+for a in "$@"; do
+  case "$a" in
+    --skip-asan) skip_asan=1 ;;
+    --skip-fuzz) skip_fuzz=1 ;;
+    *) echo "test-all.sh: unknown option '$a' (--skip-asan, --skip-fuzz)" >&2; exit 2 ;;
+  esac
+done
+
+if [ "$skip_asan" = 0 ]; then
   echo "== ASan + UBSan build and tests"
   cmake --preset asan >/dev/null
   cmake --build --preset asan -j "$jobs"
@@ -40,6 +51,11 @@ trap 'rm -rf "$prefix"' EXIT
 echo "== install"
 cmake --install build/release --prefix "$prefix/full" >/dev/null
 "$prefix/full/bin/grft" --version
+
+if [ "$skip_fuzz" = 0 ]; then
+  echo "== fuzz: every input reader, 60 s (tools/scripts/fuzz.sh)"
+  bash tools/scripts/fuzz.sh --seconds 60
+fi
 
 echo "== library only (-DGRFT_BUILD_TOOLS=OFF): build, install, downstream find_package(grft) consumer"
 rm -rf build/lib-only

@@ -56,6 +56,13 @@ std::string OutsideRange(std::string_view field, double value, std::string_view 
   return out;
 }
 
+std::string Error::EscapeNul(const std::string& m) {
+  if (m.find('\0') == std::string::npos) return m;
+  std::string out;
+  for (const char c : m) out += c == '\0' ? std::string("\\x00") : std::string(1, c);
+  return out;
+}
+
 std::string OneLineMessage(std::string_view m, std::size_t max_bytes) {
   std::string out;
   out.reserve(std::min(m.size(), max_bytes) + 16);

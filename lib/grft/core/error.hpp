@@ -14,7 +14,12 @@ namespace grft {
 
 class Error : public std::runtime_error {
  public:
-  explicit Error(const std::string& message) : std::runtime_error(message) {}
+  /// A NUL byte echoed from the input is written as \x00: what() is a C
+  /// string and would otherwise end the message there.
+  explicit Error(const std::string& message) : std::runtime_error(EscapeNul(message)) {}
+
+ private:
+  static std::string EscapeNul(const std::string& m);
 };
 
 /// A message made safe for one line on a terminal: newlines, carriage

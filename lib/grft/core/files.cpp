@@ -3,6 +3,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
@@ -102,7 +103,11 @@ std::string ReadFile(const fs::path& path, std::size_t max_bytes) {
   // Read in chunks up to the limit, so that /dev/zero or a wrong multi-GB
   // file is refused after max_bytes instead of exhausting the memory.
   std::string out;
-  std::vector<char> buf(1 << 20);
+  // A small file needs no 1 MiB buffer (the fuzzer reads ~10^5 of them).
+  std::size_t chunk = std::size_t{1} << 20;
+  if (const auto size = fs::file_size(path, ec); !ec && size < chunk)
+    chunk = std::max<std::size_t>(4096, static_cast<std::size_t>(size) + 1);
+  std::vector<char> buf(chunk);
   while (in) {
     in.read(buf.data(), static_cast<std::streamsize>(buf.size()));
     const auto n = static_cast<std::size_t>(in.gcount());

@@ -1,5 +1,6 @@
 #include "grft/core/table.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <set>
@@ -130,6 +131,20 @@ Table ParseCsv(const std::string& text_in, const std::string& source) {
       std::set<std::string> seen;
       for (const auto& c : cells) {
         if (c.empty()) throw Error(Located(source, lineno, "empty column name in header"));
+        // A control character (NUL included) or a byte-order mark inside a
+        // name would not survive being written and read back (a mark at the
+        // start of a file is dropped), so the table could not be round-tripped.
+        const bool control = std::any_of(c.begin(), c.end(), [](char ch) {
+          return static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f;
+        });
+        const std::size_t bom = c.find("\xEF\xBB\xBF");
+        if (control || bom != std::string::npos) {
+          std::string shown = c;  // the mark is invisible on a terminal
+          if (bom != std::string::npos) shown.replace(bom, 3, "\\uFEFF");
+          throw Error(Located(source, lineno,
+                              "column name '" + shown +
+                                  "' holds a control character or a byte-order mark"));
+        }
         if (!seen.insert(c).second)
           throw Error(Located(source, lineno, "duplicate column '" + c + "' in header"));
       }

@@ -194,6 +194,14 @@ std::string TomlDoc::StringOr(std::string_view key, const std::string& fallback)
   return String(key);
 }
 
+std::string TomlKey(const std::string& k) {
+  const bool bare = !k.empty() && std::all_of(k.begin(), k.end(), [](char c) {
+    return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') ||
+           c == '_' || c == '-';
+  });
+  return bare ? k : TomlQuote(k);
+}
+
 std::string TomlQuote(const std::string& s) {
   // TOML basic strings: '"' and '\\' escaped, and every control character
   // (U+0000-U+001F, U+007F) as an escape, or the file would not parse back

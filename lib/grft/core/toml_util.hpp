@@ -71,6 +71,10 @@ std::string ClosestName(std::string_view name, const std::vector<std::string>& c
 /// A TOML basic string literal for s: quotes, with `"` and `\` escaped and
 /// control characters escaped (for writing parameter sets and metadata files).
 std::string TomlQuote(const std::string& s);
+/// A TOML key for k: bare when it is only A-Z a-z 0-9 _ -, else quoted as
+/// TomlQuote does (a provenance key read as "a b" or "a.b" is written back
+/// so that it reads back as the same one key).
+std::string TomlKey(const std::string& k);
 
 /// A number for a TOML file that reads back bit for bit (17 significant
 /// digits; a ".0" appended to integral values so TOML keeps it a float).

@@ -12,14 +12,6 @@ namespace grft::dem {
 namespace {
 constexpr char kMagic[8] = {'G', 'R', 'F', 'T', 'D', 'E', 'M', '\0'};
 
-std::uint64_t Fnv1a(const char* data, std::size_t n) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (std::size_t i = 0; i < n; ++i) {
-    h ^= static_cast<unsigned char>(data[i]);
-    h *= 1099511628211ull;
-  }
-  return h;
-}
 
 class Writer {
  public:
@@ -83,6 +75,15 @@ class Reader {
 };
 }  // namespace
 
+std::uint64_t StateChecksum(std::string_view bytes) {
+  std::uint64_t h = 1469598103934665603ull;  // FNV-1a 64
+  for (const char c : bytes) {
+    h ^= static_cast<unsigned char>(c);
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
 std::string SerializeState(const Simulation& sim, StateKind kind) {
   Writer w;
   w.buf().append(kMagic, 8);
@@ -132,7 +133,7 @@ std::string SerializeState(const Simulation& sim, StateKind kind) {
     w.PutVec(p.f[i]);
     w.PutVec(xb[i]);
   }
-  const std::uint64_t h = Fnv1a(w.buf().data(), w.buf().size());
+  const std::uint64_t h = StateChecksum(w.buf());
   w.Put(h);
   return std::move(w.buf());
 }
@@ -154,7 +155,7 @@ LoadedState ParseState(const std::string& b, const std::string& src) {
     throw Error(src + ": DEM state format version " + std::to_string(version) +
                 " is not supported (this grft reads version " +
                 std::to_string(kStateFormatVersion) + ")");
-  if (Fnv1a(b.data(), end) != stored)
+  if (StateChecksum(std::string_view(b).substr(0, end)) != stored)
     throw Error(src + ": checksum mismatch (the file is corrupt or truncated)");
   LoadedState s;
   const auto kind = r.Get<std::uint32_t>();

@@ -19,6 +19,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <string_view>
 
 #include "grft/core/enum_table.hpp"
 #include "grft/dem/system.hpp"
@@ -31,6 +32,9 @@ enum class StateKind : std::uint32_t { BED = 0, CHECKPOINT = 1 };
 inline constexpr EnumTable<StateKind, 2> kStateKindNames{
     {{{StateKind::BED, "bed"}, {StateKind::CHECKPOINT, "checkpoint"}}}};
 constexpr const auto& EnumNames(StateKind) { return kStateKindNames; }
+
+/// The FNV-1a 64-bit checksum a state file ends with, of every byte before it.
+std::uint64_t StateChecksum(std::string_view bytes);
 
 /// Serialises the simulation (scene, options, full dynamic state).
 std::string SerializeState(const Simulation& sim, StateKind kind);

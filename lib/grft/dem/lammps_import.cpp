@@ -171,17 +171,25 @@ LammpsExportMeta ReadLammpsExportMeta(const fs::path& dir) {
   m.atoms = static_cast<long>(doc.Number("atoms", 0, 1e12));
   m.body_mass_kg = doc.Number("body_mass_kg", 0, 1e12);
   m.faces = static_cast<int>(doc.Number("faces", 0, 1000));
-  if (const toml::array* a = doc.root()["cap_faces"].as_array())
-    for (const auto& e : *a)
-      if (auto v = e.value<int64_t>()) m.cap_faces.push_back(static_cast<int>(*v));
+  if (doc.Has("cap_faces")) {
+    const toml::array* a = doc.root()["cap_faces"].as_array();
+    if (!a) throw Error(doc.Where("cap_faces") + ": must be an array of face numbers");
+    for (const auto& e : *a) {
+      const auto v = e.value_exact<int64_t>();
+      if (!v || *v < 0 || *v >= m.faces)
+        throw Error(doc.Where("cap_faces") + ": each entry must be a face number in [0, " +
+                    std::to_string(m.faces) + ") (faces = " + std::to_string(m.faces) + ")");
+      m.cap_faces.push_back(static_cast<int>(*v));
+    }
+  }
   auto vec = [&](const char* key) {
     const toml::array* a = doc.root()[key].as_array();
-    if (!a || a->size() != 3) throw Error(doc.Where(key) + "must be an array of 3 numbers");
+    if (!a || a->size() != 3) throw Error(doc.Where(key) + ": must be an array of 3 numbers");
     Vec3 v;
     double* c[3] = {&v.x, &v.y, &v.z};
     for (int k = 0; k < 3; ++k) {
       auto x = (*a)[static_cast<std::size_t>(k)].value<double>();
-      if (!x) throw Error(doc.Where(key) + "must be an array of 3 numbers");
+      if (!x) throw Error(doc.Where(key) + ": must be an array of 3 numbers");
       *c[k] = *x;
     }
     return v;
@@ -193,7 +201,7 @@ LammpsExportMeta ReadLammpsExportMeta(const fs::path& dir) {
       const toml::array* kv = e.as_array();
       if (!kv || kv->size() != 2 || !(*kv)[0].value<std::string>() ||
           !(*kv)[1].value<std::string>())
-        throw Error(doc.Where("metadata") + "each entry must be [\"key\", \"value\"]");
+        throw Error(doc.Where("metadata") + ": each entry must be [\"key\", \"value\"]");
       m.metadata.emplace_back(*(*kv)[0].value<std::string>(), *(*kv)[1].value<std::string>());
     }
   }

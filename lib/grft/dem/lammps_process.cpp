@@ -3,6 +3,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <regex>
 #include <sstream>
@@ -88,12 +89,22 @@ LammpsRunInfo ParseLammpsLog(const std::string& log, const std::string& source) 
   LammpsRunInfo info;
   info.log = log;
   bool found = false;
+  // The regex admits "1.2.3" or a 30-digit count; each field is converted
+  // with its range checked (std::stod/stoi would throw their own exceptions).
+  auto number = [&](const std::string& text, const char* what, double hi) {
+    char* end = nullptr;
+    const double v = std::strtod(text.c_str(), &end);
+    if (end != text.c_str() + text.size() || !std::isfinite(v) || v < 0 || v > hi)
+      throw Error(source + ": 'Loop time of ...' line: " + what + " '" + text.substr(0, 40) +
+                  "' is not a number in [0, " + FormatNumber(hi) + "]");
+    return v;
+  };
   for (auto it = std::sregex_iterator(log.begin(), log.end(), re); it != std::sregex_iterator();
        ++it) {
-    info.loop_seconds = std::stod((*it)[1]);
-    info.procs = std::stoi((*it)[2]);
-    info.steps = std::stol((*it)[3]);
-    info.atoms = std::stol((*it)[4]);
+    info.loop_seconds = number((*it)[1], "loop time", 1e12);
+    info.procs = static_cast<int>(number((*it)[2], "processes", 1e9));
+    info.steps = static_cast<long>(number((*it)[3], "steps", 1e15));
+    info.atoms = static_cast<long>(number((*it)[4], "atoms", 1e15));
     found = true;
   }
   if (!found)

@@ -388,7 +388,7 @@ void Simulation::ComputeForces(bool kick, bool drift_next) {
     if (c_bg > 0.0) fi -= (c_bg * mi) * v[i];
     return fi;
   };
-  const int run_threads = threads_in_use();
+  [[maybe_unused]] const int run_threads = threads_in_use();  // unused without OpenMP
 #pragma omp parallel num_threads(run_threads) reduction(max : max_ov) reduction(max : bad)
   {
   // Pass 1: each pair (i < j) once, from i's half list; its force on i is

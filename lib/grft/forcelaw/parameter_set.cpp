@@ -200,7 +200,7 @@ std::string ToToml(const ParameterSet& p) {
      << "\n";
   if (!p.provenance.empty()) {
     os << "\n[provenance]\n";
-    for (const auto& [k, v] : p.provenance) os << k << " = " << TomlQuote(v) << "\n";
+    for (const auto& [k, v] : p.provenance) os << TomlKey(k) << " = " << TomlQuote(v) << "\n";
   }
   os << CovarianceTableToToml(p.covariance_parameters, p.covariance);
   return os.str();

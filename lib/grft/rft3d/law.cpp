@@ -250,7 +250,7 @@ std::string ToToml(const Rft3dSet& s) {
   for (const auto& t : s.law.terms) os << t.Name() << " = " << TomlNumber(t.value) << "\n";
   if (!s.provenance.empty()) {
     os << "\n[provenance]\n";
-    for (const auto& [k, v] : s.provenance) os << k << " = " << TomlQuote(v) << "\n";
+    for (const auto& [k, v] : s.provenance) os << TomlKey(k) << " = " << TomlQuote(v) << "\n";
   }
   os << CovarianceTableToToml(s.covariance_parameters, s.covariance,
                               "covariance of the dimensional coefficients zeta * c [(N/m^3)^2]");
