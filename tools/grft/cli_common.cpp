@@ -6,6 +6,7 @@
 
 #include "grft/core/error.hpp"
 #include "grft/core/files.hpp"
+#include "grft/forcelaw/plausibility.hpp"
 #include "schema_cli.hpp"
 
 namespace grft::cli {
@@ -25,12 +26,19 @@ void CheckHeadCap(rft::HeadModel head, const forcelaw::ParameterSet& set, const 
   }
 }
 
+forcelaw::ParameterSet LoadParameterSetChecked(const std::string& path) {
+  forcelaw::ParameterSet set = forcelaw::LoadParameterSet(path);
+  const std::string w = forcelaw::ParameterSetUnitSlipWarning(set, path);
+  if (!w.empty()) std::cerr << "grft: warning: " << w << "\n";
+  return set;
+}
+
 RftSetup MakeRftSetup(const RftFlags& f, double amplitude_ratio) {
   RequireInRange(amplitude_ratio, kinematics::kMinAmplitudeRatio, kinematics::kMaxAmplitudeRatio,
                  "--amplitude-ratio");
   rft::SwimmerOptions swimmer = f.swimmer;
   swimmer.amplitude_ratio = amplitude_ratio;
-  const forcelaw::ParameterSet set = forcelaw::LoadParameterSet(f.law);
+  const forcelaw::ParameterSet set = LoadParameterSetChecked(f.law);
   CheckHeadCap(swimmer.head, set, f.law);
   rft::Options base;
   base.kinematics = f.kinematics;

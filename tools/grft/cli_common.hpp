@@ -50,6 +50,12 @@ using RftSetup = rft::CycleAveragedSetup;
 /// throws grft::Error naming the flag for any bad value.
 RftSetup MakeRftSetup(const RftFlags& f, double amplitude_ratio);
 
+/// Loads a parameter set for predict, sweep, swim and optimize and prints
+/// one `grft: warning:` line on stderr when its stress scale is orders of
+/// magnitude off rho g z at the depth its [provenance] states (a unit slip;
+/// forcelaw/plausibility.hpp). Quiet for sets that state no depth.
+forcelaw::ParameterSet LoadParameterSetChecked(const std::string& path);
+
 /// Refuses a head model the law has no cap for, naming the flags:
 /// "--head flat: the law in FILE (eq10) has no head-cap forces; use --head none".
 void CheckHeadCap(rft::HeadModel head, const forcelaw::ParameterSet& set, const std::string& law_path);

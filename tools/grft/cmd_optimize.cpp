@@ -140,7 +140,7 @@ void RunOptimize(const OptimizeFlags& f) {
     if (nq < 2 || nq > 1000 || nxi < 2 || nxi > 1000)
       throw Error("--plot-grid " + f.plot_grid + ": each count must be in [2, 1000]");
   }
-  const forcelaw::ParameterSet set = forcelaw::LoadParameterSet(f.law);
+  const forcelaw::ParameterSet set = LoadParameterSetChecked(f.law);
   CheckHeadCap(f.request.swimmer.head, set, f.law);
   const opt::PreparedGait prepared = opt::PrepareGait(f.request, set, "--");
   const opt::GaitProblem& p = prepared.problem;

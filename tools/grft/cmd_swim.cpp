@@ -14,6 +14,7 @@
 #include "grft/core/units.hpp"
 #include "grft/forcelaw/parameter_set.hpp"
 #include "grft/kinematics/body_shape.hpp"
+#include "grft/rft/swim_checks.hpp"
 #include "grft/rft/swimmer.hpp"
 #include "grft/rft/time_resolved.hpp"
 #include "plot.hpp"
@@ -133,7 +134,7 @@ void RunSwim(const SwimFlags& f) {
   // Validate everything before computing.
   if (!f.plot.empty()) CheckPlotPath(f.plot);
   if (f.track.empty()) throw Error("--track: give at least one fraction in [0, 1]");
-  const forcelaw::ParameterSet set = forcelaw::LoadParameterSet(f.law);
+  const forcelaw::ParameterSet set = LoadParameterSetChecked(f.law);
   CheckHeadCap(f.swimmer.head, set, f.law);
   rft::SwimOptions base;
   base.cycles = f.cycles;
@@ -148,6 +149,9 @@ void RunSwim(const SwimFlags& f) {
   const kinematics::BodyShape shape(so);
   const rft::ElementLaw table(set.law);
   const rft::SwimResult r = rft::Swim(table, shape, opt);
+  // Outputs no physical swimmer has, each with its likely cause (issue 18).
+  const std::vector<std::string> warnings = rft::SwimWarnings(r, shape, opt);
+  for (const auto& w : warnings) std::cerr << "grft: warning: " << w << "\n";
 
   if (!f.csv.empty()) WriteHistoryCsv(f.csv, r);
   if (!f.body_csv.empty()) WriteBodyCsv(f.body_csv, r);
@@ -202,6 +206,7 @@ void RunSwim(const SwimFlags& f) {
     j["newton_iterations"] = r.newton_iterations;
     j["fallback_steps"] = r.fallback_steps;
     j["widened_rest_steps"] = r.widened_rest_steps;
+    j["warnings"] = warnings;
     nlohmann::json joints = nlohmann::json::array(), points = nlohmann::json::array();
     for (std::size_t k = 0; k < r.joint_position.size(); ++k)
       if (r.joint_driven[k])

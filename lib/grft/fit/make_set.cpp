@@ -104,7 +104,10 @@ forcelaw::ParameterSet MakeParameterSet(const Result& r, const DragTable& table,
   pv.emplace_back("source", "grft fit (lib/grft/fit), Ceres least squares");
   pv.emplace_back("data_file", info.data_file);
   if (!info.data_hash.empty()) pv.emplace_back("data_hash", info.data_hash);
-  for (const char* key : {"source", "medium", "synthetic", "generator"}) {
+  // depth, density and volume fraction let a command that reads the set
+  // repeat the unit-slip check against rho g z (forcelaw/plausibility.hpp).
+  for (const char* key :
+       {"source", "medium", "synthetic", "generator", "depth_m", "density_kg_m3", "volume_fraction"}) {
     if (table.HasMeta(key)) pv.emplace_back(std::string("data_") + key, table.Meta(key));
   }
   pv.emplace_back("model", std::string(EnumName(o.model)) +

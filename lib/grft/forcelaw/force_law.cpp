@@ -1,11 +1,58 @@
 #include "grft/forcelaw/force_law.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <string>
 
 #include "grft/core/error.hpp"
 #include "grft/core/units.hpp"
 
 namespace grft::forcelaw {
+
+std::string NonDissipativeReason(const ForceLaw& law) {
+  // Relative floor: rounding of C_F cos ψ + C_L (1 − sin ψ) at C_F = −C_L.
+  double body_scale = 0, cap_scale = 0;
+  for (int k = 0; k <= 360; ++k) {
+    const auto b = law.BodyStress(k * 0.25 * kDeg, 1.0);
+    const auto c = law.HeadCapForce(k * 0.25 * kDeg, 1.0);
+    body_scale = std::max({body_scale, std::fabs(b.perp), std::fabs(b.par)});
+    cap_scale = std::max({cap_scale, std::fabs(c.perp), std::fabs(c.par)});
+  }
+  const double tol = 1e-12 * body_scale, cap_tol = 1e-12 * cap_scale;
+  for (int k = 0; k <= 360; ++k) {
+    const double psi = k * 0.25 * kDeg;
+    const auto b = law.BodyStress(psi, 1.0);
+    const auto c = law.HeadCapForce(psi, 1.0);
+    struct Part {
+      const char* what;
+      double value, tol;
+      const char* unit;
+    };
+    const Part parts[] = {{"body normal stress P_perp", b.perp, tol, "Pa"},
+                          {"body parallel stress P_par", b.par, tol, "Pa"},
+                          {"head-cap force across the axis", c.perp, cap_tol, "N"},
+                          {"head-cap force along the axis", c.par, cap_tol, "N"}};
+    const Part* bad = nullptr;
+    for (const Part& p : parts)
+      if (!bad && p.value < -p.tol) bad = &p;
+    if (!bad) continue;
+    const char* what = bad->what;
+    const double v = bad->value;
+    const char* unit = bad->unit;
+    std::string out = std::string(what) + " = " + FormatNumber(v) + " " + unit + " < 0 at psi = " +
+                      FormatNumber(k * 0.25) +
+                      " deg: the medium would push the body along its motion (negative "
+                      "dissipation)";
+    if (law.model() == Model::ROD_EQ13) {
+      const bool cap = b.perp >= -tol && b.par >= -tol;
+      const RodParams<double>& r = cap ? law.rod_endcap() : law.rod_sidewall();
+      out += "; Eq. 13 needs C_F + C_L >= 0, [" + std::string(cap ? "endcap" : "sidewall") +
+             "] has " + FormatNumber(r.C_F) + " + (" + FormatNumber(r.C_L) + ")";
+    }
+    return out;
+  }
+  return "";
+}
 
 ForceLaw ForceLaw::Rod(const RodParams<double>& sidewall, const RodParams<double>& endcap,
                        const ReferenceGeometry& geometry) {

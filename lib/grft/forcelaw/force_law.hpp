@@ -89,4 +89,17 @@ class ForceLaw {
   double cot_gamma0_ = 0.0;  // cached cot γ₀ of the cylinder law
 };
 
+/// Why a law is not dissipative, or "" when it is. Granular and viscous
+/// resistance oppose the motion (Sec. 2.3): every element force of Eq. 10-13
+/// is applied against the velocity components (rft/cycle_averaged.hpp), so
+/// the power −f·u = h ds (P⊥|u_n| + P∥|u_t|) a point dissipates is >= 0 for
+/// every motion exactly when P⊥(ψ), P∥(ψ) and the head-cap forces are >= 0
+/// for all ψ ∈ [0, π/2]. A law with a negative component makes the medium
+/// push a body along its own motion: a time-resolved swimmer then reports
+/// negative actuator power and cost of transport (issue 18, docs/swim.md).
+/// For eq13 the condition is C_F + C_L >= 0 on each part (C_S, γ >= 0;
+/// cos ψ >= 1 − sin ψ). Checked on ψ every 0.25° and at unit speed; the
+/// reason names the part, the component, its value and ψ.
+std::string NonDissipativeReason(const ForceLaw& law);
+
 }  // namespace grft::forcelaw

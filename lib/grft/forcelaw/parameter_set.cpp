@@ -136,6 +136,14 @@ ParameterSet ParseParameterSet(const std::string& text, const std::string& sourc
       break;
     }
   }
+  // A law whose force pushes along the motion (e.g. eq13 with C_F + C_L < 0)
+  // gives negative power in every model: refused (issue 18, docs/swim.md).
+  if (const std::string nd = NonDissipativeReason(p.law); !nd.empty()) {
+    const char* key = h.model != Model::ROD_EQ13        ? "model"
+                      : nd.find("[endcap]") != std::string::npos ? "endcap.C_L_N"
+                                                                 : "sidewall.C_L_N";
+    throw Error(d.Where(key) + ": the law is not dissipative: " + nd);
+  }
   p.body = Read(d, "body", p.body);
 
   d.Declare("provenance");  // free-form: any key, string values

@@ -30,6 +30,10 @@ ElementLaw::ElementLaw(const forcelaw::ForceLaw& law, int intervals)
       throw Error("force law " + forcelaw::ModelToString(law.model()) +
                   " is not of the form |u|^n P(psi): cannot tabulate it");
   }
+  // A negative stress would make the medium drive the body: the solver
+  // would balance it and report negative power as CONVERGED (issue 18).
+  if (const std::string nd = forcelaw::NonDissipativeReason(law); !nd.empty())
+    throw Error("force law " + forcelaw::ModelToString(law.model()) + " is not dissipative: " + nd);
   const auto N = static_cast<std::size_t>(intervals + 1);
   body_.resize(N);
   cap_.resize(N);
@@ -678,9 +682,15 @@ void FillMotion(const SwimWorkspace& ws, const Pose& start, const Pose& end, dou
     dirx = dx / disp;
     diry = dy / disp;
   }
-  r->speed_per_cycle = disp / L;
-  r->wave_efficiency = r->wavelength_m > 0 ? disp / r->wavelength_m : 0.0;
-  r->mean_speed_m_s = disp * f;
+  // Signed: negative when the body travels tail first (the displacement
+  // points against its mean heading), as the cycle-averaged model's F̄_x(0)
+  // < 0 (NO_THRUST) says it would; a magnitude here once reported a
+  // backward swimmer as η > 0 (issue 18, docs/swim.md).
+  const double forward = dx * std::cos(mean_h) + dy * std::sin(mean_h);
+  const double signed_disp = forward < 0 ? -disp : disp;
+  r->speed_per_cycle = signed_disp / L;
+  r->wave_efficiency = r->wavelength_m > 0 ? signed_disp / r->wavelength_m : 0.0;
+  r->mean_speed_m_s = signed_disp * f;
   r->yaw_amplitude_deg = 0.5 * (hmax - hmin) * 180 / kPi;
   r->wave_axis_yaw_amplitude_deg = 0.5 * (wmax - wmin) * 180 / kPi;
   r->rotation_per_cycle_deg = (end.heading - start.heading) * 180 / kPi;
@@ -706,6 +716,8 @@ void FillPowers(const kinematics::BodyShape& shape, const SwimWorkspace& ws, con
   r->actuator_power_W = sums.actuator / S;
   r->dissipated_power_W = sums.dissipated / S;
   r->head_power_W = sums.head / S;
+  // Per metre of forward travel: infinite when the body does not move
+  // forward (at rest or tail first).
   r->cost_of_transport_J_per_m = r->mean_speed_m_s > 0 ? r->actuator_power_W / r->mean_speed_m_s
                                                        : std::numeric_limits<double>::infinity();
   r->peak_joint_torque_Nm = sums.peak_torque;

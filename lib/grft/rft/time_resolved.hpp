@@ -66,7 +66,8 @@ namespace grft::rft {
 /// (relative error ~1e-13 at 2048 intervals; tested).
 class ElementLaw {
  public:
-  /// @throws grft::Error if the law is not of the form |u|ⁿ p(ψ).
+  /// @throws grft::Error if the law is not of the form |u|ⁿ p(ψ), or is
+  /// not dissipative (forcelaw::NonDissipativeReason).
   explicit ElementLaw(const forcelaw::ForceLaw& law, int intervals = 2048);
 
   const forcelaw::ForceLaw& law() const { return law_; }
@@ -196,9 +197,11 @@ struct SwimResult {
   static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
   // Motion over the last cycle.
-  double speed_per_cycle = kNaN;    ///< displacement per cycle / L (Eq. 14)
-  double wave_efficiency = kNaN;    ///< η = displacement per cycle / λ
-  double mean_speed_m_s = kNaN;
+  // Signed: > 0 head first, < 0 when the body travels tail first (the
+  // displacement against its mean heading).
+  double speed_per_cycle = kNaN;    ///< ± displacement per cycle / L (Eq. 14)
+  double wave_efficiency = kNaN;    ///< η = ± displacement per cycle / λ
+  double mean_speed_m_s = kNaN;     ///< ± displacement per cycle × f
   double wavelength_m = kNaN;       ///< λ of the shape (BodyShape::wavelength_m)
   double yaw_amplitude_deg = kNaN;  ///< (max − min)/2 of B's heading (mean link angle)
   /// (max − min)/2 of the heading of the wave's axis (the construction
@@ -213,7 +216,7 @@ struct SwimResult {
   double actuator_power_W = kNaN;
   double dissipated_power_W = kNaN;
   double head_power_W = kNaN;            ///< dissipated at the head cap
-  double cost_of_transport_J_per_m = kNaN;  ///< actuator power / mean speed
+  double cost_of_transport_J_per_m = kNaN;  ///< actuator power / mean speed; +inf unless speed > 0
   double peak_joint_torque_Nm = kNaN;
   double max_joint_angle_deg = kNaN;
   // Solver diagnostics.
