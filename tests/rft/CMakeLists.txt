@@ -11,3 +11,6 @@ if(TARGET grft_exe)
   add_dependencies(test_rft_swim_cli grft_exe)
 endif()
 add_grft_test(test_rft_swimmer SOURCES swimmer_test.cpp DEPENDS grft::rft)
+# The physics findings of issue 18: tail-first swimming, under-resolved
+# bodies, non-dissipative laws, power per body mass.
+add_grft_test(test_rft_swim_findings SOURCES swim_findings_test.cpp DEPENDS grft::rft)
