@@ -10,6 +10,11 @@ if(TARGET grft_exe)
   target_compile_definitions(test_swimmer_cli PRIVATE GRFT_EXE="$<TARGET_FILE:grft_exe>")
   target_include_directories(test_swimmer_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   add_dependencies(test_swimmer_cli grft_exe)
+  # The physics findings of issue 18 (refusals and warnings of predict, swim).
+  add_grft_test(test_findings_cli SOURCES findings_cli_test.cpp DEPENDS grft::core nlohmann_json::nlohmann_json)
+  target_compile_definitions(test_findings_cli PRIVATE GRFT_EXE="$<TARGET_FILE:grft_exe>")
+  target_include_directories(test_findings_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  add_dependencies(test_findings_cli grft_exe)
   # Every `grft ...` command in README.md and docs/*.md: the fast ones run, the
   # slow ones (`<!-- slow -->` before the block, DEM beds and runs) parse-checked
   # against --help (issue 18).

@@ -1,0 +1,109 @@
+// The physics findings of issue 18 end to end: what grft predict and grft
+// swim print (or refuse) for a non-dissipative law, a law with γ = 0, an
+// under-resolved high-amplitude body, and a parameter set whose forces are
+// in the wrong unit for the depth it states (docs/swim.md, "Physically
+// impossible outputs").
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "run_cli.hpp"
+
+namespace {
+
+using grft::testing::FreshDir;
+using grft::testing::RunGrft;
+using grft::testing::Slurp;
+
+// fits/NAME.toml with one line replaced, written to dir/out.
+std::string Variant(const std::filesystem::path& dir, const std::string& name, const std::string& from,
+                    const std::string& to, const std::string& out) {
+  std::string s = Slurp(std::string(GRFT_SOURCE_DIR) + "/fits/" + name + ".toml");
+  const auto at = s.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) s.replace(at, from.size(), to);
+  const auto path = dir / out;
+  std::ofstream(path) << s;
+  return path.string();
+}
+
+int Lines(const std::string& s, const std::string& text) {
+  int n = 0;
+  std::istringstream in(s);
+  for (std::string line; std::getline(in, line);)
+    if (line.find(text) != std::string::npos) ++n;
+  return n;
+}
+
+TEST(FindingsCli, NonDissipativeLawIsRefusedByPredictAndSwim) {
+  const auto dir = FreshDir("findings-zero");
+  std::string law = Variant(dir, "glass-3mm-lp", "C_S_N = 5.57\nC_F_N = 2.30", "C_S_N = 0\nC_F_N = 0", "zero.toml");
+  for (const char* cmd : {"swim --segments 60 --json", "predict --json"}) {
+    const auto r = RunGrft(std::string(cmd) + " --law " + law, dir);
+    EXPECT_EQ(r.exit_code, 2) << cmd;
+    EXPECT_EQ(r.out, "") << cmd;  // no partial output
+    EXPECT_NE(r.err.find("key 'sidewall.C_L_N': the law is not dissipative"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("C_F + C_L >= 0"), std::string::npos) << r.err;
+  }
+}
+
+TEST(FindingsCli, GammaZeroGivesNoForwardThrustInEitherModel) {
+  const auto dir = FreshDir("findings-gamma0");
+  const std::string law = Variant(dir, "glass-3mm-lp", "gamma = 1.93", "gamma = 0", "g0.toml");
+  const auto p = RunGrft("predict --json --law " + law, dir);
+  EXPECT_EQ(p.exit_code, 0) << p.err;
+  EXPECT_EQ(nlohmann::json::parse(p.out)["status"], "NO_THRUST");
+  const auto s = RunGrft("swim --json --cycles 1 --steps-per-cycle 40 --law " + law, dir);
+  ASSERT_EQ(s.exit_code, 0) << s.err;
+  const auto j = nlohmann::json::parse(s.out);
+  EXPECT_LT(j["wave_efficiency"].get<double>(), 0.0);
+  EXPECT_LT(j["speed_per_cycle"].get<double>(), 0.0);
+  EXPECT_TRUE(j["cost_of_transport"].is_null());  // infinite: no forward travel
+  EXPECT_EQ(Lines(s.err, "grft: warning: the body travels tail first"), 1) << s.err;
+  ASSERT_EQ(j["warnings"].size(), 1u);
+}
+
+TEST(FindingsCli, UnderResolvedBodyIsFlaggedWithTheElementsThatResolveIt) {
+  const auto dir = FreshDir("findings-q2");
+  const std::string law = std::string(GRFT_SOURCE_DIR) + "/fits/glass-3mm-lp.toml";
+  const auto r = RunGrft("swim --amplitude-ratio 2 --json --law " + law, dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_GT(nlohmann::json::parse(r.out)["wave_efficiency"].get<double>(), 1.0);
+  EXPECT_EQ(Lines(r.err, "grft: warning: the sinusoid body is under-resolved"), 1) << r.err;
+  EXPECT_EQ(Lines(r.err, "> 1: the body outruns its wave"), 1) << r.err;
+  EXPECT_EQ(Lines(r.err, "rerun with --elements 960"), 2) << r.err;
+  const auto f = RunGrft("swim --amplitude-ratio 2 --elements 960 --cycles 1 --json --law " + law, dir);
+  ASSERT_EQ(f.exit_code, 0) << f.err;
+  EXPECT_EQ(f.err, "");
+  const double eta = nlohmann::json::parse(f.out)["wave_efficiency"].get<double>();
+  const auto p = RunGrft("predict --amplitude-ratio 2 --json --law " + law, dir);
+  EXPECT_NEAR(eta, nlohmann::json::parse(p.out)["wave_efficiency"].get<double>(), 0.01);
+}
+
+TEST(FindingsCli, ReadSetsWithForcesInTheWrongUnitWarnOnceAndShippedSetsAreQuiet) {
+  const auto dir = FreshDir("findings-units");
+  const std::string big = Variant(dir, "glass-0.3mm-cp", "C_S_Pa = 7700.0\nC_F_Pa = 5900.0",
+                                  "C_S_Pa = 7.7e6\nC_F_Pa = 5.9e6", "big.toml");
+  for (const char* cmd : {"predict", "sweep --amplitude-ratio 0.1:0.3:0.1", "swim --cycles 1 --steps-per-cycle 20",
+                          "optimize --objective speed"}) {
+    const auto r = RunGrft(std::string(cmd) + " --law " + big, dir);
+    EXPECT_EQ(r.exit_code, 0) << cmd << ": " << r.err;
+    EXPECT_EQ(Lines(r.err, "grft: warning: " + big + ": forces look ~1000x too large"), 1) << cmd << ": " << r.err;
+  }
+  // The swimmer's power then is also beyond any animal.
+  const auto s = RunGrft("swim --cycles 1 --steps-per-cycle 20 --law " + big, dir);
+  EXPECT_EQ(Lines(s.err, "W per kg of body"), 1) << s.err;
+  for (const char* name : {"glass-0.3mm-cp", "glass-0.3mm-lp", "glass-3mm-lp", "glass-3mm-cp", "plastic-6mm"}) {
+    const std::string law = std::string(GRFT_SOURCE_DIR) + "/fits/" + name + ".toml";
+    for (const char* cmd : {"predict", "swim --cycles 1 --steps-per-cycle 20"}) {
+      const auto r = RunGrft(std::string(cmd) + " --law " + law, dir);
+      EXPECT_EQ(r.exit_code, 0) << name << " " << cmd;
+      EXPECT_EQ(r.err, "") << name << " " << cmd;
+    }
+  }
+}
+
+}  // namespace
