@@ -9,10 +9,15 @@
 namespace grft::rft {
 
 namespace {
+// Three significant digits, without an exponent below 10^7 (1050, not 1.05e+03).
 std::string Num(double v) {
   std::ostringstream os;
-  os.precision(3);
-  os << v;
+  if (std::fabs(v) >= 1000 && std::fabs(v) < 1e7) {
+    os << std::llround(v);
+  } else {
+    os.precision(3);
+    os << v;
+  }
   return os.str();
 }
 
