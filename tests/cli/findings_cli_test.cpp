@@ -83,6 +83,19 @@ TEST(FindingsCli, UnderResolvedBodyIsFlaggedWithTheElementsThatResolveIt) {
   EXPECT_NEAR(eta, nlohmann::json::parse(p.out)["wave_efficiency"].get<double>(), 0.01);
 }
 
+TEST(FindingsCli, TimeResolvedOptimumIsCheckedToo) {
+  const auto dir = FreshDir("findings-opt");
+  const std::string law = std::string(GRFT_SOURCE_DIR) + "/fits/glass-3mm-lp.toml";
+  const auto r = RunGrft("optimize --model time-resolved --bounds amplitude_ratio=1.9:2 --max-evaluations 20 "
+                         "--json --law " + law, dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(Lines(r.err, "grft: warning: optimum: the sinusoid body is under-resolved"), 1) << r.err;
+  EXPECT_FALSE(nlohmann::json::parse(r.out)["warnings"].empty());
+  const auto ok = RunGrft("optimize --model time-resolved --max-evaluations 20 --law " + law, dir);
+  EXPECT_EQ(ok.exit_code, 0);
+  EXPECT_EQ(ok.err, "");
+}
+
 TEST(FindingsCli, ReadSetsWithForcesInTheWrongUnitWarnOnceAndShippedSetsAreQuiet) {
   const auto dir = FreshDir("findings-units");
   const std::string big = Variant(dir, "glass-0.3mm-cp", "C_S_Pa = 7700.0\nC_F_Pa = 5900.0",

@@ -164,6 +164,7 @@ void RunOptimize(const OptimizeFlags& f) {
     PlotLandscape(f.plot, f.landscape_csv, t.str(), set.law, p, r, nq, nxi);
   }
   const std::string qty = opt::ObjectiveQuantity(p.objective);
+  for (const auto& w : r.metrics.warnings) std::cerr << "grft: warning: optimum: " << w << "\n";
   if (f.json) {
     nlohmann::json j;
     j["status"] = std::string(EnumName(res.status));
@@ -206,6 +207,7 @@ void RunOptimize(const OptimizeFlags& f) {
                     {"max_lateral_excursion_m", JsonNumber(m.max_lateral_excursion_m)},
                     {"yaw_amplitude_deg", JsonNumber(m.yaw_amplitude_deg)},
                     {"wavelength_m", JsonNumber(m.wavelength_m)}};
+    j["warnings"] = m.warnings;
     j[qty] = JsonNumber(res.objective);
     nlohmann::json cj = nlohmann::json::array(), active = nlohmann::json::array();
     for (std::size_t i = 0; i < cons.size(); ++i) {

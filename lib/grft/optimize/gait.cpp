@@ -7,6 +7,7 @@
 
 #include "grft/core/error.hpp"
 #include "grft/core/units.hpp"
+#include "grft/rft/swim_checks.hpp"
 
 namespace grft::optimize {
 
@@ -313,6 +314,7 @@ GaitMetrics GaitEvaluator::Evaluate(const GaitPoint& g) {
   m.max_peak_torque_Nm = r.peak_joint_torque_Nm;
   m.yaw_amplitude_deg = r.yaw_amplitude_deg;
   m.wavelength_m = r.wavelength_m;
+  if (full_metrics_) m.warnings = rft::SwimWarnings(r, shape, so);
   if (need_band && !r.history.empty()) {
     // Half-width of the band swept by every joint of the body across the
     // travel direction over the (last, here only) cycle.

@@ -162,6 +162,11 @@ struct GaitMetrics {
   double max_lateral_excursion_m = std::numeric_limits<double>::quiet_NaN();
   double yaw_amplitude_deg = std::numeric_limits<double>::quiet_NaN();
   double wavelength_m = std::numeric_limits<double>::quiet_NaN();
+  /// Time-resolved, full metrics only (the reported optimum): outputs no
+  /// physical swimmer has, one line each with its likely cause
+  /// (rft::SwimWarnings: under-resolved body, eta > 1 or < 0, negative
+  /// power, power per body mass).
+  std::vector<std::string> warnings;
 
   double Objective(optimize::Objective o) const;
   double Constraint(ConstraintKind c) const;
