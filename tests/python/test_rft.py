@@ -82,6 +82,18 @@ def test_swim_matches_the_command_bitwise(kw):
     assert n == r.options["cycles"] * r.options["steps_per_cycle"]
 
 
+def test_swim_warns_as_the_command_does():
+    # docs/swim.md, "Physically impossible outputs": A/lambda = 2 on 60
+    # elements is under-resolved (eta > 1); the command prints the same lines.
+    kw = dict(amplitude_ratio=2.0, steps_per_cycle=40, cycles=1)
+    j = grft_json("swim", "--law", LP, *flags(kw))
+    r = grft.swim(LP, **kw)
+    assert r.wave_efficiency > 1
+    assert list(r.warnings) == j["warnings"]
+    assert any("under-resolved" in w for w in r.warnings)
+    assert list(grft.swim(LP, steps_per_cycle=40, cycles=1).warnings) == []
+
+
 def test_unknown_keywords_are_type_errors_with_a_suggestion():
     with pytest.raises(TypeError, match="unexpected keyword argument 'perods'; did you mean 'periods'"):
         grft.predict(LP, perods=1.0)

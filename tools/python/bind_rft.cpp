@@ -15,6 +15,7 @@
 #include "grft/rft/cycle_averaged.hpp"
 #include "grft/rft/stress_solve.hpp"
 #include "grft/rft/swimmer.hpp"
+#include "grft/rft/swim_checks.hpp"
 #include "grft/rft/time_resolved.hpp"
 #include "grft/optimize/gait.hpp"
 #include "grft/optimize/request.hpp"
@@ -229,6 +230,9 @@ pyb::dict SwimCall(const pyb::object& law, const pyb::kwargs& kw) {
   d["newton_iterations"] = r.newton_iterations;
   d["fallback_steps"] = r.fallback_steps;
   d["widened_rest_steps"] = r.widened_rest_steps;
+  // Outputs no physical swimmer has, with their likely causes (as grft swim
+  // prints them; docs/swim.md, "Physically impossible outputs").
+  d["warnings"] = rft::SwimWarnings(r, shape, opt);
   // Along the body: the driven joints and the force points.
   std::vector<double> jp, jt, jw;
   for (std::size_t j = 0; j < r.joint_position.size(); ++j)
