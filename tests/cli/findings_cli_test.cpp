@@ -3,6 +3,7 @@
 // under-resolved high-amplitude body, and a parameter set whose forces are
 // in the wrong unit for the depth it states (docs/swim.md, "Physically
 // impossible outputs").
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -117,6 +118,39 @@ TEST(FindingsCli, ReadSetsWithForcesInTheWrongUnitWarnOnceAndShippedSetsAreQuiet
       EXPECT_EQ(r.err, "") << name << " " << cmd;
     }
   }
+}
+
+// End to end: a drag table in mN under _N headers that states its depth;
+// `grft fit` warns and writes the depth into the set's provenance, so every
+// command that later reads the set warns too.
+TEST(FindingsCli, AFittedSetCarriesItsDepthToTheCommandsThatReadIt) {
+  const auto dir = FreshDir("findings-fit");
+  std::istringstream in(Slurp(std::string(GRFT_SOURCE_DIR) + "/data/synthetic/glass-3mm-lp-sidewall-noise5pct-seed1.csv"));
+  std::ostringstream mn;
+  mn.precision(17);
+  mn << "# depth_m: 0.05\n# medium: glass beads\npsi_deg,F_perp_N,F_par_N\n";
+  bool header = true;
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    if (header) {
+      header = false;
+      continue;
+    }
+    double psi = 0, fp = 0, fl = 0;
+    ASSERT_EQ(std::sscanf(line.c_str(), "%lf,%lf,%lf", &psi, &fp, &fl), 3) << line;
+    mn << psi << "," << fp * 1000 << "," << fl * 1000 << "\n";
+  }
+  std::ofstream(dir / "mn.csv") << mn.str();
+  const std::string base = std::string(GRFT_SOURCE_DIR) + "/fits/glass-3mm-lp.toml";
+  const auto f = RunGrft("fit --model eq13 --data " + (dir / "mn.csv").string() + " --base " + base +
+                         " --out " + (dir / "mn.toml").string(), dir);
+  ASSERT_EQ(f.exit_code, 0) << f.err;
+  EXPECT_EQ(Lines(f.err, "forces look ~1000x too large"), 1) << f.err;
+  EXPECT_NE(Slurp(dir / "mn.toml").find("data_depth_m = \"0.05\""), std::string::npos);
+  const auto p = RunGrft("predict --law " + (dir / "mn.toml").string(), dir);
+  EXPECT_EQ(p.exit_code, 0) << p.err;
+  EXPECT_EQ(Lines(p.err, "grft: warning: " + (dir / "mn.toml").string() + ": forces look ~1000x too large: mN entered as N?"), 1)
+      << p.err;
 }
 
 }  // namespace
