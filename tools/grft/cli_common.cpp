@@ -29,7 +29,7 @@ void CheckHeadCap(rft::HeadModel head, const forcelaw::ParameterSet& set, const 
 forcelaw::ParameterSet LoadParameterSetChecked(const std::string& path) {
   forcelaw::ParameterSet set = forcelaw::LoadParameterSet(path);
   const std::string w = forcelaw::ParameterSetUnitSlipWarning(set, path);
-  if (!w.empty()) std::cerr << "grft: warning: " << w << "\n";
+  if (!w.empty()) std::cerr << "grft: warning: " << OneLineMessage(w) << "\n";
   return set;
 }
 

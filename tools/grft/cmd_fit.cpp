@@ -169,7 +169,7 @@ void RunFit(const FitFlags& f) {
   // Which parameters of the written set came from --base, not from the data.
   std::vector<std::string> from_base;
   if (base && !f.out.empty()) from_base = fit::ParametersFromBase(o);
-  for (const auto& w : warnings) std::cerr << "grft: warning: " << w << "\n";
+  for (const auto& w : warnings) std::cerr << "grft: warning: " << OneLineMessage(w) << "\n";
 
   std::string name = f.name;
   if (name.empty()) name = f.out.empty() ? fs::path(f.data).stem().string() : fs::path(f.out).stem().string();

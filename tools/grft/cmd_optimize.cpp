@@ -164,7 +164,7 @@ void RunOptimize(const OptimizeFlags& f) {
     PlotLandscape(f.plot, f.landscape_csv, t.str(), set.law, p, r, nq, nxi);
   }
   const std::string qty = opt::ObjectiveQuantity(p.objective);
-  for (const auto& w : r.metrics.warnings) std::cerr << "grft: warning: optimum: " << w << "\n";
+  for (const auto& w : r.metrics.warnings) std::cerr << "grft: warning: optimum: " << OneLineMessage(w) << "\n";
   if (f.json) {
     nlohmann::json j;
     j["status"] = std::string(EnumName(res.status));

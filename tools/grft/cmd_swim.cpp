@@ -151,7 +151,7 @@ void RunSwim(const SwimFlags& f) {
   const rft::SwimResult r = rft::Swim(table, shape, opt);
   // Outputs no physical swimmer has, each with its likely cause (issue 18).
   const std::vector<std::string> warnings = rft::SwimWarnings(r, shape, opt);
-  for (const auto& w : warnings) std::cerr << "grft: warning: " << w << "\n";
+  for (const auto& w : warnings) std::cerr << "grft: warning: " << OneLineMessage(w) << "\n";
 
   if (!f.csv.empty()) WriteHistoryCsv(f.csv, r);
   if (!f.body_csv.empty()) WriteBodyCsv(f.body_csv, r);
