@@ -25,8 +25,8 @@ std::string Num(double v) {
 // the check (the solver's own sampling is steps_per_cycle).
 double LinkTurnDeg(const kinematics::BodyShape& shape) { return shape.MaxJointAngle(64) / kDeg; }
 
-// "links turn by up to 142 deg between neighbours (60 elements): ..." for
-// the messages.
+// "links turn by up to 142 deg between neighbours with 60 elements; rerun
+// with --elements 960" for the messages.
 std::string ResolutionNote(const kinematics::BodyShape& shape, double turn_deg) {
   const auto& o = shape.options();
   std::string s = "links turn by up to " + Num(turn_deg) + " deg between neighbours";
@@ -35,8 +35,7 @@ std::string ResolutionNote(const kinematics::BodyShape& shape, double turn_deg) 
     s += " with " + std::to_string(o.elements) + " elements";
     if (n > 0) s += "; rerun with --elements " + std::to_string(n);
   } else {
-    s += " (" + std::string(EnumName(o.kind)) + " body, the chain is coarse for A/lambda = " +
-         Num(o.amplitude_ratio) + ")";
+    s += " (" + std::string(EnumName(o.kind)) + " body: the chain is coarse for this amplitude)";
   }
   return s;
 }
