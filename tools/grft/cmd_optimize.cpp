@@ -140,7 +140,7 @@ void RunOptimize(const OptimizeFlags& f) {
     if (nq < 2 || nq > 1000 || nxi < 2 || nxi > 1000)
       throw Error("--plot-grid " + f.plot_grid + ": each count must be in [2, 1000]");
   }
-  const forcelaw::ParameterSet set = forcelaw::LoadParameterSet(f.law);
+  const forcelaw::ParameterSet set = LoadParameterSetChecked(f.law);
   CheckHeadCap(f.request.swimmer.head, set, f.law);
   const opt::PreparedGait prepared = opt::PrepareGait(f.request, set, "--");
   const opt::GaitProblem& p = prepared.problem;
@@ -164,6 +164,7 @@ void RunOptimize(const OptimizeFlags& f) {
     PlotLandscape(f.plot, f.landscape_csv, t.str(), set.law, p, r, nq, nxi);
   }
   const std::string qty = opt::ObjectiveQuantity(p.objective);
+  for (const auto& w : r.metrics.warnings) std::cerr << "grft: warning: optimum: " << OneLineMessage(w) << "\n";
   if (f.json) {
     nlohmann::json j;
     j["status"] = std::string(EnumName(res.status));
@@ -206,6 +207,7 @@ void RunOptimize(const OptimizeFlags& f) {
                     {"max_lateral_excursion_m", JsonNumber(m.max_lateral_excursion_m)},
                     {"yaw_amplitude_deg", JsonNumber(m.yaw_amplitude_deg)},
                     {"wavelength_m", JsonNumber(m.wavelength_m)}};
+    j["warnings"] = m.warnings;
     j[qty] = JsonNumber(res.objective);
     nlohmann::json cj = nlohmann::json::array(), active = nlohmann::json::array();
     for (std::size_t i = 0; i < cons.size(); ++i) {
