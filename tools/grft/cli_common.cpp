@@ -23,6 +23,11 @@ void CheckHeadCap(rft::HeadModel head, const forcelaw::ParameterSet& set, const 
     throw Error("--head " + std::string(EnumName(head)) + ": the law in " + law_path + " (" +
                 forcelaw::ModelToString(set.law.model()) + ") has no head-cap forces; use --head none");
   }
+  if (rft::IsCylinderHead(head) && !set.law.has_cylinder_total()) {
+    throw Error("--head " + std::string(EnumName(head)) +
+                " is the whole measured cylinder of Eq. 11: the law in " + law_path + " (" +
+                forcelaw::ModelToString(set.law.model()) + ") is not eq12; use --head flat");
+  }
 }
 
 RftSetup MakeRftSetup(const RftFlags& f, double amplitude_ratio) {

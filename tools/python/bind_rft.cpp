@@ -41,6 +41,10 @@ void CheckHead(rft::HeadModel head, const forcelaw::ParameterSet& set) {
   if (head != rft::HeadModel::NONE && !set.law.has_head_cap())
     throw Error("head = '" + std::string(EnumName(head)) + "': the law of " + set.name + " (" +
                 forcelaw::ModelToString(set.law.model()) + ") has no head-cap forces; use head='none'");
+  if (rft::IsCylinderHead(head) && !set.law.has_cylinder_total())
+    throw Error("head = '" + std::string(EnumName(head)) +
+                "' is the whole measured cylinder of Eq. 11: the law of " + set.name + " (" +
+                forcelaw::ModelToString(set.law.model()) + ") is not eq12; use head='flat'");
 }
 
 /// predict / sweep keywords: the swimmer and the element kinematics.

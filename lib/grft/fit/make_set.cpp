@@ -87,7 +87,7 @@ forcelaw::ParameterSet MakeParameterSet(const Result& r, const DragTable& table,
     case FitModel::EQ12: {
       const forcelaw::CylinderParams<double> c{v[0], v[1], v[2] * kPi / 180.0};
       const double r_m = o.cylinder_radius_m.value();  // resolved by Fit
-      set.law = forcelaw::ForceLaw::Cylinder(c, r_m);
+      set.law = forcelaw::ForceLaw::Cylinder(c, r_m, o.cylinder_length_m.value());
       set.body = info.body_given ? info.body : forcelaw::BodyDefaults{0.12, 2 * r_m};
       break;
     }

@@ -17,12 +17,14 @@ ForceLaw ForceLaw::Rod(const RodParams<double>& sidewall, const RodParams<double
   return f;
 }
 
-ForceLaw ForceLaw::Cylinder(const CylinderParams<double>& params, double radius_m) {
+ForceLaw ForceLaw::Cylinder(const CylinderParams<double>& params, double radius_m,
+                            double length_m) {
   ForceLaw f;
   f.model_ = Model::CYLINDER_EQ12;
   f.cyl_ = params;
   f.cot_gamma0_ = 1.0 / std::tan(params.gamma0);
   f.geometry_.cylinder_radius_m = radius_m;
+  f.geometry_.cylinder_length_m = length_m;
   return f;
 }
 
@@ -66,6 +68,30 @@ Components<double> ForceLaw::HeadCapForceSC(double s, double c, double /*speed*/
     case Model::VISCOUS_EQ10: return {0, 0};
   }
   return {0, 0};
+}
+
+double ForceLaw::head_cap_area_m2() const {
+  switch (model_) {
+    case Model::ROD_EQ13: return geometry_.rod_height_m * geometry_.rod_width_m;
+    case Model::CYLINDER_EQ12: return kPi * geometry_.cylinder_radius_m * geometry_.cylinder_radius_m;
+    case Model::VISCOUS_EQ10: return 0.0;
+  }
+  return 0.0;
+}
+
+Components<double> ForceLaw::CylinderTotalForce(double psi) const {
+  return CylinderTotalForceSC(std::sin(psi), std::cos(psi));
+}
+
+Components<double> ForceLaw::CylinderTotalForceSC(double s, double c) const {
+  if (model_ != Model::CYLINDER_EQ12) return {0, 0};
+  // Eq. 11: F⊥ᵀ = 2lr(C_S sin β₀ + C_F sin ψ) + πr² C_F sin ψ,
+  //         F∥ᵀ = 2lr C_F cos ψ + πr² C_S sin β₀'  (sidewall + leading cap).
+  const double r = geometry_.cylinder_radius_m, l = geometry_.cylinder_length_m;
+  const double side = 2 * l * r, cap = kPi * r * r;
+  const auto S = CylinderSidewallStressSC(cyl_, s, c, cot_gamma0_);
+  const auto C = CylinderEndCapStressSC(cyl_, s, c, cot_gamma0_);
+  return {side * S.perp + cap * C.perp, side * S.par + cap * C.par};
 }
 
 std::vector<NamedValue> ForceLaw::Parameters() const {

@@ -32,6 +32,9 @@ struct ReferenceGeometry {
   double rod_height_m = 0.016;  ///< eq13: rod height b (sidewall area b·d)
   double rod_length_m = 0.04;   ///< eq13: rod length d
   double cylinder_radius_m = 0.0079;  ///< eq12: r (body height 2r, cap πr²)
+  /// eq12: length l of the measured cylinder whose total forces Eq. 11
+  /// fits (4 cm: Fig. 8, Fig. 20); only the `cylinder` head readings use it.
+  double cylinder_length_m = 0.04;
 };
 
 /// A named scalar parameter, e.g. {"sidewall.C_S_N", 5.57}.
@@ -46,8 +49,10 @@ class ForceLaw {
   /// reference rod.
   static ForceLaw Rod(const RodParams<double>& sidewall, const RodParams<double>& endcap,
                       const ReferenceGeometry& geometry);
-  /// Eq. 12 (body) and the end-cap terms of Eq. 11 (head disk of area πr²).
-  static ForceLaw Cylinder(const CylinderParams<double>& params, double radius_m);
+  /// Eq. 12 (body) and the end-cap terms of Eq. 11 (head disk of area πr²);
+  /// `length_m` is the measured cylinder's l of Eq. 11 (CylinderTotalForce).
+  static ForceLaw Cylinder(const CylinderParams<double>& params, double radius_m,
+                           double length_m = 0.04);
   /// Eq. 10. Has no head-cap forces.
   static ForceLaw Viscous(const ViscousParams<double>& params);
 
@@ -65,12 +70,24 @@ class ForceLaw {
   Components<double> BodyStressSC(double sin_psi, double cos_psi, double speed_m_s) const;
 
   bool has_head_cap() const { return model_ != Model::VISCOUS_EQ10; }
+  /// Area of the head cap that HeadCapForce refers to [m²]: eq13 the rod's
+  /// end b × w, eq12 the disk πr², eq10 0.
+  double head_cap_area_m2() const;
 
   /// Head-cap forces [N]: `perp` across the body axis, `par` along it, for
   /// the cap of the reference geometry (eq13: the b × b rod end; eq12: a disk
   /// of radius r). Zero for the viscous law.
   Components<double> HeadCapForce(double psi, double speed_m_s) const;
   Components<double> HeadCapForceSC(double sin_psi, double cos_psi, double speed_m_s) const;
+
+  /// eq12 only: whether CylinderTotalForce applies.
+  bool has_cylinder_total() const { return model_ == Model::CYLINDER_EQ12; }
+  /// Eq. 11: the total forces {F⊥ᵀ, F∥ᵀ} [N] on the whole measured cylinder
+  /// (sidewall 2lr plus the leading end cap πr², l = cylinder_length_m), in
+  /// the cylinder's frame as HeadCapForce. The `cylinder` head readings
+  /// (rft::HeadModel) use it as the head's drag. {0, 0} for eq13 and eq10.
+  Components<double> CylinderTotalForce(double psi) const;
+  Components<double> CylinderTotalForceSC(double sin_psi, double cos_psi) const;
 
   /// Parameters as a flat list with unit-suffixed names, in a fixed order
   /// (used by covariance propagation and fitting).

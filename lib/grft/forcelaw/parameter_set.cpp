@@ -70,10 +70,15 @@ struct CylinderTable {
 };
 struct CylinderGeometry {
   double cylinder_radius_m = 0;
+  double cylinder_length_m = 0.04;
   template <class A>
   void Describe(A& a) {
     a.Visit("cylinder_radius_m", cylinder_radius_m,
             schema::Doc("cylinder radius r").Range(kMinLengthM, kMaxLengthM).Required());
+    a.Visit("cylinder_length_m", cylinder_length_m,
+            schema::Doc("length l of the measured cylinder of Eq. 11 (4 cm: Fig. 8, 20); used by "
+                        "the cylinder head readings")
+                .Range(kMinLengthM, kMaxLengthM));
   }
 };
 
@@ -119,11 +124,12 @@ ParameterSet ParseParameterSet(const std::string& text, const std::string& sourc
       break;
     }
     case Model::CYLINDER_EQ12: {
-      const double r = Read<CylinderGeometry>(d, "geometry").cylinder_radius_m;
+      const CylinderGeometry cg = Read<CylinderGeometry>(d, "geometry");
+      const double r = cg.cylinder_radius_m;
       const CylinderTable t = Read<CylinderTable>(d, "parameters");
       // γ₀ in rad as (deg · π) / 180, the form the shipped results were made with.
       const CylinderParams<double> c{t.C_S_Pa, t.C_F_Pa, t.gamma0_deg * kPi / 180.0};
-      p.law = ForceLaw::Cylinder(c, r);
+      p.law = ForceLaw::Cylinder(c, r, cg.cylinder_length_m);
       p.body.height_m = 2 * r;
       break;
     }
@@ -186,7 +192,8 @@ std::string ToToml(const ParameterSet& p) {
       const auto& c = p.law.cylinder();
       os << "[parameters]\nC_S_Pa = " << TomlNumber(c.C_S) << "\nC_F_Pa = " << TomlNumber(c.C_F)
          << "\ngamma0_deg = " << TomlNumber(RadToDeg(c.gamma0)) << "\n\n";
-      os << "[geometry]\ncylinder_radius_m = " << TomlNumber(g.cylinder_radius_m) << "\n\n";
+      os << "[geometry]\ncylinder_radius_m = " << TomlNumber(g.cylinder_radius_m)
+         << "\ncylinder_length_m = " << TomlNumber(g.cylinder_length_m) << "\n\n";
       break;
     }
     case Model::VISCOUS_EQ10: {

@@ -50,8 +50,16 @@ bool BodyShapeOptions::IsValid(std::string* error) const {
   if (kind == BodyKind::ROBOT_EQ32) {
     if (robot_elements < 3 || robot_elements > 1000)
       return ValidationFail(error, IntRangeMsg("robot_elements", robot_elements, 3, 1000));
-    if (segments < 1 || segments > robot_elements - 1)
-      return ValidationFail(error, IntRangeMsg("segments (driven actuators)", segments, 1, robot_elements - 1));
+    const int act = robot_elements - 1;
+    if (segments < 2 || segments > robot_elements || act % (segments - 1) != 0) {
+      std::string allowed;
+      for (int n : RobotSegmentCounts(robot_elements))
+        allowed += (allowed.empty() ? "" : ", ") + std::to_string(n);
+      return ValidationFail(error, "segments = " + std::to_string(segments) + " (robot): the N - 1 = " +
+                                       std::to_string(segments - 1) + " driven actuators must divide the " +
+                                       std::to_string(act) + " actuators of " + std::to_string(robot_elements) +
+                                       " elements evenly (allowed N: " + allowed + ")");
+    }
     if (beta_given && !InRange(joint_amplitude_rad, 0.0, kPi / 2))
       return ValidationFail(error, OutsideRange("joint_amplitude_rad", joint_amplitude_rad, "[0, pi/2]"));
   }
@@ -82,6 +90,14 @@ double SerpenoidAngleAmplitude(double q) {
   return r.root;
 }
 
+std::vector<int> RobotSegmentCounts(int robot_elements) {
+  std::vector<int> out;
+  const int act = robot_elements - 1;
+  for (int j = 1; j <= act; ++j)
+    if (act % j == 0) out.push_back(j + 1);
+  return out;
+}
+
 BodyShape::BodyShape(const BodyShapeOptions& o) : opt_(o) {
   std::string err;
   if (!o.IsValid(&err)) throw Error(err);
@@ -104,29 +120,34 @@ BodyShape::BodyShape(const BodyShapeOptions& o) : opt_(o) {
   link_length_ = L / links_;
   driven_.assign(static_cast<std::size_t>(links_ - 1), 1);
 
+  wave_span_ = L;
   if (o.kind == BodyKind::ROBOT_EQ32) {
-    const int N = o.segments, act = links_ - 1;
+    // N segments: J = N − 1 driven actuators, every (M/J)-th of M = 48.
+    const int act = links_ - 1, J = o.segments - 1, step = act / J;
+    robot_joints_ = J;
     double theta_m;
     if (std::isnan(o.joint_amplitude_rad)) {
       theta_m = SerpenoidAngleAmplitude(o.amplitude_ratio);
-      beta0_ = 2 * std::sin(kPi * o.periods / N) * theta_m / o.periods;
+      beta0_ = 2 * std::sin(kPi * o.periods / J) * theta_m / o.periods;
     } else {
       beta0_ = o.joint_amplitude_rad;
-      theta_m = beta0_ * o.periods / (2 * std::fabs(std::sin(kPi * o.periods / N)));
+      theta_m = beta0_ * o.periods / (2 * std::fabs(std::sin(kPi * o.periods / J)));
       if (!(theta_m < kSerpenoidMaxAngleAmplitude))
         throw Error("joint_amplitude_rad = " + FormatNumber(beta0_) +
                     " gives a tangent-angle amplitude beyond 2.35 rad (J0 <= 0: no wavelength)");
       opt_.amplitude_ratio = SerpenoidAmplitudeRatio(theta_m);
     }
     q_ = SerpenoidArcLengthPerWavelength(theta_m);
-    wavelength_ = L / (o.periods * q_);
+    // The wave spans the J driven segments, M of the M + 1 elements; the
+    // last element trails undriven (λ from the driven span, issue 19).
+    wave_span_ = L * act / links_;
+    wavelength_ = wave_span_ / (o.periods * q_);
     driven_.assign(static_cast<std::size_t>(act), 0);
     robot_wave_index_.assign(static_cast<std::size_t>(act), 0);
-    for (int k = 1; k <= N; ++k) {
-      // Actuator number round(48k/N) (1-based, 1 next to the head) is the
-      // joint between elements j and j+1, i.e. internal joint j-1 here.
-      const int j = static_cast<int>(std::lround(static_cast<double>(act) * k / N));
-      const int idx = std::clamp(j, 1, act) - 1;
+    for (int k = 1; k <= J; ++k) {
+      // Actuator k·M/J (1-based, 1 next to the head) is the joint between
+      // elements k·M/J and k·M/J + 1, i.e. internal joint k·M/J − 1 here.
+      const int idx = k * step - 1;
       driven_[idx] = 1;
       robot_wave_index_[idx] = k;
     }
@@ -227,12 +248,12 @@ void BodyShape::LinkAngles(double tau, double* angle, double* rate) const {
       break;
     }
     case BodyKind::ROBOT_EQ32: {
-      // Eq. 32: β_k = β₀ ξ sin(2πξk/N − 2πτ) at the driven actuators.
+      // Eq. 32: β_k = β₀ ξ sin(2πξk/J − 2πτ) at the J = N − 1 driven actuators.
       // The head element's angle puts the construction frame on the wave's
       // axis: Σ_{k'<=k} sin(k'δ − 2πτ) = [cos(δ/2 − 2πτ) − cos((k+½)δ − 2πτ)] / (2 sin(δ/2)),
-      // δ = 2πξ/N, so θ_0 = −β₀ξ cos(δ/2 − 2πτ)/(2 sin(δ/2)) leaves the pure wave.
-      const int N = opt_.segments;
-      const double half = kPi * xi / N, sh = std::sin(half);
+      // δ = 2πξ/J, so θ_0 = −β₀ξ cos(δ/2 − 2πτ)/(2 sin(δ/2)) leaves the pure wave.
+      const int J = robot_joints_;
+      const double half = kPi * xi / J, sh = std::sin(half);
       angle[0] = 0.0;
       rate[0] = 0.0;
       if (std::fabs(sh) > 1e-9) {
@@ -243,7 +264,7 @@ void BodyShape::LinkAngles(double tau, double* angle, double* rate) const {
         const int k = robot_wave_index_[m - 1];
         double beta = 0, dbeta = 0;
         if (k > 0) {
-          const double arg = 2 * kPi * xi * k / N - 2 * kPi * tau;
+          const double arg = 2 * kPi * xi * k / J - 2 * kPi * tau;
           beta = beta0_ * xi * std::sin(arg);
           dbeta = -2 * kPi * beta0_ * xi * std::cos(arg);
         }

@@ -28,11 +28,17 @@
 //    so the shape is close to, but not exactly, a sinusoid.
 //
 //  * ROBOT_EQ32 — the robot of Sec. 3.3 / Fig. 23: `robot_elements` (49)
-//    equal elements joined by 48 actuators; N of them, every 48/N-th
-//    (actuator round(48k/N), k = 1..N, actuator 1 next to the head), are
-//    driven with Eq. 32, β_k = β₀ ξ sin(2πξk/N − 2πft); the others are held
-//    straight. β₀ is given, or chosen so that the tangent-angle amplitude
-//    θ_m = β₀ξ / (2 sin(πξ/N)) of the discrete wave equals that of the
+//    equal elements joined by M = 48 actuators, built as N segments: the
+//    N − 1 actuators M k/(N − 1), k = 1..N − 1 (actuator 1 next to the head),
+//    are driven with Eq. 32, β_k = β₀ ξ sin(2πξk/(N − 1) − 2πft), the others
+//    held straight, so the head's N − 1 segments of M/(N − 1) elements carry
+//    the wave and the last element trails as a stub. The thesis's "7-segment"
+//    robot drives every 8th actuator (Fig. 23D): N = 7, six driven joints.
+//    N − 1 must divide M (the segments are equal, Sec. 3.3: "straight
+//    segment of length 48/N cm" for the N driven actuators of Eq. 32).
+//    The wave spans the driven length L M/(M + 1), so Λ = L M/((M + 1) ξ).
+//    β₀ is given, or chosen so that the tangent-angle amplitude
+//    θ_m = β₀ξ / (2 sin(πξ/(N − 1))) of the discrete wave equals that of the
 //    continuous serpenoid θ(s) = θ_m cos(2πs/Λ) with the requested A/λ:
 //        A/λ = H₀(θ_m) / (4 J₀(θ_m)),  λ = Λ J₀(θ_m)
 //    (H₀ Struve, J₀ Bessel; docs/swim.md derives both).
@@ -57,7 +63,7 @@ namespace grft::kinematics {
 enum class BodyKind {
   SINUSOID,        ///< continuous sinusoid by arc length (Eq. 1)
   SEGMENTED_EQ31,  ///< N rigid segments, Eq. 31
-  ROBOT_EQ32,      ///< robot: 49 elements, N driven actuators, Eq. 32
+  ROBOT_EQ32,      ///< robot: 49 elements, N segments (N − 1 driven actuators), Eq. 32
 };
 inline constexpr EnumTable<BodyKind, 3> kBodyKindNames{{{{BodyKind::SINUSOID, "sinusoid"},
                                                         {BodyKind::SEGMENTED_EQ31, "segmented"},
@@ -78,8 +84,9 @@ struct BodyShapeOptions {
   /// links; SEGMENTED: each segment gets ceil(elements/N) points; ROBOT:
   /// each element gets max(1, round(elements/robot_elements)). In [2, 5000].
   int elements = 60;
-  /// N: SEGMENTED: number of segments, in [2, 1000]; ROBOT: number of driven
-  /// actuators, in [1, robot_elements − 1].
+  /// N: SEGMENTED: number of segments, in [2, 1000]; ROBOT: number of
+  /// segments, N − 1 driven actuators, with N − 1 dividing robot_elements − 1
+  /// (49 elements: N = 2, 3, 4, 5, 7, 9, 13, 17, 25, 49).
   int segments = 7;
   /// ROBOT: elements of the robot (actuators = robot_elements − 1), in [3, 1000].
   int robot_elements = 49;
@@ -129,11 +136,14 @@ class BodyShape {
   /// Arc position of force point i from the head, as a fraction of L.
   double point_position(int i) const { return (i + 0.5) / points(); }
   /// Wavelength λ [m] that defines η = v/(fλ): the sinusoid's λ (SINUSOID,
-  /// SEGMENTED) or the equivalent serpenoid's (ROBOT).
+  /// SEGMENTED) or the equivalent serpenoid's over the driven span (ROBOT).
   double wavelength_m() const { return wavelength_; }
   double amplitude_m() const { return opt_.amplitude_ratio * wavelength_; }
   /// ROBOT: β₀ [rad] (given or derived); NaN otherwise.
   double joint_amplitude_rad() const { return beta0_; }
+  /// ROBOT: the arc length that carries the wave, L M/(M + 1) [m] (the
+  /// head's N − 1 segments); L otherwise.
+  double wave_span_m() const { return wave_span_; }
   /// Largest |β_j| over all joints at `samples` instants of one cycle [rad]
   /// (costs samples × links evaluations; the solver reports it for free).
   double MaxJointAngle(int samples = 256) const;
@@ -161,9 +171,11 @@ class BodyShape {
   double slope_ = 0;       // a = 2πA/λ
   double q_ = 1;           // Λ/λ
   double wavelength_ = 0;
+  double wave_span_ = 0;
   double beta0_ = std::numeric_limits<double>::quiet_NaN();
   std::vector<char> driven_;
   std::vector<int> robot_wave_index_;  // ROBOT: k for driven joint j, else 0
+  int robot_joints_ = 0;               // ROBOT: N − 1 driven actuators
   // SINUSOID arc-phase table: σ̂_j = S(φ_j)/Λ at φ_j = 2πj/K, and a uniform
   // index into it for O(1) lookup.
   std::vector<double> table_sigma_, table_slope_;
@@ -183,5 +195,10 @@ double SerpenoidMaxAmplitudeRatio();
 /// θ_m ∈ [0, kSerpenoidMaxAngleAmplitude) for a given A/λ ∈ [0,
 /// SerpenoidMaxAmplitudeRatio()] (inverse of the above).
 double SerpenoidAngleAmplitude(double amplitude_ratio);
+
+/// The robot segment counts N for `robot_elements` elements: those with
+/// N − 1 dividing robot_elements − 1, ascending (49: 2, 3, 4, 5, 7, 9, 13,
+/// 17, 25, 49).
+std::vector<int> RobotSegmentCounts(int robot_elements);
 
 }  // namespace grft::kinematics

@@ -208,8 +208,9 @@ bool GaitProblem::IsValid(std::string* error) const {
                 "amplitude; optimize one of them");
   if (!std::isnan(fixed.beta0_rad) && body != BodyKind::ROBOT_EQ32)
     return ValidationFail(error, "fixed beta0 applies to the robot body only");
-  if (tr && head == rft::HeadModel::FLAT_CONSTANT)
-    return ValidationFail(error, "head flat-constant is a cycle-averaged construct; use none or flat");
+  if (tr && rft::IsConstantHead(head))
+    return ValidationFail(error, "head " + std::string(EnumName(head)) +
+                                     " is a cycle-averaged construct; use none, flat or cylinder");
   if (!(body_length_m > 0 && body_length_m <= 100))
     return ValidationFail(error, "body_length_m = " + FormatNumber(body_length_m) + " is outside (0, 100]");
   if (!(body_height_m > 0 && body_height_m <= 100))
@@ -261,6 +262,10 @@ GaitEvaluator::GaitEvaluator(const forcelaw::ForceLaw& law, const GaitProblem& p
   if (problem_.head != rft::HeadModel::NONE && !law_.has_head_cap())
     throw Error("head " + std::string(EnumName(problem_.head)) + ": the law (" +
                 forcelaw::ModelToString(law_.model()) + ") has no head-cap forces; use head none");
+  if (rft::IsCylinderHead(problem_.head) && !law_.has_cylinder_total())
+    throw Error("head " + std::string(EnumName(problem_.head)) +
+                " is the whole measured cylinder of Eq. 11: the law (" +
+                forcelaw::ModelToString(law_.model()) + ") is not eq12; use head flat");
   if (problem_.model == Model::TIME_RESOLVED) impl_->table = std::make_unique<rft::ElementLaw>(law_);
 }
 

@@ -124,7 +124,7 @@ struct GaitProblem {
   std::vector<VariableBound> variables;
   std::vector<GaitConstraint> constraints;
   GaitPoint fixed;
-  rft::HeadModel head = rft::HeadModel::NONE;  ///< NONE or FLAT
+  rft::HeadModel head = rft::HeadModel::NONE;  ///< any; time-resolved: NONE, FLAT, CYLINDER
   double body_length_m = 0.12;   ///< L (fixed)
   double body_height_m = 0.016;  ///< h
   /// The body-force scale of both models (rft::BodyForceScale, docs/models.md).

@@ -50,7 +50,10 @@ struct StressFunctionLaw {
     return f(std::atan2(s, c));
   }
   forcelaw::Components<double> HeadCapForceSC(double, double, double) const { return {0, 0}; }
+  forcelaw::Components<double> CylinderTotalForceSC(double, double) const { return {0, 0}; }
   bool has_head_cap() const { return false; }
+  bool has_cylinder_total() const { return false; }
+  double head_cap_area_m2() const { return 0.0; }
   std::string name() const { return "stress function"; }
 };
 
@@ -63,7 +66,12 @@ struct ForceLawRef {
   forcelaw::Components<double> HeadCapForceSC(double s, double c, double v) const {
     return law.HeadCapForceSC(s, c, v);
   }
+  forcelaw::Components<double> CylinderTotalForceSC(double s, double c) const {
+    return law.CylinderTotalForceSC(s, c);
+  }
   bool has_head_cap() const { return law.has_head_cap(); }
+  bool has_cylinder_total() const { return law.has_cylinder_total(); }
+  double head_cap_area_m2() const { return law.head_cap_area_m2(); }
   std::string name() const { return forcelaw::ModelToString(law.model()); }
 };
 
@@ -122,6 +130,24 @@ Element ElementAt(const Context<Law>& c, double s, double eta) {
 
 double Sgn(double v) { return (v > 0) - (v < 0); }
 
+// The head's forces {across, along its axis} [N] for the head model: the
+// law's end cap (flat readings; scaled to the block head's area for block)
+// or the whole Eq. 11 cylinder's axial force (cylinder readings), at angle
+// of attack ψ given as sin ψ, cos ψ.
+template <class Law>
+forcelaw::Components<double> HeadForceSC(const Law& law, HeadModel head, double s, double c,
+                                         double speed) {
+  // The cylinder readings: the whole cylinder's axial force F∥ᵀ(ψ) of
+  // Eq. 11 alone. Eq. 7 as printed, F_hx = F⊥ᵀ sin θ − F∥ᵀ cos θ with a
+  // signed sin θ, has a F⊥ᵀ term whose cycle average (Eq. 8) vanishes; read
+  // as a resistive vector force instead, the sidewall's F⊥ᵀ would act as
+  // 4 cm more body and give thrust, not the "maximum drag" of Sec. 2.2.
+  if (IsCylinderHead(head)) return {0.0, law.CylinderTotalForceSC(s, c).par};
+  const double k = HeadCapAreaFactor(head, law.head_cap_area_m2());
+  const auto F = law.HeadCapForceSC(s, c, speed);
+  return {k * F.perp, k * F.par};
+}
+
 // Panel breakpoints in s ∈ [0, π/2], graded toward s = 0 where ψ varies on
 // the scale s ~ (u_x at θ = 0)/a.
 template <class Law>
@@ -151,7 +177,10 @@ ForceBreakdown Evaluate(const Context<Law>& c, double eta) {
   double bp[40];
   const int nb = c.a == 0.0 ? 0 : Breakpoints(c, eta, bp);
   double thrust = 0, drag = 0, head = 0, head_w = 0;
-  const bool flat = c.opt.head == HeadModel::FLAT && c.law.has_head_cap();
+  const HeadModel hm = c.opt.head;
+  const bool has_head = hm != HeadModel::NONE && c.law.has_head_cap();
+  // The head's axis follows θ (flat, cylinder): Eq. 7 averaged as Eq. 8.
+  const bool follows = has_head && !IsConstantHead(hm);
   const auto& x = c.rule.nodes();
   const auto& w = c.rule.weights();
   for (int p = 0; p + 1 < nb; ++p) {
@@ -166,8 +195,8 @@ ForceBreakdown Evaluate(const Context<Law>& c, double eta) {
       // f_x = −[P⊥ sgn(u·n̂) n̂_x + P∥ sgn(u·t̂) t̂_x], n̂ = (−sin θ, cos θ).
       thrust += wi * P.perp * Sgn(e.un) * e.sin_t * sec;
       drag += wi * P.par * Sgn(e.ut) * e.cos_t * sec;
-      if (flat) {
-        const auto F = c.law.HeadCapForceSC(e.sin_psi, e.cos_psi, e.speed);
+      if (follows) {
+        const auto F = HeadForceSC(c.law, hm, e.sin_psi, e.cos_psi, e.speed);
         const double fx = F.perp * Sgn(e.un) * e.sin_t - F.par * Sgn(e.ut) * e.cos_t;  // Eq. 7
         // Eq. 8: uniform in x (lateral); uniform in arc length (inextensible).
         const double hw = c.opt.kinematics == Kinematics::LATERAL ? 1.0 : sec;
@@ -183,13 +212,13 @@ ForceBreakdown Evaluate(const Context<Law>& c, double eta) {
     fb.thrust_N = body * thrust * c.opt.body_force.normal_factor();
     fb.body_drag_N = body * drag * c.opt.body_force.parallel_factor();
   }
-  if (flat && nb > 0) fb.head_N = c.opt.head_scale * head / head_w;
-  if (c.opt.head == HeadModel::FLAT && c.law.has_head_cap() && nb == 0) {
-    fb.head_N = -c.opt.head_scale * c.law.HeadCapForceSC(0.0, 1.0, 0.0).par * (eta > 0 ? 1.0 : 0.0);
-  }
-  if (c.opt.head == HeadModel::FLAT_CONSTANT && c.law.has_head_cap()) {
-    fb.head_N = -c.opt.head_scale * c.law.HeadCapForceSC(0.0, 1.0, 0.0).par;
-  }
+  if (follows && nb > 0) fb.head_N = c.opt.head_scale * head / head_w;
+  // Straight body (a = 0): the head moves along its axis, ψ = 0.
+  if (follows && nb == 0)
+    fb.head_N = -c.opt.head_scale * HeadForceSC(c.law, hm, 0.0, 1.0, 0.0).par * (eta > 0 ? 1.0 : 0.0);
+  // Always face-on: the axial force at ψ = 0, whatever the body does.
+  if (has_head && IsConstantHead(hm))
+    fb.head_N = -c.opt.head_scale * HeadForceSC(c.law, hm, 0.0, 1.0, 0.0).par;
   return fb;
 }
 
@@ -201,6 +230,11 @@ void CheckInputs(const Law& law, const Waveform& wave, const Options& opt) {
   if (opt.head != HeadModel::NONE && !law.has_head_cap()) {
     throw Error("head = " + std::string(EnumName(opt.head)) + " needs head-cap forces, but force law " +
                 law.name() + " has none (use head = none)");
+  }
+  if (IsCylinderHead(opt.head) && !law.has_cylinder_total()) {
+    throw Error("head = " + std::string(EnumName(opt.head)) +
+                " is the whole measured cylinder of Eq. 11 and needs an eq12 law, but the law is " +
+                law.name() + " (use head = flat or flat-constant)");
   }
 }
 

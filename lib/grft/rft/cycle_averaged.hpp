@@ -33,18 +33,59 @@
 
 namespace grft::rft {
 
+/// The head's drag (Eq. 7-8; docs/models.md, "Head models"). The thesis
+/// bounds η by FH and NH (Sec. 2.4.1) without saying which surface its FH
+/// head is; its F⊥ᵀ, F∥ᵀ in Eq. 7 carry the notation of the *total*
+/// measured cylinder forces of Eq. 11. Two readings are offered:
+///  * the cap (FLAT, FLAT_CONSTANT, the default FH): the end cap alone, the
+///    surface Sec. 2.3.1 separates out for the head;
+///  * the whole measured cylinder (CYLINDER, CYLINDER_CONSTANT; eq12 laws
+///    only): the axial force F∥ᵀ of Eq. 11 on the 4 cm cylinder of Fig. 8 /
+///    Fig. 20 (sidewall 2lr plus cap πr²), which reproduces the thesis's
+///    0.4 ≤ η ≤ 0.65 for the sandfish in 0.3 mm glass (docs/validation.md §1).
+///    Its F⊥ᵀ enters Eq. 7 as F⊥ᵀ sin θ, whose cycle mean (Eq. 8) is zero
+///    with a signed sin θ; it is left out (as a resistive vector force the
+///    sidewall's F⊥ᵀ would be 4 cm more body, making thrust, not drag).
+/// BLOCK is the robot's square block head (Sec. 4.6, Fig. 48A: 5 cm high,
+/// 27.5 cm² frontal area): the law's end-cap forces scaled from the
+/// reference cap's area to 27.5 cm², following θ as FLAT does.
 enum class HeadModel {
-  NONE,           ///< NH: no head drag
-  FLAT,           ///< FH: the end cap, normal along the body axis at the head,
-                  ///< following θ, time-averaged as in Eq. 8
-  FLAT_CONSTANT,  ///< the cap always face-on at its maximum drag
+  NONE,               ///< NH: no head drag
+  FLAT,               ///< FH: the end cap, normal along the body axis at the head,
+                      ///< following θ, time-averaged as in Eq. 8
+  FLAT_CONSTANT,      ///< the cap always face-on at its maximum drag
+  CYLINDER,           ///< the whole Eq. 11 cylinder's axial force −F∥ᵀ(ψ) t̂, axis
+                      ///< following θ, averaged as in Eq. 8
+  CYLINDER_CONSTANT,  ///< the whole Eq. 11 cylinder always face-on: −F∥ᵀ(ψ = 0)
+  BLOCK,              ///< the robot's block head: the cap scaled to 27.5 cm², following θ
 };
-inline constexpr EnumTable<HeadModel, 3> kHeadModelNames{{{{HeadModel::NONE, "none"},
-                                                          {HeadModel::FLAT, "flat"},
-                                                          {HeadModel::FLAT_CONSTANT, "flat-constant"}}}};
+inline constexpr EnumTable<HeadModel, 6> kHeadModelNames{
+    {{{HeadModel::NONE, "none"},
+      {HeadModel::FLAT, "flat"},
+      {HeadModel::FLAT_CONSTANT, "flat-constant"},
+      {HeadModel::CYLINDER, "cylinder"},
+      {HeadModel::CYLINDER_CONSTANT, "cylinder-constant"},
+      {HeadModel::BLOCK, "block"}}}};
 constexpr const auto& EnumNames(HeadModel) { return kHeadModelNames; }
-/// "none" | "flat" | "flat-constant" (EnumName; kept for its many callers).
+/// "none" | "flat" | "flat-constant" | "cylinder" | "cylinder-constant" |
+/// "block" (EnumName; kept for its many callers).
 inline std::string HeadModelToString(HeadModel h) { return std::string(EnumName(h)); }
+/// Whether the head's drag is the whole Eq. 11 cylinder (needs an eq12 law).
+constexpr bool IsCylinderHead(HeadModel h) {
+  return h == HeadModel::CYLINDER || h == HeadModel::CYLINDER_CONSTANT;
+}
+/// Frontal area of the robot's block head (Sec. 4.6, Fig. 48A) [m²].
+inline constexpr double kRobotBlockHeadAreaM2 = 27.5e-4;
+/// Factor on the law's end-cap forces for a head model: the block head's
+/// area over the reference cap's (ForceLaw::head_cap_area_m2) for BLOCK, 1
+/// otherwise.
+inline double HeadCapAreaFactor(HeadModel h, double cap_area_m2) {
+  return h == HeadModel::BLOCK && cap_area_m2 > 0 ? kRobotBlockHeadAreaM2 / cap_area_m2 : 1.0;
+}
+/// Whether the head is always face-on (a constant backward force).
+constexpr bool IsConstantHead(HeadModel h) {
+  return h == HeadModel::FLAT_CONSTANT || h == HeadModel::CYLINDER_CONSTANT;
+}
 
 /// How a velocity field along the body is set.
 enum class Kinematics {
@@ -100,7 +141,8 @@ struct Waveform {
 
 struct Options {
   HeadModel head = HeadModel::NONE;
-  /// Multiplies the head-cap forces (1 = the reference cap).
+  /// Multiplies the head's forces (1 = the reference cap, or the whole
+  /// cylinder for the cylinder readings).
   double head_scale = 1.0;
   /// Multiplies the body force (see BodyForceScale); 0.5 models the
   /// "transient weakening" of Sec. 2.4.1/3.5.2.
@@ -182,6 +224,7 @@ using StressFunction = std::function<forcelaw::Components<double>(double psi)>;
 ForceBreakdown MeanForwardForce(const StressFunction& law, const Waveform& wave,
                                 const Options& options, double wave_efficiency);
 /// @throws grft::Error as Solve above, and for a head model other than NONE.
+/// (A cylinder head on a law other than eq12 is refused by Solve too.)
 Result Solve(const StressFunction& law, const Waveform& wave, const Options& options);
 
 /// Checks a waveform: A/λ ∈ [kMinAmplitudeRatio, kMaxAmplitudeRatio]

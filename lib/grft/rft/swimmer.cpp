@@ -46,6 +46,11 @@ CycleAveragedSetup MakeCycleAveragedSetup(const forcelaw::ParameterSet& set, con
     throw Error("head = " + std::string(EnumName(out.options.head)) + ": the law in " +
                 (set.source_file.empty() ? set.name : set.source_file) + " (" +
                 forcelaw::ModelToString(set.law.model()) + ") has no head-cap forces; use head = none");
+  if (IsCylinderHead(out.options.head) && !set.law.has_cylinder_total())
+    throw Error("head = " + std::string(EnumName(out.options.head)) +
+                " is the whole measured cylinder of Eq. 11: the law in " +
+                (set.source_file.empty() ? set.name : set.source_file) + " (" +
+                forcelaw::ModelToString(set.law.model()) + ") is not eq12; use head = flat");
   if (!out.options.IsValid(&err)) throw Error(err);
   if (!IsValid(out.wave, &err)) throw Error(err);
   return out;

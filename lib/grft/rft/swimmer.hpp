@@ -50,8 +50,11 @@ struct SwimmerOptions {
                 .Range(1e-6, 1000));
     a.Visit("head", head,
             schema::Doc("head model: none (NH) | flat (FH, the end cap) | flat-constant (the "
-                        "cap always face-on; cycle-averaged only)"));
-    a.Visit("head_scale", head_scale, schema::Doc("factor on the head-cap forces").Range(0, 1000));
+                        "cap always face-on; cycle-averaged only) | cylinder (the whole measured "
+                        "4 cm cylinder of Eq. 11 as the head, eq12 laws) | cylinder-constant (it "
+                        "always face-on; cycle-averaged only) | block (the robot's block head of "
+                        "Sec. 4.6: the cap scaled to 27.5 cm^2)"));
+    a.Visit("head_scale", head_scale, schema::Doc("factor on the head's forces").Range(0, 1000));
     body_force.Describe(a);  // thrust_scale, thrust_scale_mode
     a.Visit("body_length_m", body_length_m,
             schema::Doc("body arc length L in m").Range(1e-6, 100).DefaultDoc("the parameter set's body"));
@@ -78,8 +81,9 @@ struct SwimmerOptions {
 /// optimize --model time-resolved).
 struct TimeResolvedSettings {
   kinematics::BodyKind body = kinematics::BodyKind::SINUSOID;
-  /// N: segments (segmented, Eq. 31) or driven actuators (robot, Eq. 32);
-  /// absent: DefaultSegments(body).
+  /// N: segments (segmented, Eq. 31; robot, Eq. 32: N segments of the 49
+  /// elements, N − 1 driven actuators, N − 1 dividing 48); absent:
+  /// DefaultSegments(body).
   std::optional<double> segments;
   int elements = 60;
   int robot_elements = 49;
@@ -93,7 +97,8 @@ struct TimeResolvedSettings {
             schema::Doc("time-resolved body: sinusoid (continuous) | segmented (Eq. 31) | robot "
                         "(Eq. 32)"));
     a.Visit("segments", segments,
-            schema::Doc("N: segments (segmented) or driven actuators (robot)")
+            schema::Doc("N: segments (segmented; robot: N segments, N - 1 driven actuators, "
+                        "every 48/(N - 1)-th, so N in 2, 3, 4, 5, 7, 9, 13, 17, 25, 49)")
                 .Range(1, 1000)
                 .DefaultDoc("segmented 60, robot 7"));
     a.Visit("elements", elements, schema::Doc("force points along the body").Range(2, 5000));
@@ -106,8 +111,8 @@ struct TimeResolvedSettings {
   }
 };
 
-/// The number of segments (actuators) a body gets when none is given:
-/// segmented 60, robot 7 (sinusoid: unused, 60).
+/// The number of segments a body gets when none is given: segmented 60,
+/// robot 7, the thesis's physical robot (sinusoid: unused, 60).
 int DefaultSegments(kinematics::BodyKind body);
 
 /// N of a time-resolved body: the given segments (an integer) or

@@ -33,6 +33,7 @@ ElementLaw::ElementLaw(const forcelaw::ForceLaw& law, int intervals)
   const auto N = static_cast<std::size_t>(intervals + 1);
   body_.resize(N);
   cap_.resize(N);
+  cylinder_.resize(N);
   const double h = 1e-5;  // central differences in ψ: error ~h² f(3)/6 + 1e-16/h
   const double dx = 1.0 / intervals;
   for (std::size_t j = 0; j < N; ++j) {
@@ -47,15 +48,20 @@ ElementLaw::ElementLaw(const forcelaw::ForceLaw& law, int intervals)
                cm = law.HeadCapForce(psi - h, 1.0);
     cap_[j] = {c.perp, (cp.perp - cm.perp) / (2 * h) * dpsi_dx * dx, c.par,
                (cp.par - cm.par) / (2 * h) * dpsi_dx * dx};
+    // Eq. 11, the whole measured cylinder (zero for laws other than eq12).
+    const auto w = law.CylinderTotalForce(psi), wp = law.CylinderTotalForce(psi + h),
+               wm = law.CylinderTotalForce(psi - h);
+    cylinder_[j] = {w.perp, (wp.perp - wm.perp) / (2 * h) * dpsi_dx * dx, w.par,
+                    (wp.par - wm.par) / (2 * h) * dpsi_dx * dx};
   }
 }
 
 namespace {
-void FromX(const ElementLaw& t, bool cap, double psi, Components<double>* p,
+void FromX(const ElementLaw& t, ElementLaw::Part part, double psi, Components<double>* p,
            Components<double>* dp) {
   const double sn = std::sin(psi), cs = std::cos(psi);
   const double x = sn / (sn + cs);
-  t.LookupX(cap, x, p, dp);
+  t.LookupX(part, x, p, dp);
   const double dx_dpsi = 1 / ((sn + cs) * (sn + cs));  // d/dψ [sin/(sin+cos)]
   dp->perp *= dx_dpsi;
   dp->par *= dx_dpsi;
@@ -63,18 +69,22 @@ void FromX(const ElementLaw& t, bool cap, double psi, Components<double>* p,
 }  // namespace
 
 void ElementLaw::Body(double psi, Components<double>* p, Components<double>* dp) const {
-  FromX(*this, false, psi, p, dp);
+  FromX(*this, Part::BODY, psi, p, dp);
 }
 void ElementLaw::Cap(double psi, Components<double>* p, Components<double>* dp) const {
-  FromX(*this, true, psi, p, dp);
+  FromX(*this, Part::CAP, psi, p, dp);
+}
+void ElementLaw::Cylinder(double psi, Components<double>* p, Components<double>* dp) const {
+  FromX(*this, Part::CYLINDER, psi, p, dp);
 }
 
 // ---------------------------------------------------------------------------
 // Options, enums
 
 bool SwimOptions::IsValid(std::string* error) const {
-  if (head == HeadModel::FLAT_CONSTANT)
-    return ValidationFail(error, "head = flat-constant is a cycle-averaged model (allowed: none, flat)");
+  if (IsConstantHead(head))
+    return ValidationFail(error, "head = " + std::string(EnumName(head)) +
+                                     " is a cycle-averaged model (allowed: none, flat, cylinder)");
   if (!InRange(head_scale, 0.0, 1e3)) return ValidationFail(error, OutsideRange("head_scale", head_scale, "[0, 1000]"));
   if (!schema::CheckRanges(body_force, error)) return false;
   if (!InRange(body_height_m, 1e-6, 100.0))
@@ -107,7 +117,7 @@ namespace {
 // Force on one point (B axes) from the tabulated law, its normal and
 // parallel stresses times k_perp and k_par (the body-force scale), and, if
 // G != nullptr, its Jacobian G = ∂f/∂u (row-major 2 × 2).
-inline void PointForce(const ElementLaw& law, bool cap, double W, double k_perp, double k_par,
+inline void PointForce(const ElementLaw& law, ElementLaw::Part part, double W, double k_perp, double k_par,
                        double tx, double ty, double ux, double uy, double tiny2, double s_rest,
                        double* fx, double* fy, double* G) {
   const double nx = -ty, ny = tx;
@@ -123,7 +133,7 @@ inline void PointForce(const ElementLaw& law, bool cap, double W, double k_perp,
   const double l1 = aun + aut;
   const double x = aun / l1;
   Components<double> p, dp;
-  law.LookupX(cap, x, &p, &dp);
+  law.LookupX(part, x, &p, &dp);
   p.perp *= k_perp;
   dp.perp *= k_perp;
   p.par *= k_par;
@@ -179,6 +189,8 @@ struct Context {
   double tiny2;   // speed² below which a point is exactly at rest
   double s_rest;  // rest speed of the speed-independent laws
   bool head;
+  ElementLaw::Part head_part;  // the head's table: the cap or the whole cylinder
+  double head_k_perp;  // factor on the head's across-axis force (0: cylinder, axial only)
   double head_scale;   // factor on the head cap (the continuation lowers it)
   double k_perp, k_par;  // body-force scale on P⊥ and P∥ of body points
   double max_step;  // trust-region radius for (v_x, v_y, ω Ls)
@@ -210,7 +222,7 @@ void Evaluate(const Context& c, const kinematics::ShapeState& st, const Eigen::V
     const kinematics::ShapePoint& p = st.points[i];
     const double ux = vx - om * p.y + c.f * p.vx, uy = vy + om * p.x + c.f * p.vy;
     double fx, fy;
-    PointForce(c.law, false, c.W, c.k_perp, c.k_par, p.tx, p.ty, ux, uy, c.tiny2, c.s_rest, &fx,
+    PointForce(c.law, ElementLaw::Part::BODY, c.W, c.k_perp, c.k_par, p.tx, p.ty, ux, uy, c.tiny2, c.s_rest, &fx,
                &fy, G);
     ws.fx[i] = fx;
     ws.fy[i] = fy;
@@ -222,7 +234,7 @@ void Evaluate(const Context& c, const kinematics::ShapeState& st, const Eigen::V
     const kinematics::ShapePoint& p = st.head;
     const double ux = vx - om * p.y + c.f * p.vx, uy = vy + om * p.x + c.f * p.vy;
     double fx, fy;
-    PointForce(c.law, true, c.head_scale, 1.0, 1.0, p.tx, p.ty, ux, uy, c.tiny2, c.s_rest, &fx,
+    PointForce(c.law, c.head_part, c.head_scale, c.head_k_perp, 1.0, p.tx, p.ty, ux, uy, c.tiny2, c.s_rest, &fx,
                &fy, G);
     ws.fx[n] = fx;
     ws.fy[n] = fy;
@@ -347,9 +359,13 @@ namespace {
 void CheckSwimInputs(const ElementLaw& law, const SwimOptions& opt) {
   std::string err;
   if (!opt.IsValid(&err)) throw Error(err);
-  if (opt.head == HeadModel::FLAT && !law.has_head_cap())
-    throw Error("head = flat needs head-cap forces, but force law " +
+  if (opt.head != HeadModel::NONE && !law.has_head_cap())
+    throw Error("head = " + std::string(EnumName(opt.head)) + " needs head-cap forces, but force law " +
                 forcelaw::ModelToString(law.law().model()) + " has none (use head = none)");
+  if (IsCylinderHead(opt.head) && !law.law().has_cylinder_total())
+    throw Error("head = " + std::string(EnumName(opt.head)) +
+                " is the whole measured cylinder of Eq. 11 and needs an eq12 law, but the law is " +
+                forcelaw::ModelToString(law.law().model()) + " (use head = flat)");
 }
 
 // Sizes the workspace for the shape (allocates only when it changed) and
@@ -391,8 +407,12 @@ Context MakeContext(const ElementLaw& law, const kinematics::BodyShape& shape,
                  vscale,
                  1e-28 * vscale * vscale,
                  opt.rest_speed * vscale,
-                 opt.head == HeadModel::FLAT,
-                 opt.head_scale,
+                 opt.head != HeadModel::NONE,
+                 opt.head == HeadModel::CYLINDER ? ElementLaw::Part::CYLINDER : ElementLaw::Part::CAP,
+                 // The cylinder head is the whole cylinder's axial force F∥ᵀ
+                 // alone (rft::HeadModel; cycle_averaged.cpp, HeadForceSC).
+                 opt.head == HeadModel::CYLINDER ? 0.0 : 1.0,
+                 opt.head_scale * HeadCapAreaFactor(opt.head, law.law().head_cap_area_m2()),
                  opt.body_force.normal_factor(),
                  opt.body_force.parallel_factor(),
                  4 * vscale};
@@ -454,7 +474,7 @@ InstantOutcome SolveInstantRobustly(const Context& ctx, const Eigen::Vector3d& z
     z = z_prev;
     Context scaled = ctx;
     for (int i = 0; i <= 10; ++i) {
-      scaled.head_scale = ctx.opt.head_scale * i / 10.0;
+      scaled.head_scale = ctx.head_scale * i / 10.0;
       InstantOutcome o2 = SolveInstant(scaled, ws.shape, &z, ws);
       o2.iterations += o.iterations;
       o = o2;
@@ -884,7 +904,8 @@ BalanceCheck CheckBalance(const forcelaw::ForceLaw& law, const kinematics::BodyS
     double w;
     if (cap) {
       P = law.HeadCapForce(psi, speed);
-      w = opt.head_scale;
+      if (opt.head == HeadModel::CYLINDER) P = {0.0, law.CylinderTotalForce(psi).par};
+      w = opt.head_scale * HeadCapAreaFactor(opt.head, law.head_cap_area_m2());
     } else {
       P = law.BodyStress(psi, speed);
       P.perp *= opt.body_force.normal_factor();
@@ -900,7 +921,7 @@ BalanceCheck CheckBalance(const forcelaw::ForceLaw& law, const kinematics::BodyS
     b.force_scale_N += std::hypot(fx, fy);
   };
   for (const auto& p : st.points) add(p, false);
-  if (opt.head == HeadModel::FLAT) add(st.head, true);
+  if (opt.head != HeadModel::NONE) add(st.head, true);
   return b;
 }
 

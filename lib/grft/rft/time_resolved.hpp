@@ -14,7 +14,8 @@
 // the element law of rft/cycle_averaged.hpp (Eq. 5 in vector form), at its
 // own lab velocity u = v + ω ẑ×r + ṙ_shape and angle of attack ψ (Eq. 4);
 // the head cap (HeadModel::FLAT) feels the end-cap forces of the law at the
-// head tip, along and across the head link's axis (Eq. 7). The 3 × 3
+// head tip, along and across the head link's axis (Eq. 7); HeadModel::CYLINDER
+// puts the whole measured cylinder's Eq. 11 forces there instead. The 3 × 3
 // system R(v_x, v_y, ω) = (F_x, F_y, M_z) = 0 is continuous but not smooth
 // (kinks where ψ = 0 and where sgn changes); it is solved by Newton's method
 // with an analytic Jacobian (the law is tabulated with its derivative, see
@@ -42,8 +43,9 @@
 //
 // Approximations: quasi-static; forces from the steady-state drag laws with
 // no history (the "transient weakening" of Sec. 3.5.2 is only available as
-// the constant body-force scale, SwimOptions::body_force); no interaction between elements; the head cap
-// is the reference cap of the law times head_scale.
+// the constant body-force scale, SwimOptions::body_force); no interaction between elements; the head
+// is the reference cap of the law (or, `cylinder`, the whole Eq. 11
+// cylinder) times head_scale.
 #pragma once
 
 #include <limits>
@@ -77,12 +79,18 @@ class ElementLaw {
   void Body(double psi, forcelaw::Components<double>* p, forcelaw::Components<double>* dp) const;
   /// Head-cap forces {across, along} [N] at unit speed and ψ-derivatives.
   void Cap(double psi, forcelaw::Components<double>* p, forcelaw::Components<double>* dp) const;
+  /// eq12: whole-cylinder forces {F⊥ᵀ, F∥ᵀ} [N] of Eq. 11 (the `cylinder`
+  /// head; ForceLaw::CylinderTotalForce) and ψ-derivatives; zero otherwise.
+  void Cylinder(double psi, forcelaw::Components<double>* p, forcelaw::Components<double>* dp) const;
 
-  /// The same in the variable x (derivatives with respect to x); `cap`
-  /// selects the head-cap table.
-  void LookupX(bool cap, double x, forcelaw::Components<double>* p,
+  /// Which table a lookup reads.
+  enum class Part { BODY, CAP, CYLINDER };
+  /// The same in the variable x (derivatives with respect to x).
+  void LookupX(Part part, double x, forcelaw::Components<double>* p,
                forcelaw::Components<double>* dp) const {
-    const Node* t = cap ? cap_.data() : body_.data();
+    const Node* t = part == Part::BODY ? body_.data()
+                    : part == Part::CAP ? cap_.data()
+                                        : cylinder_.data();
     const double u = x * intervals_;
     int j = static_cast<int>(u);
     j = j < 0 ? 0 : (j >= intervals_ ? intervals_ - 1 : j);
@@ -105,7 +113,7 @@ class ElementLaw {
   forcelaw::ForceLaw law_;
   int n_ = 0;
   int intervals_ = 0;
-  std::vector<Node> body_, cap_;
+  std::vector<Node> body_, cap_, cylinder_;
 };
 
 /// What the body's rigid motion may do.
@@ -118,10 +126,11 @@ inline constexpr EnumTable<Recoil, 2> kRecoilNames{{{{Recoil::FREE, "free"}, {Re
 constexpr const auto& EnumNames(Recoil) { return kRecoilNames; }
 
 struct SwimOptions {
-  /// NONE or FLAT (the cap at the head tip, normal along the head link).
-  /// FLAT_CONSTANT is a cycle-averaged construct and is rejected.
+  /// NONE, FLAT (the cap at the head tip, normal along the head link),
+  /// BLOCK (the cap scaled to the robot's block head) or CYLINDER (the whole Eq. 11 cylinder there; eq12 laws). FLAT_CONSTANT
+  /// and CYLINDER_CONSTANT are cycle-averaged constructs and are rejected.
   HeadModel head = HeadModel::NONE;
-  /// Multiplies the head-cap forces, in [0, 1000].
+  /// Multiplies the head's forces, in [0, 1000].
   double head_scale = 1.0;
   /// Scales the force on the body points (0.5: the transient weakening of
   /// Sec. 2.4.1 / 3.5.2): P⊥ and P∥ (ELEMENT_FORCE, the default) or P⊥ only
