@@ -60,7 +60,7 @@ TEST(CliPredict, BadInputExitsTwoWithOneLine) {
       {"predict --law fits/glass-3mm-lp.toml --amplitude-ratio nan",
        "grft: error: --amplitude-ratio: 'nan' is not a finite number (see --help)\n"},
       {"predict --law fits/glass-3mm-lp.toml --head round",
-       "grft: error: --head: 'round': allowed: none | flat | flat-constant (see --help)\n"},
+       "grft: error: --head: 'round': allowed: none | flat | flat-constant | cylinder | cylinder-constant | block (see --help)\n"},
       {"predict --law fits/viscous-ratio-2.toml --head flat",
        "grft: error: --head flat: the law in fits/viscous-ratio-2.toml (eq10) has no head-cap "
        "forces; use --head none\n"},

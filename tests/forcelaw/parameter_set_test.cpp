@@ -60,6 +60,26 @@ TEST(ParameterSet, ShippedTable1SetsAreInPascal) {
     EXPECT_NO_THROW(LoadParameterSet(kFits + f)) << f;
 }
 
+// The measured cylinder of Eq. 11 is 4 cm long (Fig. 8, Fig. 20): the
+// shipped Table 1 sets say so, a set without the key defaults to it, and the
+// length survives ToToml; CylinderTotalForce is Eq. 11 on that cylinder.
+TEST(ParameterSet, Table1SetsCarryTheMeasuredCylindersLength) {
+  const auto p = LoadParameterSet(kFits + "glass-0.3mm-lp.toml");
+  EXPECT_DOUBLE_EQ(p.law.geometry().cylinder_length_m, 0.04);
+  const auto q = ParseParameterSet(ToToml(p), "round-trip");
+  EXPECT_DOUBLE_EQ(q.law.geometry().cylinder_length_m, 0.04);
+  for (double psi : {0.0, 0.7, 1.5}) {
+    const auto a = p.law.CylinderTotalForce(psi);
+    const auto b = CylinderTotal(p.law.cylinder(), psi, 0.04, 0.0079);
+    EXPECT_NEAR(a.perp, b.perp, 1e-12);
+    EXPECT_NEAR(a.par, b.par, 1e-12);
+  }
+  EXPECT_NEAR(p.law.CylinderTotalForce(0.0).par, 2.7405, 5e-5);  // the audit's 2.74 N (issue 19)
+  const auto g = LoadParameterSet(kFits + "glass-3mm-lp.toml");
+  EXPECT_FALSE(g.law.has_cylinder_total());
+  EXPECT_EQ(g.law.CylinderTotalForce(0.0).par, 0.0);
+}
+
 TEST(ParameterSet, RoundTripsThroughToml) {
   const auto p = LoadParameterSet(kFits + "glass-3mm-cp.toml");
   const auto q = ParseParameterSet(ToToml(p), "round-trip");

@@ -96,7 +96,7 @@ TEST(ParameterSetSchema, UnknownKeysOfEachModelAreRefused) {
             "(known in [geometry]: rod_height_m, rod_length_m, rod_width_m)");
   // A key of another model's geometry.
   EXPECT_EQ(ErrorOf(Replace(kEq12, "cylinder_radius_m = 0.0079", "cylinder_radius_m = 0.0079\nrod_length_m = 0.04")),
-            "set.toml:8: unknown key 'geometry.rod_length_m' (known in [geometry]: cylinder_radius_m)");
+            "set.toml:8: unknown key 'geometry.rod_length_m' (known in [geometry]: cylinder_length_m, cylinder_radius_m)");
   // A table another model has.
   EXPECT_NE(ErrorOf(std::string(kEq10) + "[sidewall]\nC_S_N = 1\n").find("set.toml:7: unknown key 'sidewall'"),
             std::string::npos);

@@ -136,11 +136,13 @@ TEST(BodyShape, SegmentedJointAnglesAreEq31) {
   }
 }
 
-TEST(BodyShape, RobotDrivesEvery48OverNthActuatorWithEq32) {
+TEST(BodyShape, RobotOfNSegmentsDrivesEvery48OverNMinus1thActuatorWithEq32) {
+  // The thesis's "7-segment" robot drives every 8th actuator (Fig. 23D):
+  // N = 7 segments, N − 1 = 6 driven joints, actuators 8, 16, ..., 48.
   BodyShapeOptions o;
   o.kind = BodyKind::ROBOT_EQ32;
   o.periods = 1.0;
-  o.segments = 6;  // every 8th of 48 actuators
+  o.segments = 7;
   o.joint_amplitude_rad = 0.3;
   const BodyShape shape(o);
   EXPECT_EQ(shape.links(), 49);
@@ -163,6 +165,69 @@ TEST(BodyShape, RobotDrivesEvery48OverNthActuatorWithEq32) {
       EXPECT_EQ(beta, 0.0);
     }
   }
+  // Every allowed N: N − 1 joints, evenly 48/(N − 1) actuators apart (ξ =
+  // 0.8: at ξ = 1 the single joint of N = 2 is a standing wave).
+  o.periods = 0.8;
+  EXPECT_EQ(RobotSegmentCounts(49), (std::vector<int>{2, 3, 4, 5, 7, 9, 13, 17, 25, 49}));
+  for (int n : RobotSegmentCounts(49)) {
+    o.segments = n;
+    const BodyShape s(o);
+    int count = 0;
+    for (int j = 0; j < s.joints(); ++j) {
+      EXPECT_EQ(s.joint_driven(j), (j + 1) % (48 / (n - 1)) == 0) << "N " << n << " actuator " << j + 1;
+      count += s.joint_driven(j);
+    }
+    EXPECT_EQ(count, n - 1) << "N " << n;
+  }
+}
+
+TEST(BodyShape, RobotWavelengthComesFromTheDrivenSpan) {
+  // λ = Λ J₀(θ_m) with Λ = (48/49) L / ξ, the driven span of 48 of the 49
+  // elements, and θ_m = β₀ξ / (2 sin(πξ/(N − 1))) (std::cyl_bessel_j, not
+  // the GSL Bessel function the code uses).
+  for (double xi : {0.8, 1.0, 1.3}) {
+    BodyShapeOptions o;
+    o.kind = BodyKind::ROBOT_EQ32;
+    o.periods = xi;
+    o.segments = 13;
+    o.body_length_m = 0.49;
+    o.joint_amplitude_rad = 0.2;
+    const BodyShape shape(o);
+    const double theta_m = 0.2 * xi / (2 * std::sin(kPi * xi / 12));
+    const double expect = 0.48 / xi * std::cyl_bessel_j(0.0, theta_m);
+    EXPECT_NEAR(shape.wavelength_m(), expect, 1e-13) << "xi " << xi;
+    EXPECT_NEAR(shape.wave_span_m(), 0.48, 1e-15);
+  }
+  // All 48 actuators driven (N = 49), one period: the head-to-last-joint
+  // chord of the driven span is λ (the midpoint sums of a periodic wave
+  // converge fast), and the trailing 49th element is not part of it.
+  BodyShapeOptions o;
+  o.kind = BodyKind::ROBOT_EQ32;
+  o.amplitude_ratio = 0.2;
+  o.segments = 49;
+  o.body_length_m = 0.49;
+  const BodyShape shape(o);
+  ShapeState st;
+  shape.Prepare(&st);
+  for (double tau : {0.0, 0.3}) {
+    shape.Evaluate(tau, &st);
+    const double chord = std::hypot(st.joint_x[0] - st.joint_x[48], st.joint_y[0] - st.joint_y[48]);
+    EXPECT_NEAR(chord / shape.wavelength_m(), 1.0, 1e-9) << "tau " << tau;
+  }
+}
+
+TEST(BodyShape, RobotRefusesSegmentCountsThatDoNotDivideTheActuators) {
+  BodyShapeOptions o;
+  o.kind = BodyKind::ROBOT_EQ32;
+  std::string err;
+  for (int n : {1, 6, 8, 15, 48, 50}) {
+    o.segments = n;
+    EXPECT_FALSE(o.IsValid(&err)) << n;
+  }
+  o.segments = 15;
+  o.IsValid(&err);
+  EXPECT_EQ(err, "segments = 15 (robot): the N - 1 = 14 driven actuators must divide the 48 actuators "
+                 "of 49 elements evenly (allowed N: 2, 3, 4, 5, 7, 9, 13, 17, 25, 49)");
 }
 
 TEST(BodyShape, SerpenoidAmplitudeMatchesStruveAndManyActuatorRobot) {
@@ -173,22 +238,21 @@ TEST(BodyShape, SerpenoidAmplitudeMatchesStruveAndManyActuatorRobot) {
   EXPECT_NEAR(SerpenoidAngleAmplitude(SerpenoidAmplitudeRatio(0.8)), 0.8, 1e-12);
   // A robot with 960 driven actuators is a continuous serpenoid: its chord
   // per period is λ and its lateral extent 2A for the requested A/λ. The
-  // robot carries one undriven head element more than the N = 960 elements
-  // per ξ periods of Eq. 32, so the body spans 961/960 periods: tolerance
-  // ~1/N.
+  // robot carries one undriven tail element beyond the 960 driven elements
+  // of Eq. 32, so the body spans 961/960 periods: tolerance ~1/N.
   BodyShapeOptions o;
   o.kind = BodyKind::ROBOT_EQ32;
   o.amplitude_ratio = 0.2;
   o.periods = 1.0;
   o.robot_elements = 961;
-  o.segments = 960;
+  o.segments = 961;
   o.elements = 961;
   const BodyShape shape(o);
   ShapeState st;
   shape.Prepare(&st);
   shape.Evaluate(0.0, &st);
   const ChordExtent m = Measure(st);
-  EXPECT_NEAR(m.chord / shape.wavelength_m(), 1.0, 1e-3);
+  EXPECT_NEAR(m.chord / shape.wavelength_m(), 1.0, 2e-3);
   EXPECT_NEAR(m.lateral_pp / (2 * shape.amplitude_m()), 1.0, 2e-3);
 }
 
@@ -200,9 +264,9 @@ TEST(BodyShape, InvalidOptionsNameFieldAndRange) {
   EXPECT_EQ(err, "periods = 0 is outside [0.05, 20]");
   o = {};
   o.kind = BodyKind::ROBOT_EQ32;
-  o.segments = 49;
+  o.segments = 50;
   EXPECT_FALSE(o.IsValid(&err));
-  EXPECT_EQ(err, "segments (driven actuators) = 49 is outside [1, 48]");
+  EXPECT_EQ(err.substr(0, 39), "segments = 50 (robot): the N - 1 = 49 d");
   o = {};
   o.amplitude_ratio = 11;
   try {

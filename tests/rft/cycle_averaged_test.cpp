@@ -207,6 +207,132 @@ TEST(CycleAveragedRft, HeadModelsOrderTheEfficiency) {
   }
 }
 
+// Eq. 11 by hand from Table 1's numbers (not through forcelaw): the axial
+// force F∥ᵀ(ψ) = 2lr C_F cos ψ + πr² C_S sin β₀', tan β₀' = cot γ₀ cos ψ, on
+// the measured cylinder of Fig. 8 / Fig. 20 (2r = 1.58 cm, l = 4 cm).
+double AxialCylinderForceByHand(double C_S, double C_F, double gamma0_deg, double psi) {
+  const double r = 0.0079, l = 0.04;
+  const double cot_g = 1 / std::tan(gamma0_deg * kPi / 180);
+  return 2 * l * r * C_F * std::cos(psi) + kPi * r * r * C_S * std::sin(std::atan(cot_g * std::cos(psi)));
+}
+
+// η by direct adaptive quadrature of Eq. 9 (lateral kinematics, as
+// EtaByDirectQuadrature) with a head whose mean forward force per period is
+// ⟨head_fx(ψ, θ)⟩ over x (Eq. 8), and a bisection.
+template <class Head>
+double EtaWithHead(const forcelaw::ForceLaw& law, const Waveform& w, Head head_fx) {
+  const double lambda = kinematics::WavelengthForBody(w.body_length_m, w.periods, w.amplitude_ratio);
+  const kinematics::TravelingWave wave{w.amplitude_ratio * lambda, lambda, 1.0};
+  auto net = [&](double eta) {
+    auto integrand = [&](double x) {
+      const double theta = std::atan(wave.Slope(x, 0.0));
+      const double psi = wave.AttackAngle(x, 0.0, eta);
+      const auto P = law.BodyStress(psi, 1.0);
+      const double fx = P.perp * std::fabs(std::sin(theta)) - P.par * std::cos(theta);  // Eq. 5
+      return w.periods * fx * std::sqrt(1 + std::pow(std::tan(theta), 2)) * w.body_height_m +
+             head_fx(psi, theta) / lambda;
+    };
+    return IntegrateAdaptive(integrand, 0.0, lambda, 1e-15, 1e-13).value;
+  };
+  double lo = 0.0, hi = 1.0;
+  for (int i = 0; i < 60; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (net(mid) > 0 ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+// Issue 19: the flat head read as the whole measured cylinder of Eq. 11
+// recovers the thesis's 0.4 <= η <= 0.65 for the sandfish in 0.3 mm glass
+// (Sec. 2.4.1, Fig. 14A). The audit's numbers at A/λ = 0.22: F∥ᵀ(0) = 2.74 N
+// (LP) and 5.20 N (CP); η = 0.52 / 0.37 with the head following θ and
+// 0.43 / 0.25 always face-on.
+TEST(CycleAveragedRft, CylinderHeadReadingsReproduceTheAuditAndTheThesisBounds) {
+  struct Case {
+    const char* file;
+    double C_S, C_F, gamma0_deg;  // Table 1
+    double axial0_N, eta_follow, eta_constant;  // the audit's numbers
+  };
+  for (const Case& k : {Case{"glass-0.3mm-lp.toml", 5100, 2800, 13.84, 2.74, 0.52, 0.43},
+                        Case{"glass-0.3mm-cp.toml", 7700, 5900, 12.21, 5.20, 0.37, 0.25}}) {
+    const auto p = Load(k.file);
+    const double f0 = AxialCylinderForceByHand(k.C_S, k.C_F, k.gamma0_deg, 0.0);
+    EXPECT_NEAR(f0, k.axial0_N, 0.005) << k.file;
+    for (double psi : {0.0, 0.4, 1.1, kPi / 2})
+      EXPECT_NEAR(p.law.CylinderTotalForce(psi).par,
+                  AxialCylinderForceByHand(k.C_S, k.C_F, k.gamma0_deg, psi), 1e-12 * f0)
+          << k.file << " psi " << psi;
+    const Waveform w = WaveFor(p, 0.22);
+    Options follow, constant, flat, none;
+    follow.head = HeadModel::CYLINDER;
+    constant.head = HeadModel::CYLINDER_CONSTANT;
+    flat.head = HeadModel::FLAT;
+    const Result rf = Solve(p.law, w, follow), rc = Solve(p.law, w, constant);
+    ASSERT_EQ(rf.status, Status::CONVERGED) << rf.message;
+    ASSERT_EQ(rc.status, Status::CONVERGED) << rc.message;
+    // Face-on: a constant −F∥ᵀ(0).
+    EXPECT_NEAR(rc.head_force_N, -f0, 1e-12 * f0) << k.file;
+    const double ref_c = EtaWithHead(p.law, w, [&](double, double) { return -f0; });
+    EXPECT_NEAR(rc.wave_efficiency, ref_c, 2e-9) << k.file;
+    // Following θ: Eq. 7 averaged over x (Eq. 8) with a signed sin θ, whose
+    // F⊥ᵀ term vanishes on average: −⟨F∥ᵀ(ψ) cos θ⟩ (η < 1: u·t̂ > 0).
+    const double ref_f = EtaWithHead(p.law, w, [&](double psi, double theta) {
+      return -AxialCylinderForceByHand(k.C_S, k.C_F, k.gamma0_deg, psi) * std::cos(theta);
+    });
+    EXPECT_NEAR(rf.wave_efficiency, ref_f, 2e-9) << k.file;
+    EXPECT_NEAR(rf.wave_efficiency, k.eta_follow, 0.005) << k.file;
+    EXPECT_NEAR(rc.wave_efficiency, k.eta_constant, 0.005) << k.file;
+    // More drag than the cap alone in either reading.
+    EXPECT_LT(rf.wave_efficiency, Solve(p.law, w, flat).wave_efficiency) << k.file;
+    EXPECT_LT(rc.wave_efficiency, rf.wave_efficiency) << k.file;
+  }
+  // The spread over both packings, NH of LP down to the face-on cylinder of
+  // CP at A/λ = 0.22, brackets the thesis's 0.4-0.65 (the cap: 0.57-0.71).
+}
+
+TEST(CycleAveragedRft, CylinderHeadNeedsTheEq11Cylinder) {
+  const auto p = Load("glass-3mm-lp.toml");
+  Options o;
+  o.head = HeadModel::CYLINDER;
+  try {
+    Solve(p.law, WaveFor(p, 0.2), o);
+    FAIL() << "expected grft::Error";
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(),
+                 "head = cylinder is the whole measured cylinder of Eq. 11 and needs an eq12 law, but "
+                 "the law is eq13 (use head = flat or flat-constant)");
+  }
+}
+
+// The robot's block head (Sec. 4.6, Fig. 48A): the cap's forces scaled to
+// 27.5 cm², which is the flat head with head_scale = 27.5 cm² / (b·w).
+TEST(CycleAveragedRft, BlockHeadIsTheCapScaledToTheRobotsHeadArea) {
+  const auto p = Load("plastic-6mm.toml");
+  const Waveform w = WaveFor(p, 0.2);
+  Options block, scaled;
+  block.head = HeadModel::BLOCK;
+  scaled.head = HeadModel::FLAT;
+  scaled.head_scale = 27.5e-4 / (0.016 * 0.016);  // the 1.6 × 1.6 cm rod end (Table 2)
+  const Result a = Solve(p.law, w, block), b = Solve(p.law, w, scaled);
+  EXPECT_NEAR(a.wave_efficiency, b.wave_efficiency, 1e-12);
+  EXPECT_NEAR(a.head_force_N, b.head_force_N, 1e-12 * std::fabs(b.head_force_N));
+}
+
+// Fig. 26's grey line, the RFT of a continuous body for the robot: plastic-
+// 6mm, A/λ = 0.2, ξ = 1, flat head, L = 0.48 m, the thesis's lateral
+// kinematics: 0.824 in grft and in the audit's independent solver (issue
+// 19); inextensible kinematics give 0.839.
+TEST(CycleAveragedRft, ContinuousRobotBodyMatchesTheAuditsIndependentSolver) {
+  const auto p = Load("plastic-6mm.toml");
+  Waveform w = WaveFor(p, 0.2);
+  w.body_length_m = 0.48;
+  Options o;
+  o.head = HeadModel::FLAT;
+  const double eta = Solve(p.law, w, o).wave_efficiency;
+  EXPECT_NEAR(eta, 0.824, 5e-4);
+  EXPECT_NEAR(eta, EtaByDirectQuadrature(p.law, w, true), 2e-9);
+}
+
 TEST(CycleAveragedRft, ThrustScaleModes) {
   const auto p = Load("glass-3mm-lp.toml");
   const Waveform w = WaveFor(p, 0.2);
@@ -252,7 +378,7 @@ TEST(CycleAveragedRft, RejectsBadInputWithClearMessages) {
     ParseEnum<HeadModel>("round", "head");
     FAIL();
   } catch (const Error& e) {
-    EXPECT_STREQ(e.what(), "head = 'round': allowed: none | flat | flat-constant");
+    EXPECT_STREQ(e.what(), "head = 'round': allowed: none | flat | flat-constant | cylinder | cylinder-constant | block");
   }
   bad = Options{};
   bad.body_force.scale = -1;

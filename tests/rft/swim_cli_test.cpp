@@ -49,7 +49,7 @@ TEST(SwimCli, WritesCsvFiles) {
   const auto dir = std::filesystem::temp_directory_path() / "grft_swim_cli_test";
   std::filesystem::create_directories(dir);
   const auto csv = (dir / "h.csv").string(), body = (dir / "b.csv").string();
-  const ExecResult r = Exec("swim --law " + Law("plastic-6mm") + " --body robot --segments 6 --cycles 1 " +
+  const ExecResult r = Exec("swim --law " + Law("plastic-6mm") + " --body robot --segments 7 --cycles 1 " +
                      "--steps-per-cycle 20 --csv " + csv + " --body-csv " + body);
   ASSERT_EQ(r.status, 0) << r.out;
   std::ifstream h(csv), b(body);

@@ -262,6 +262,125 @@ TEST(Swim, WithoutRecoilReproducesTheCycleAveragedSolver) {
   }
 }
 
+// The cylinder head (issue 19): the whole Eq. 11 cylinder's axial force at
+// the head tip. Its table matches the law; without recoil the instantaneous
+// balance is within the head's time variation (0.4%, as for the cap) of the
+// cycle-averaged model's cylinder head; the balance holds with the exact law.
+TEST(Swim, CylinderHeadIsTheWholeCylindersAxialForce) {
+  for (const char* name : {"glass-0.3mm-lp", "glass-0.3mm-cp"}) {
+    const auto set = Load(name);
+    const ElementLaw table(set.law);
+    const double scale = set.law.CylinderTotalForce(0.0).par;
+    for (double psi : {0.0, 0.3, 0.9, 1.4, kPi / 2}) {
+      forcelaw::Components<double> p, dp;
+      table.Cylinder(psi, &p, &dp);
+      const auto e = set.law.CylinderTotalForce(psi);
+      EXPECT_NEAR(p.perp, e.perp, 1e-11 * scale) << name << " psi " << psi;
+      EXPECT_NEAR(p.par, e.par, 1e-11 * scale) << name << " psi " << psi;
+    }
+    const double ref = CycleAveragedEta(set.law, 0.22, HeadModel::CYLINDER);
+    BodyShapeOptions so;
+    so.amplitude_ratio = 0.22;
+    so.elements = 240;
+    SwimOptions opt;
+    opt.head = HeadModel::CYLINDER;
+    opt.recoil = Recoil::NONE;
+    opt.steps_per_cycle = 40;
+    const SwimResult r = Swim(set.law, so, opt);
+    ASSERT_TRUE(r.IsUsable()) << r.BriefReport();
+    EXPECT_NEAR(r.wave_efficiency / ref, 1.0, 6e-3) << name;
+    // More drag than the cap, with recoil too.
+    opt.recoil = Recoil::FREE;
+    const SwimResult rc = Swim(set.law, so, opt);
+    opt.head = HeadModel::FLAT;
+    const SwimResult rf = Swim(set.law, so, opt);
+    ASSERT_TRUE(rc.IsUsable() && rf.IsUsable());
+    EXPECT_LT(rc.wave_efficiency, rf.wave_efficiency) << name;
+    // The exact law balances every instant of the cylinder-head swimmer.
+    opt.head = HeadModel::CYLINDER;
+    const BodyShape shape(so);
+    double worst = 0;
+    for (std::size_t k = 0; k < rc.history.size(); ++k) {
+      const SwimStep& st = rc.history[k];
+      const BalanceCheck b = CheckBalance(set.law, shape, opt, static_cast<double>(k) / 40, st.vx_m_s,
+                                          st.vy_m_s, st.omega_rad_s);
+      worst = std::max({worst, std::fabs(b.fx_N) / b.force_scale_N, std::fabs(b.fy_N) / b.force_scale_N});
+    }
+    EXPECT_LT(worst, 1e-10) << name;
+  }
+  // Only the measured cylinder of Eq. 11 has it.
+  SwimOptions o;
+  o.head = HeadModel::CYLINDER;
+  try {
+    Swim(Load("plastic-6mm").law, BodyShapeOptions{}, o);
+    FAIL() << "expected grft::Error";
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), "head = cylinder is the whole measured cylinder of Eq. 11 and needs an eq12 "
+                           "law, but the law is eq13 (use head = flat)");
+  }
+}
+
+// The robot's block head is the cap scaled to 27.5 cm² (Fig. 48A), in the
+// time-resolved model as in the cycle-averaged one.
+TEST(Swim, BlockHeadIsTheCapScaledToTheRobotsHeadArea) {
+  const auto set = Load("plastic-6mm");
+  BodyShapeOptions so;
+  so.kind = BodyKind::ROBOT_EQ32;
+  so.segments = 7;
+  so.body_length_m = 0.48;
+  SwimOptions a, b;
+  a.head = HeadModel::BLOCK;
+  b.head = HeadModel::FLAT;
+  b.head_scale = 27.5e-4 / (0.016 * 0.016);
+  a.steps_per_cycle = b.steps_per_cycle = 20;
+  const SwimResult ra = Swim(set.law, so, a), rb = Swim(set.law, so, b);
+  ASSERT_TRUE(ra.IsUsable() && rb.IsUsable());
+  EXPECT_NEAR(ra.wave_efficiency, rb.wave_efficiency, 1e-12);
+  EXPECT_NEAR(ra.head_power_W, rb.head_power_W, 1e-12 * std::fabs(rb.head_power_W));
+}
+
+// The robot's η rises with its segment count N toward the continuous body
+// (Fig. 26). Without recoil its continuous limit (all of 481 elements driven)
+// is within 1% of the cycle-averaged continuous sinusoid with inextensible
+// kinematics (0.839; the serpenoid is not exactly a sinusoid), and 2% above
+// the thesis's lateral-kinematics grey line, 0.824 (cycle_averaged_test).
+TEST(Swim, RobotApproachesTheContinuousBodyAsSegmentsGrow) {
+  const auto set = Load("plastic-6mm");
+  auto eta = [&](int robot_elements, int n, Recoil recoil) {
+    BodyShapeOptions so;
+    so.kind = BodyKind::ROBOT_EQ32;
+    so.robot_elements = robot_elements;
+    so.segments = n;
+    so.elements = robot_elements;
+    so.body_length_m = 0.48;
+    SwimOptions opt;
+    opt.head = HeadModel::FLAT;
+    opt.recoil = recoil;
+    opt.steps_per_cycle = 20;
+    opt.record_history = false;
+    const SwimResult r = Swim(set.law, so, opt);
+    EXPECT_TRUE(r.IsUsable()) << r.BriefReport();
+    return r.wave_efficiency;
+  };
+  double last = 0;
+  for (int n : {5, 7, 13, 25, 49}) {
+    const double e = eta(49, n, Recoil::FREE);
+    EXPECT_GT(e, last) << "N " << n;
+    last = e;
+  }
+  Waveform w;
+  w.amplitude_ratio = 0.2;
+  w.body_length_m = 0.48;
+  w.body_height_m = 0.016;
+  Options o;
+  o.head = HeadModel::FLAT;
+  o.kinematics = Kinematics::INEXTENSIBLE;
+  const double continuous = Solve(set.law, w, o).wave_efficiency;
+  const double e241 = eta(241, 241, Recoil::NONE), e481 = eta(481, 481, Recoil::NONE);
+  EXPECT_NEAR(e481 / continuous, 1.0, 0.01);
+  EXPECT_LT(std::fabs(e481 - continuous), std::fabs(e241 - continuous)) << "converges with N";
+}
+
 TEST(Swim, RecoilLowersEtaBelowTheCycleAveragedValueByAMeasuredAmount) {
   // For ξ = 1 and many segments, free recoil lowers η by the lateral and yaw
   // motion the cycle-averaged model leaves out (docs/validation.md (section 4)):
@@ -365,7 +484,10 @@ TEST(Swim, InvalidOptionsNameFieldAndRange) {
   o = {};
   o.head = HeadModel::FLAT_CONSTANT;
   EXPECT_FALSE(o.IsValid(&err));
-  EXPECT_EQ(err, "head = flat-constant is a cycle-averaged model (allowed: none, flat)");
+  EXPECT_EQ(err, "head = flat-constant is a cycle-averaged model (allowed: none, flat, block, cylinder)");
+  o.head = HeadModel::CYLINDER_CONSTANT;
+  EXPECT_FALSE(o.IsValid(&err));
+  EXPECT_EQ(err, "head = cylinder-constant is a cycle-averaged model (allowed: none, flat, block, cylinder)");
   o = {};
   o.tracked_points = {1.5};
   EXPECT_FALSE(o.IsValid(&err));

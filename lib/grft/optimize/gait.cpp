@@ -191,6 +191,12 @@ bool GaitProblem::IsValid(std::string* error) const {
           return ValidationFail(error,
                       "variable segments needs model time-resolved with a segmented or robot body "
                       "(the sinusoid is continuous)");
+        if (body == BodyKind::ROBOT_EQ32)
+          return ValidationFail(error,
+                      "variable segments with body robot: only N with N - 1 dividing the robot's " +
+                          std::to_string(robot_elements - 1) +
+                          " actuators exist (no integer neighbours to interpolate); run the "
+                          "robot at each allowed N with grft swim --segments N");
         if (b.upper - b.lower < 1)
           return ValidationFail(error, "bounds segments=" + FormatNumber(b.lower) + ":" +
                                  FormatNumber(b.upper) + " contain fewer than two integers");
@@ -210,7 +216,7 @@ bool GaitProblem::IsValid(std::string* error) const {
     return ValidationFail(error, "fixed beta0 applies to the robot body only");
   if (tr && rft::IsConstantHead(head))
     return ValidationFail(error, "head " + std::string(EnumName(head)) +
-                                     " is a cycle-averaged construct; use none, flat or cylinder");
+                                     " is a cycle-averaged construct; use none, flat, block or cylinder");
   if (!(body_length_m > 0 && body_length_m <= 100))
     return ValidationFail(error, "body_length_m = " + FormatNumber(body_length_m) + " is outside (0, 100]");
   if (!(body_height_m > 0 && body_height_m <= 100))

@@ -20,8 +20,8 @@
 //                    not either and speed per cycle ∝ 1/ξ is always best at the
 //                    smallest ξ allowed)
 //   beta0            β₀ of Eq. 32 [rad] (time-resolved robot; replaces A/λ)
-//   segments         N (time-resolved segmented body, Eq. 31, or robot driven
-//                    actuators, Eq. 32). Integer: the continuous phases use the
+//   segments         N (time-resolved segmented body, Eq. 31; not the robot,
+//                    whose N − 1 must divide its actuators). Integer: the continuous phases use the
 //                    linear interpolation of the model between the two nearest
 //                    integers; then every integer within segment_radius of the
 //                    continuous optimum is polished (other variables) and the

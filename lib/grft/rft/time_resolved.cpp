@@ -84,7 +84,7 @@ void ElementLaw::Cylinder(double psi, Components<double>* p, Components<double>*
 bool SwimOptions::IsValid(std::string* error) const {
   if (IsConstantHead(head))
     return ValidationFail(error, "head = " + std::string(EnumName(head)) +
-                                     " is a cycle-averaged model (allowed: none, flat, cylinder)");
+                                     " is a cycle-averaged model (allowed: none, flat, block, cylinder)");
   if (!InRange(head_scale, 0.0, 1e3)) return ValidationFail(error, OutsideRange("head_scale", head_scale, "[0, 1000]"));
   if (!schema::CheckRanges(body_force, error)) return false;
   if (!InRange(body_height_m, 1e-6, 100.0))
