@@ -182,6 +182,48 @@ TEST(CliSweep, JsonListsPoints) {
   EXPECT_NEAR(j["points"][2]["amplitude_ratio"].get<double>(), 0.3, 1e-12);
 }
 
+// --heads: every head model side by side, each column the same numbers as a
+// run with that --head alone (issue 19).
+TEST(CliSweep, HeadsSideBySideEqualOneRunPerHead) {
+  const auto d = FreshDir("sweep-heads");
+  const auto csv = d / "heads.csv";
+  const std::string base = "sweep --law fits/glass-0.3mm-cp.toml --amplitude-ratio 0.2:0.3:0.05";
+  const auto r = RunGrft(base + " --heads none,flat,cylinder,cylinder-constant --out '" + csv.string() + "'", d);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Table t = ReadCsv(csv);
+  ASSERT_EQ(t.rows(), 3u);
+  EXPECT_EQ(t.Meta("heads"), "none,flat,cylinder,cylinder-constant (scale 1)");
+  for (const char* h : {"none", "flat", "cylinder", "cylinder-constant"}) {
+    const auto one = RunGrft(base + " --head " + h + " --json", d);
+    ASSERT_EQ(one.exit_code, 0) << one.err;
+    const auto j = nlohmann::json::parse(one.out);
+    std::string col = h;
+    std::replace(col.begin(), col.end(), '-', '_');
+    for (std::size_t i = 0; i < 3; ++i) {
+      EXPECT_EQ(t.Column("wave_efficiency_" + col)[i], j["points"][i]["wave_efficiency"].get<double>()) << h;
+      EXPECT_EQ(t.Column("head_force_N_" + col)[i], j["points"][i]["head_force_N"].get<double>()) << h;
+    }
+  }
+  const auto js = RunGrft(base + " --heads flat,cylinder --json", d);
+  ASSERT_EQ(js.exit_code, 0) << js.err;
+  const auto j = nlohmann::json::parse(js.out);
+  EXPECT_EQ(j["by_head"]["cylinder"].size(), 3u);
+  // Refusals, before any output.
+  for (const auto& [args, msg] : std::vector<std::pair<std::string, std::string>>{
+           {" --heads flat --head none", "grft: error: --heads replaces --head; give one of them\n"},
+           {" --heads flat,flat", "grft: error: --heads: flat appears twice\n"},
+           {" --heads flat,round", "grft: error: --heads = 'round': allowed: none | flat | flat-constant | "
+                                   "cylinder | cylinder-constant | block\n"}}) {
+    const auto bad = RunGrft(base + args, d);
+    EXPECT_EQ(bad.exit_code, 2) << args;
+    EXPECT_EQ(bad.err, msg) << args;
+    EXPECT_EQ(bad.out, "") << args;
+  }
+  const auto eq13 = RunGrft("sweep --law fits/glass-3mm-lp.toml --heads flat,cylinder", d);
+  EXPECT_EQ(eq13.exit_code, 2);
+  EXPECT_NE(eq13.err.find("is the whole measured cylinder of Eq. 11"), std::string::npos) << eq13.err;
+}
+
 TEST(CliHelp, EverySubcommandHasHelp) {
   const auto d = FreshDir("help");
   for (const char* sub : {"", "predict", "sweep"}) {
