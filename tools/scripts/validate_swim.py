@@ -27,9 +27,9 @@ def swim(law, **kw):
     return r
 
 
-def predict(law, q, head, xi=1.0, body_length=None):
+def predict(law, q, head, xi=1.0, body_length=None, kinematics="inextensible"):
     args = [GRFT, "predict", "--law", f"fits/{law}.toml", "--json", "--amplitude-ratio", str(q),
-            "--head", head, "--kinematics", "inextensible", "--periods", str(xi)]
+            "--head", head, "--kinematics", kinematics, "--periods", str(xi)]
     if body_length:
         args += ["--body-length-m", str(body_length)]
     return json.loads(subprocess.run(args, capture_output=True, text=True, check=True).stdout)
@@ -44,6 +44,9 @@ def block(rows):
 
 
 ROBOT_L = 0.48  # the simulated robot: 48 actuated 1 cm elements (Sec. 3.3)
+# The robot's N segments (Fig. 23, 26): N - 1 driven actuators, every
+# 48/(N - 1)-th of 48, so N - 1 divides 48.
+ROBOT_NS = [3, 4, 5, 7, 9, 13, 17, 25, 49]
 
 # (i) and (ii): yaw and speed per cycle versus xi at A/lambda = 0.2.
 xis = [0.5, 0.6, 0.7, 0.8, 0.9, 1.0, 1.1, 1.2, 1.3, 1.4, 1.5, 1.6, 1.8, 2.0]
@@ -58,7 +61,7 @@ for law in LAWS:
                      r["lateral_amplitude"], r["wave_axis_yaw_amplitude_deg"]))
         print(law, *[f"{v:.4g}" for v in rows[-1]])
     xi_rows[law] = rows
-print("# robot (plastic-6mm, N = 7 driven actuators, L = 0.48 m), flat head")
+print("# robot (plastic-6mm, N = 7 segments, 6 driven actuators, L = 0.48 m), flat head")
 robot_xi = []
 for xi in xis:
     r = swim("plastic-6mm", amplitude_ratio=0.2, periods=xi, head="flat", body="robot",
@@ -96,28 +99,39 @@ for q in (0.22, 0.06):
           f"max {max(pw):.3g} W; negative joints: {sum(p < 0 for p in pw)}; head share of power "
           f"{r['head_power_W'] / r['dissipated_power_W']:.3f}; yaw {r['yaw_amplitude_deg']:.3g} deg")
 
-# (iv) eta versus the number of robot actuators N (Fig. 26).
-print("# (iv) robot, plastic-6mm, A/lambda = 0.2, xi = 1, flat head, L = 0.48 m")
-ns = [3, 4, 5, 6, 7, 8, 10, 12, 16, 24, 48]  # N = 2 at xi = 1 is a standing wave
+# (iv) eta versus the number of robot segments N (Fig. 26).
+print("# (iv) robot, plastic-6mm, A/lambda = 0.2, xi = 1, L = 0.48 m: N eta(flat) eta(block) "
+      "eta(flat, thrust scale 0.5) eta(block, thrust scale 0.5) beta0_deg")
 n_rows = []
-for n in ns:
-    r = swim("plastic-6mm", amplitude_ratio=0.2, periods=1, head="flat", body="robot",
-             segments=n, body_length_m=ROBOT_L)
-    n_rows.append((n, r["wave_efficiency"], r["speed_per_cycle"], r["yaw_amplitude_deg"],
-                   r["joint_amplitude_deg"]))
+for n in ROBOT_NS:
+    kw = dict(amplitude_ratio=0.2, periods=1, body="robot", segments=n, body_length_m=ROBOT_L)
+    rf = swim("plastic-6mm", head="flat", **kw)
+    rb = swim("plastic-6mm", head="block", **kw)
+    rf5 = swim("plastic-6mm", head="flat", thrust_scale=0.5, **kw)
+    rb5 = swim("plastic-6mm", head="block", thrust_scale=0.5, **kw)
+    n_rows.append((n, rf["wave_efficiency"], rb["wave_efficiency"], rf5["wave_efficiency"],
+                   rb5["wave_efficiency"], rf["joint_amplitude_deg"]))
     print(*[f"{v:.4g}" for v in n_rows[-1]])
 ca = predict("plastic-6mm", 0.2, "flat", body_length=ROBOT_L)["wave_efficiency"]
+ca_lat = predict("plastic-6mm", 0.2, "flat", body_length=ROBOT_L, kinematics="lateral")["wave_efficiency"]
 cont = swim("plastic-6mm", amplitude_ratio=0.2, periods=1, head="flat", body_length_m=ROBOT_L)
-print(f"continuous sinusoid (time-resolved) eta = {cont['wave_efficiency']:.4g}; cycle-averaged eta = {ca:.4g}")
+cont_b = swim("plastic-6mm", amplitude_ratio=0.2, periods=1, head="block", body_length_m=ROBOT_L)
+print(f"continuous sinusoid (time-resolved) eta = {cont['wave_efficiency']:.4g} (flat), "
+      f"{cont_b['wave_efficiency']:.4g} (block); cycle-averaged eta = {ca_lat:.4g} (lateral, "
+      f"Fig. 26's grey line), {ca:.4g} (inextensible)")
 gnuplot(f"""set terminal pngcairo size 700,450 font 'Sans,10'
 set output '{FIG}/swim-robot-n.png'
-set xlabel 'driven actuators N'
+set xlabel 'robot segments N (N - 1 driven actuators)'
 set ylabel 'wave efficiency eta'
 set logscale x
 set key bottom right
 set yrange [0:*]
-plot '-' u 1:2 w lp pt 7 t 'robot (Eq. 32), time-resolved', {cont['wave_efficiency']} w l dt 2 t 'continuous sinusoid, time-resolved', {ca} w l dt 3 t 'cycle-averaged (no recoil)'
-{block(n_rows)}""")
+plot '-' u 1:2 w lp pt 7 t 'robot (Eq. 32), flat head', '-' u 1:3 w lp pt 5 t 'robot, block head (Fig. 48)', {cont['wave_efficiency']} w l dt 2 t 'continuous sinusoid, time-resolved', {ca_lat} w l dt 3 t 'cycle-averaged, lateral (Fig. 26 grey line)', '-' u 1:2 w p pt 9 ps 2 t 'thesis DEM (Fig. 26)'
+{block(n_rows)}{block(n_rows)}7 0.36
+15 0.54
+48 0.54
+e
+""")
 
 # (v) cost of transport versus A/lambda (Fig. 37).
 print("# (v) A/lambda sweep, xi = 1, flat head, 60 segments, f = 1 Hz")

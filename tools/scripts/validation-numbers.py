@@ -8,8 +8,8 @@ Usage: tools/scripts/validation-numbers.py [GRFT_EXE] [SOURCE_DIR] [-v]
 
 Prints one line per mismatch (file:line, quoted, printed) and exits 1 when a
 quoted number is stale; -v prints every comparison. Run by ctest as
-cli.validation_numbers. Covered: the sweep table of Sec. 1 and the head-drag
-numbers under it, the region errors, coefficients and split sensitivity of
+cli.validation_numbers. Covered: the sweep table of Sec. 1, the head-drag
+numbers under it and its head-readings table, the region errors, coefficients and split sensitivity of
 Sec. 2, the fits of the synthetic tables in Sec. 3, the lift
 tables of Sec. 5 (wedge-model shapes, depth, wedge sweep, Li 2013). Numbers
 from DEM runs, fits and optimizations are not rerun here (minutes to hours).
@@ -119,6 +119,21 @@ def check_all(c, doc):
     (eta, hd), line = doc.phrase(r"`--head-scale 6` gives ([\d.]+), a mean head force of ([\d.]+) N")
     c.compare(doc, line, "head-scale 6 eta", eta, p["wave_efficiency"])
     c.compare(doc, line, "head-scale 6 head force", hd, -p["head_force_N"])
+    # Sec. 1: the head readings for the 0.3 mm sets, side by side (grft sweep --heads).
+    sec = "### Head readings for the sandfish in 0.3 mm glass"
+    readings = [("NH", "none"), ("FH, the cap (default)", "flat"),
+                ("FH, the 4 cm cylinder, following θ", "cylinder"),
+                ("FH, the 4 cm cylinder, face-on", "cylinder-constant")]
+    for law in ["glass-0.3mm-lp", "glass-0.3mm-cp"]:
+        by = c.json("sweep", "--law", f"fits/{law}.toml", "--heads",
+                    ",".join(h for _, h in readings), "--amplitude-ratio", "0.22:0.25:0.03")["by_head"]
+        for label, head in readings:
+            cells, line = doc.row(sec, law, label)
+            pts = {round(p["amplitude_ratio"], 4): p for p in by[head]}
+            values = [pts[0.22]["wave_efficiency"], pts[0.25]["wave_efficiency"],
+                      pts[0.22]["head_force_N"]]
+            for name, cell, v in zip(["eta(0.22)", "eta(0.25)", "head force"], cells[1:], values):
+                c.compare(doc, line, f"{law} {head} {name}", cell, v)
     base = ["predict", "--law", "fits/glass-3mm-lp.toml", "--amplitude-ratio", "0.25",
             "--head", "flat", "--thrust-scale", "0.5"]
     (e1,), line = doc.phrase(r"Fig. 15's red curve\) grft gives ([\d.]+)")
