@@ -162,6 +162,14 @@ TEST(SwimmerCli, BadSwimmerValuesNameTheFlagAndRange) {
        "--constraint = 'max_angle': allowed: max_joint_angle_deg | max_rms_torque_Nm"},
       {"sweep --law fits/glass-3mm-lp.toml --amplitude-ratio 9:12:1", "--amplitude-ratio = 11 is outside [0, 10]"},
       {"swim --law fits/glass-3mm-lp.toml --head flat-constant", "head = flat-constant is a cycle-averaged model"},
+      {"swim --law fits/plastic-6mm.toml --body robot --segments 8",
+       "segments = 8 (robot): the N - 1 = 7 driven actuators must divide the 48 actuators"},
+      {"swim --law fits/glass-0.3mm-lp.toml --head cylinder-constant",
+       "head = cylinder-constant is a cycle-averaged model"},
+      {"predict --law fits/plastic-6mm.toml --head cylinder",
+       "--head cylinder is the whole measured cylinder of Eq. 11: the law in fits/plastic-6mm.toml (eq13) is not eq12"},
+      {"optimize --law fits/plastic-6mm.toml --model time-resolved --body robot --vars segments",
+       "variable segments with body robot"},
   };
   for (const auto& c : cases) {
     const auto r = RunGrft(c.args, d);

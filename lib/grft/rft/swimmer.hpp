@@ -50,8 +50,8 @@ struct SwimmerOptions {
                 .Range(1e-6, 1000));
     a.Visit("head", head,
             schema::Doc("head model: none (NH) | flat (FH, the end cap) | flat-constant (the "
-                        "cap always face-on; cycle-averaged only) | cylinder (the whole measured "
-                        "4 cm cylinder of Eq. 11 as the head, eq12 laws) | cylinder-constant (it "
+                        "cap always face-on; cycle-averaged only) | cylinder (the axial force of the "
+                        "whole measured 4 cm cylinder of Eq. 11, eq12 laws) | cylinder-constant (it "
                         "always face-on; cycle-averaged only) | block (the robot's block head of "
                         "Sec. 4.6: the cap scaled to 27.5 cm^2)"));
     a.Visit("head_scale", head_scale, schema::Doc("factor on the head's forces").Range(0, 1000));
