@@ -55,9 +55,10 @@ bool BodyShapeOptions::IsValid(std::string* error) const {
       std::string allowed;
       for (int n : RobotSegmentCounts(robot_elements))
         allowed += (allowed.empty() ? "" : ", ") + std::to_string(n);
-      return ValidationFail(error, "segments = " + std::to_string(segments) + " (robot): the N - 1 = " +
-                                       std::to_string(segments - 1) + " driven actuators must divide the " +
-                                       std::to_string(act) + " actuators of " + std::to_string(robot_elements) +
+      return ValidationFail(error, "segments = " + std::to_string(segments) +
+                                       " (robot): the N - 1 = " + std::to_string(segments - 1) +
+                                       " driven actuators must divide the " + std::to_string(act) +
+                                       " actuators of " + std::to_string(robot_elements) +
                                        " elements evenly (allowed N: " + allowed + ")");
     }
     if (beta_given && !InRange(joint_amplitude_rad, 0.0, kPi / 2))

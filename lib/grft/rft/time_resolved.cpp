@@ -117,9 +117,9 @@ namespace {
 // Force on one point (B axes) from the tabulated law, its normal and
 // parallel stresses times k_perp and k_par (the body-force scale), and, if
 // G != nullptr, its Jacobian G = ∂f/∂u (row-major 2 × 2).
-inline void PointForce(const ElementLaw& law, ElementLaw::Part part, double W, double k_perp, double k_par,
-                       double tx, double ty, double ux, double uy, double tiny2, double s_rest,
-                       double* fx, double* fy, double* G) {
+inline void PointForce(const ElementLaw& law, ElementLaw::Part part, double W, double k_perp,
+                       double k_par, double tx, double ty, double ux, double uy, double tiny2,
+                       double s_rest, double* fx, double* fy, double* G) {
   const double nx = -ty, ny = tx;
   const double ut = ux * tx + uy * ty, un = ux * nx + uy * ny;
   const double s2 = ut * ut + un * un;
@@ -222,8 +222,8 @@ void Evaluate(const Context& c, const kinematics::ShapeState& st, const Eigen::V
     const kinematics::ShapePoint& p = st.points[i];
     const double ux = vx - om * p.y + c.f * p.vx, uy = vy + om * p.x + c.f * p.vy;
     double fx, fy;
-    PointForce(c.law, ElementLaw::Part::BODY, c.W, c.k_perp, c.k_par, p.tx, p.ty, ux, uy, c.tiny2, c.s_rest, &fx,
-               &fy, G);
+    PointForce(c.law, ElementLaw::Part::BODY, c.W, c.k_perp, c.k_par, p.tx, p.ty, ux, uy, c.tiny2,
+               c.s_rest, &fx, &fy, G);
     ws.fx[i] = fx;
     ws.fy[i] = fy;
     ws.ux[i] = ux;
@@ -234,8 +234,8 @@ void Evaluate(const Context& c, const kinematics::ShapeState& st, const Eigen::V
     const kinematics::ShapePoint& p = st.head;
     const double ux = vx - om * p.y + c.f * p.vx, uy = vy + om * p.x + c.f * p.vy;
     double fx, fy;
-    PointForce(c.law, c.head_part, c.head_scale, c.head_k_perp, 1.0, p.tx, p.ty, ux, uy, c.tiny2, c.s_rest, &fx,
-               &fy, G);
+    PointForce(c.law, c.head_part, c.head_scale, c.head_k_perp, 1.0, p.tx, p.ty, ux, uy, c.tiny2,
+               c.s_rest, &fx, &fy, G);
     ws.fx[n] = fx;
     ws.fy[n] = fy;
     ws.ux[n] = ux;

@@ -127,7 +127,8 @@ constexpr const auto& EnumNames(Recoil) { return kRecoilNames; }
 
 struct SwimOptions {
   /// NONE, FLAT (the cap at the head tip, normal along the head link),
-  /// BLOCK (the cap scaled to the robot's block head) or CYLINDER (the whole Eq. 11 cylinder there; eq12 laws). FLAT_CONSTANT
+  /// BLOCK (the cap scaled to the robot's block head) or CYLINDER (the
+  /// whole Eq. 11 cylinder's axial force there; eq12 laws). FLAT_CONSTANT
   /// and CYLINDER_CONSTANT are cycle-averaged constructs and are rejected.
   HeadModel head = HeadModel::NONE;
   /// Multiplies the head's forces, in [0, 1000].
