@@ -39,6 +39,20 @@ def test_predict_matches_the_command_bitwise(kw):
     assert r.options["head"] == j["options"]["head"]
 
 
+def test_cylinder_head_readings_match_the_command_bitwise():
+    # issue 19: the whole Eq. 11 cylinder as the head, for the 0.3 mm sets
+    glass = path("fits", "glass-0.3mm-cp.toml")
+    for head in ("cylinder", "cylinder-constant"):
+        j = grft_json("predict", "--law", glass, "--amplitude-ratio", "0.22", "--head", head)
+        r = grft.predict(glass, amplitude_ratio=0.22, head=head)
+        assert r.wave_efficiency == j["wave_efficiency"]
+        assert r.head_force_N == j["head_force_N"]
+    with pytest.raises(grft.Error, match="is the whole measured cylinder of Eq. 11"):
+        grft.predict(LP, head="cylinder")
+    with pytest.raises(grft.Error, match=r"segments = 8 \(robot\): the N - 1 = 7 driven actuators"):
+        grft.swim(LP, body="robot", segments=8)
+
+
 def test_predict_takes_a_parameter_set_object():
     s = grft.ParameterSet.load(LP)
     assert grft.predict(s, amplitude_ratio=0.3).wave_efficiency == grft.predict(LP, amplitude_ratio=0.3).wave_efficiency
@@ -66,6 +80,7 @@ def test_sweep_equals_separate_predicts():
     dict(amplitude_ratio=0.2, steps_per_cycle=40),
     dict(amplitude_ratio=0.25, head="flat", recoil="none", steps_per_cycle=40),
     dict(body="robot", segments=7, steps_per_cycle=40, cycles=1),
+    dict(body="robot", segments=13, head="block", steps_per_cycle=40, cycles=1),
 ])
 def test_swim_matches_the_command_bitwise(kw):
     j = grft_json("swim", "--law", LP, *flags(kw))
