@@ -134,6 +134,15 @@ def check_all(c, doc):
                       pts[0.22]["head_force_N"]]
             for name, cell, v in zip(["eta(0.22)", "eta(0.25)", "head force"], cells[1:], values):
                 c.compare(doc, line, f"{law} {head} {name}", cell, v)
+    # ... and the same heads in the time-resolved model with recoil.
+    nums, line = doc.phrase(r"none / flat / cylinder, ([\d.]+) / ([\d.]+) / ([\d.]+) \(LP\) and "
+                            r"([\d.]+) / ([\d.]+) / ([\d.]+)")
+    k = 0
+    for law in ["glass-0.3mm-lp", "glass-0.3mm-cp"]:
+        for head in ["none", "flat", "cylinder"]:
+            j = c.json("swim", "--law", f"fits/{law}.toml", "--amplitude-ratio", "0.22", "--head", head)
+            c.compare(doc, line, f"{law} swim {head} eta", nums[k], j["wave_efficiency"])
+            k += 1
     base = ["predict", "--law", "fits/glass-3mm-lp.toml", "--amplitude-ratio", "0.25",
             "--head", "flat", "--thrust-scale", "0.5"]
     (e1,), line = doc.phrase(r"Fig. 15's red curve\) grft gives ([\d.]+)")
