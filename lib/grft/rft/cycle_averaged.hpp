@@ -4,7 +4,8 @@
 // A body of arc length L carries ξ periods of the traveling sinusoid of
 // Eq. 1 and moves at v_x = η v_w in +x. Each element feels the force of an
 // empirical law (forcelaw/) at its angle of attack ψ (Eq. 4); the head, if
-// any, feels the end-cap force (Eq. 7-8). The mean forward force, Eq. 9
+// any, feels the end-cap force or the whole Eq. 11 cylinder's axial force
+// (Eq. 7-8; HeadModel). The mean forward force, Eq. 9
 // summed over ξ wavelengths,
 //
 //   F̄_x(η) = ξ h ∫_0^λ f_x(ψ, θ) √(1 + tan²θ) dx + F̄_hx,
