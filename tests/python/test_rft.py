@@ -1,7 +1,10 @@
 """grft.predict, grft.sweep and grft.swim against the command's --json
 output on the same inputs: the same library calls, so the same bits."""
+import os
+import subprocess
 import threading
 import time
+import warnings
 
 import numpy as np
 import pytest
@@ -107,6 +110,32 @@ def test_swim_warns_as_the_command_does():
     assert list(r.warnings) == j["warnings"]
     assert any("under-resolved" in w for w in r.warnings)
     assert list(grft.swim(LP, steps_per_cycle=40, cycles=1).warnings) == []
+
+
+def test_a_read_set_in_millinewtons_warns_as_the_command_does(tmp_path):
+    # issue 18: forces in mN under _N keys, at the depth the provenance
+    # states, are about 1000x rho g z; grft.ParameterSet.load and every
+    # law= path give the command's warning line as a UserWarning.
+    text = open(LP, encoding="utf-8").read()
+    for k in ("C_S_N = ", "C_F_N = ", "C_L_N = "):
+        head, _, rest = text.partition(k)
+        value, _, tail = rest.partition("\n")
+        text = head + k + repr(float(value) * 1000) + "\n" + tail  # first (sidewall) row only
+    prov = '[provenance]\ndepth_m = "0.05"\n'  # the set names its medium (glass)
+    text = text.replace("[provenance]\n", prov) if "[provenance]\n" in text else text + "\n" + prov
+    mn = tmp_path / "mn.toml"
+    mn.write_text(text, encoding="utf-8")
+    with pytest.warns(UserWarning, match="mN entered as N") as w:
+        grft.ParameterSet.load(mn)
+    proc = subprocess.run([os.environ["GRFT_EXE"], "predict", "--law", str(mn), "--amplitude-ratio", "0.2"],
+                          capture_output=True, text=True, check=True)
+    assert "grft: warning: " + str(w[0].message) in proc.stderr
+    with pytest.warns(UserWarning, match="mN entered as N"):
+        grft.predict(str(mn), amplitude_ratio=0.2)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # the shipped sets stay quiet
+        for f in ("glass-3mm-lp", "glass-3mm-cp", "glass-0.3mm-lp", "glass-0.3mm-cp", "plastic-6mm"):
+            grft.ParameterSet.load(path("fits", f + ".toml"))
 
 
 def test_unknown_keywords_are_type_errors_with_a_suggestion():

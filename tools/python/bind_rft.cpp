@@ -33,7 +33,7 @@ using Array = pyb::array_t<double, pyb::array::c_style | pyb::array::forcecast>;
 forcelaw::ParameterSet LawArgument(const pyb::handle& law) {
   if (pyb::isinstance<forcelaw::ParameterSet>(law)) return law.cast<forcelaw::ParameterSet>();
   if (pyb::isinstance<pyb::str>(law) || pyb::hasattr(law, "__fspath__"))
-    return forcelaw::LoadParameterSet(PathArg(law, "law"));
+    return LoadParameterSetWarning(PathArg(law, "law"));
   throw Error("law must be a path to a parameter set (TOML) or a grft.ParameterSet");
 }
 

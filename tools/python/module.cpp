@@ -14,6 +14,7 @@
 #include "grft/core/files.hpp"
 #include "grft/core/toml_util.hpp"
 #include "grft/forcelaw/parameter_set.hpp"
+#include "py_arrays.hpp"
 #include "py_schema.hpp"
 
 namespace grft::py {
@@ -107,7 +108,7 @@ dicts; unknown keys are refused), write with save(path).)")
       .def_static(
           "load",
           [](const pyb::object& path) {
-            return forcelaw::LoadParameterSet(pyb::str(pyb::module_::import("os").attr("fspath")(path)).cast<std::string>());
+            return LoadParameterSetWarning(pyb::str(pyb::module_::import("os").attr("fspath")(path)).cast<std::string>());
           },
           pyb::arg("path"),
           "Reads a parameter set (TOML); raises grft.Error naming the file, line and key.")

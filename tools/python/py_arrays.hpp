@@ -15,6 +15,8 @@
 #include "grft/core/error.hpp"
 #include "grft/core/record.hpp"
 #include "grft/core/table.hpp"
+#include "grft/forcelaw/parameter_set.hpp"
+#include "grft/forcelaw/plausibility.hpp"
 
 namespace grft::py {
 
@@ -116,6 +118,18 @@ inline pyb::array_t<double> ToArray(const std::vector<double>& v) {
 inline std::string PathArg(const pyb::handle& h, const std::string& name) {
   if (pyb::isinstance<pyb::str>(h) || pyb::hasattr(h, "__fspath__")) return pyb::str(h).cast<std::string>();
   throw Error(name + " must be a path");
+}
+
+/// A parameter set read from a path, as the command reads one: a set whose
+/// stress scale is orders of magnitude off rho g z at the depth its
+/// provenance states gives a Python UserWarning naming the likely unit slip
+/// (forcelaw/plausibility.hpp; the command prints the same line).
+inline forcelaw::ParameterSet LoadParameterSetWarning(const std::string& path) {
+  forcelaw::ParameterSet set = forcelaw::LoadParameterSet(path);
+  const std::string w = forcelaw::ParameterSetUnitSlipWarning(set, path);
+  if (!w.empty() && PyErr_WarnEx(PyExc_UserWarning, OneLineMessage(w).c_str(), 1) != 0)
+    throw pyb::error_already_set();  // warnings turned into errors
+  return set;
 }
 
 /// A table's columns as NumPy arrays and its metadata as a dict (in order).
