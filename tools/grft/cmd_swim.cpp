@@ -173,7 +173,6 @@ void RunSwim(const SwimFlags& f) {
     j["segments"] = so.kind == kinematics::BodyKind::SINUSOID ? nlohmann::json(nullptr)
                                                              : nlohmann::json(so.segments);
     j["links"] = shape.links();
-    j["points"] = shape.points();
     j["head"] = head;
     j["head_scale"] = opt.head_scale;
     j["thrust_scale"] = opt.body_force.scale;
