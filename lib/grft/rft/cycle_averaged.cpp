@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <type_traits>
+#include <utility>
 
 #include "grft/core/error.hpp"
 #include "grft/core/quadrature.hpp"
@@ -43,6 +45,34 @@ bool IsValid(const Waveform& w, std::string* error) {
 
 namespace {
 
+// A forward-mode dual number v + d ε (ε² = 0): η carried with dη/dη = 1
+// through one evaluation of Eq. 9 gives F̄_x and dF̄_x/dη together (the
+// Newton step of SolveImpl). Only the operations the force laws of
+// forcelaw/laws.hpp and the element kinematics use.
+struct Dual {
+  double v = 0, d = 0;
+  Dual() = default;
+  Dual(double value, double deriv = 0) : v(value), d(deriv) {}  // NOLINT: T(1) in laws.hpp
+};
+inline Dual operator+(Dual a, Dual b) { return {a.v + b.v, a.d + b.d}; }
+inline Dual operator-(Dual a, Dual b) { return {a.v - b.v, a.d - b.d}; }
+inline Dual operator-(Dual a) { return {-a.v, -a.d}; }
+inline Dual operator*(Dual a, Dual b) { return {a.v * b.v, a.d * b.v + a.v * b.d}; }
+inline Dual operator/(Dual a, Dual b) {
+  const double q = a.v / b.v;
+  return {q, (a.d - q * b.d) / b.v};
+}
+inline Dual& operator+=(Dual& a, Dual b) { return a = a + b; }
+inline Dual sqrt(Dual a) {
+  const double r = std::sqrt(a.v);
+  return {r, r > 0 ? 0.5 * a.d / r : 0.0};
+}
+inline Dual fabs(Dual a) { return a.v < 0 ? -a : a; }
+inline double Value(double x) { return x; }
+inline double Value(Dual x) { return x.v; }
+inline double Deriv(double) { return 0.0; }
+inline double Deriv(Dual x) { return x.d; }
+
 // A StressFunction seen through the interface the solver uses.
 struct StressFunctionLaw {
   const StressFunction& f;
@@ -57,9 +87,16 @@ struct StressFunctionLaw {
   std::string name() const { return "stress function"; }
 };
 
-// forcelaw::ForceLaw through the same interface.
+// forcelaw::ForceLaw through the same interface. The double calls are the
+// law's own; the Dual overloads evaluate the same templated equations of
+// forcelaw/laws.hpp (ForceLaw's dispatch, repeated for the scalar type;
+// SolveAgreesWithTheFrozenTomsSolver and DualEvaluationMatchesPlain test
+// that the two agree).
 struct ForceLawRef {
   const forcelaw::ForceLaw& law;
+  double cot_gamma0 = law.model() == forcelaw::Model::CYLINDER_EQ12
+                          ? 1.0 / std::tan(law.cylinder().gamma0)
+                          : 0.0;
   forcelaw::Components<double> BodyStressSC(double s, double c, double v) const {
     return law.BodyStressSC(s, c, v);
   }
@@ -68,6 +105,42 @@ struct ForceLawRef {
   }
   forcelaw::Components<double> CylinderTotalForceSC(double s, double c) const {
     return law.CylinderTotalForceSC(s, c);
+  }
+  forcelaw::Components<Dual> BodyStressSC(Dual s, Dual c, Dual v) const {
+    const auto& g = law.geometry();
+    switch (law.model()) {
+      case forcelaw::Model::ROD_EQ13: {
+        const auto F = forcelaw::RodSidewallSC(law.rod_sidewall(), s, c);
+        const double area = g.rod_height_m * g.rod_length_m;
+        return {F.perp / area, F.par / area};
+      }
+      case forcelaw::Model::CYLINDER_EQ12:
+        return forcelaw::CylinderSidewallStressSC(law.cylinder(), s, c, Dual(cot_gamma0));
+      case forcelaw::Model::VISCOUS_EQ10: return forcelaw::ViscousStressSC(law.viscous(), s, c, v);
+    }
+    return {0, 0};
+  }
+  forcelaw::Components<Dual> HeadCapForceSC(Dual s, Dual c, Dual /*speed*/) const {
+    const auto& g = law.geometry();
+    switch (law.model()) {
+      case forcelaw::Model::ROD_EQ13: return forcelaw::RodEndCapSC(law.rod_endcap(), s, c);
+      case forcelaw::Model::CYLINDER_EQ12: {
+        const double area = kPi * g.cylinder_radius_m * g.cylinder_radius_m;
+        const auto P = forcelaw::CylinderEndCapStressSC(law.cylinder(), s, c, Dual(cot_gamma0));
+        return {area * P.perp, area * P.par};
+      }
+      case forcelaw::Model::VISCOUS_EQ10: return {0, 0};
+    }
+    return {0, 0};
+  }
+  forcelaw::Components<Dual> CylinderTotalForceSC(Dual s, Dual c) const {
+    if (law.model() != forcelaw::Model::CYLINDER_EQ12) return {0, 0};
+    const auto& g = law.geometry();
+    const double r = g.cylinder_radius_m, l = g.cylinder_length_m;
+    const double side = 2 * l * r, cap = kPi * r * r;
+    const auto S = forcelaw::CylinderSidewallStressSC(law.cylinder(), s, c, Dual(cot_gamma0));
+    const auto C = forcelaw::CylinderEndCapStressSC(law.cylinder(), s, c, Dual(cot_gamma0));
+    return {side * S.perp + cap * C.perp, side * S.par + cap * C.par};
   }
   bool has_head_cap() const { return law.has_head_cap(); }
   bool has_cylinder_total() const { return law.has_cylinder_total(); }
@@ -88,23 +161,28 @@ struct Context {
   const GaussLegendre& rule;
 };
 
+// E is double, or Dual for dF̄/dη; the geometry (θ) does not depend on η.
+template <class E>
 struct Element {
   double sin_t, cos_t;      // θ
-  double un, ut;            // velocity components (units of v_w)
-  double sin_psi, cos_psi;  // ψ = atan2(|u·n̂|, |u·t̂|) ∈ [0, π/2]
-  double speed;             // |u| [m/s]
+  E un, ut;                 // velocity components (units of v_w)
+  E sin_psi, cos_psi;       // ψ = atan2(|u·n̂|, |u·t̂|) ∈ [0, π/2]
+  E speed;                  // |u| [m/s]
 };
 
 // Element at phase distance s = π/2 − φ from the zero-slope point, for wave
 // efficiency η. tan θ = a cos φ = a sin s ≥ 0 (the other quarter-periods are
 // mirror images with the same x-force, so [0, π/2] suffices).
-template <class Law>
-Element ElementAt(const Context<Law>& c, double s, double eta) {
+template <class E, class Law>
+Element<E> ElementAt(const Context<Law>& c, double s, E eta) {
+  using std::fabs;
+  using std::sqrt;
   const double tan_t = c.a * std::sin(s);
-  Element e;
+  Element<E> e;
   e.cos_t = 1.0 / std::sqrt(1.0 + tan_t * tan_t);
   e.sin_t = tan_t * e.cos_t;
-  double ux, uy;
+  E ux;
+  double uy;
   if (c.opt.kinematics == Kinematics::LATERAL) {
     ux = eta;    // Eq. 2-4: body speed v_x = η v_w
     uy = tan_t;  // v_y / v_w = tan θ at fixed body x (Eq. 2, 3)
@@ -116,10 +194,10 @@ Element ElementAt(const Context<Law>& c, double s, double eta) {
   }
   e.ut = ux * e.cos_t + uy * e.sin_t;
   e.un = -ux * e.sin_t + uy * e.cos_t;
-  const double umag = std::sqrt(ux * ux + uy * uy);  // = hypot(u·t̂, u·n̂)
-  if (umag > 0) {
-    e.sin_psi = std::fabs(e.un) / umag;
-    e.cos_psi = std::fabs(e.ut) / umag;
+  const E umag = sqrt(ux * ux + uy * uy);  // = hypot(u·t̂, u·n̂)
+  if (Value(umag) > 0) {
+    e.sin_psi = fabs(e.un) / umag;
+    e.cos_psi = fabs(e.ut) / umag;
   } else {
     e.sin_psi = 0.0;  // at rest relative to the medium: no force either way
     e.cos_psi = 1.0;
@@ -134,15 +212,14 @@ double Sgn(double v) { return (v > 0) - (v < 0); }
 // law's end cap (flat readings; scaled to the block head's area for block)
 // or the whole Eq. 11 cylinder's axial force (cylinder readings), at angle
 // of attack ψ given as sin ψ, cos ψ.
-template <class Law>
-forcelaw::Components<double> HeadForceSC(const Law& law, HeadModel head, double s, double c,
-                                         double speed) {
+template <class E, class Law>
+forcelaw::Components<E> HeadForceSC(const Law& law, HeadModel head, E s, E c, E speed) {
   // The cylinder readings: the whole cylinder's axial force F∥ᵀ(ψ) of
   // Eq. 11 alone. Eq. 7 as printed, F_hx = F⊥ᵀ sin θ − F∥ᵀ cos θ with a
   // signed sin θ, has a F⊥ᵀ term whose cycle average (Eq. 8) vanishes; read
   // as a resistive vector force instead, the sidewall's F⊥ᵀ would act as
   // 4 cm more body and give thrust, not the "maximum drag" of Sec. 2.2.
-  if (IsCylinderHead(head)) return {0.0, law.CylinderTotalForceSC(s, c).par};
+  if (IsCylinderHead(head)) return {E(0.0), law.CylinderTotalForceSC(s, c).par};
   const double k = HeadCapAreaFactor(head, law.head_cap_area_m2());
   const auto F = law.HeadCapForceSC(s, c, speed);
   return {k * F.perp, k * F.par};
@@ -153,7 +230,10 @@ forcelaw::Components<double> HeadForceSC(const Law& law, HeadModel head, double 
 template <class Law>
 int Breakpoints(const Context<Law>& c, double eta, double* out /*size >= 40*/) {
   const double ux0 = c.opt.kinematics == Kinematics::LATERAL ? eta : eta - 1.0 + c.q;
-  double delta = std::clamp(std::fabs(ux0) / std::max(c.a, 1e-300), 1e-12, kPi / 2);
+  const double a = std::max(c.a, 1e-300);
+  // ux0 = 0 exactly (lateral, η = 0): ψ = π/2 − θ, no layer at s = 0; only
+  // cos θ's feature at s ~ 1/a is left to grade for.
+  double delta = std::clamp(ux0 == 0.0 ? 0.25 / a : std::fabs(ux0) / a, 1e-12, kPi / 2);
   int n = 0;
   out[n++] = 0.0;
   while (delta < kPi / 2 / 1.5 && n < 38) {
@@ -164,19 +244,29 @@ int Breakpoints(const Context<Law>& c, double eta, double* out /*size >= 40*/) {
   return n;
 }
 
-template <class Law>
-ForceBreakdown Evaluate(const Context<Law>& c, double eta) {
-  ForceBreakdown fb;
+// The parts of Eq. 9 at η, with their η-derivatives when E is Dual (the
+// derivative at fixed quadrature nodes: the panels follow η only through
+// the grading of Breakpoints).
+template <class E>
+struct Breakdown {
+  E thrust_N = 0.0, body_drag_N = 0.0, head_N = 0.0;
+  E net() const { return thrust_N - body_drag_N + head_N; }
+};
+
+template <class E, class Law>
+Breakdown<E> Evaluate(const Context<Law>& c, E eta) {
+  Breakdown<E> fb;
   if (c.a == 0.0) {
     // Straight body sliding along its axis: ψ = 0 everywhere.
-    const auto P = c.law.BodyStressSC(0.0, 1.0, eta * c.opt.wave_speed_m_s);
-    double drag = (eta > 0 ? 1.0 : 0.0) * P.par * c.xi * c.lambda * c.h;
-    if (c.opt.body_force.mode == ThrustScaleMode::ELEMENT_FORCE) drag *= c.opt.body_force.scale;
+    const auto P = c.law.BodyStressSC(E(0.0), E(1.0), eta * c.opt.wave_speed_m_s);
+    E drag = (Value(eta) > 0 ? 1.0 : 0.0) * P.par * c.xi * c.lambda * c.h;
+    if (c.opt.body_force.mode == ThrustScaleMode::ELEMENT_FORCE) drag = drag * c.opt.body_force.scale;
     fb.body_drag_N = drag;
   }
   double bp[40];
-  const int nb = c.a == 0.0 ? 0 : Breakpoints(c, eta, bp);
-  double thrust = 0, drag = 0, head = 0, head_w = 0;
+  const int nb = c.a == 0.0 ? 0 : Breakpoints(c, Value(eta), bp);
+  E thrust = 0.0, drag = 0.0, head = 0.0;
+  double head_w = 0;
   const HeadModel hm = c.opt.head;
   const bool has_head = hm != HeadModel::NONE && c.law.has_head_cap();
   // The head's axis follows θ (flat, cylinder): Eq. 7 averaged as Eq. 8.
@@ -189,15 +279,16 @@ ForceBreakdown Evaluate(const Context<Law>& c, double eta) {
     for (std::size_t i = 0; i < x.size(); ++i) {
       const double s = mid + half * x[i];
       const double wi = half * w[i];
-      const Element e = ElementAt(c, s, eta);
+      const Element<E> e = ElementAt(c, s, eta);
       const auto P = c.law.BodyStressSC(e.sin_psi, e.cos_psi, e.speed);
       const double sec = 1.0 / e.cos_t;
+      const double sgn_n = Sgn(Value(e.un)), sgn_t = Sgn(Value(e.ut));
       // f_x = −[P⊥ sgn(u·n̂) n̂_x + P∥ sgn(u·t̂) t̂_x], n̂ = (−sin θ, cos θ).
-      thrust += wi * P.perp * Sgn(e.un) * e.sin_t * sec;
-      drag += wi * P.par * Sgn(e.ut) * e.cos_t * sec;
+      thrust += wi * P.perp * sgn_n * e.sin_t * sec;
+      drag += wi * P.par * sgn_t * e.cos_t * sec;
       if (follows) {
         const auto F = HeadForceSC(c.law, hm, e.sin_psi, e.cos_psi, e.speed);
-        const double fx = F.perp * Sgn(e.un) * e.sin_t - F.par * Sgn(e.ut) * e.cos_t;  // Eq. 7
+        const E fx = F.perp * sgn_n * e.sin_t - F.par * sgn_t * e.cos_t;  // Eq. 7
         // Eq. 8: uniform in x (lateral); uniform in arc length (inextensible).
         const double hw = c.opt.kinematics == Kinematics::LATERAL ? 1.0 : sec;
         head += wi * fx * hw;
@@ -215,12 +306,15 @@ ForceBreakdown Evaluate(const Context<Law>& c, double eta) {
   if (follows && nb > 0) fb.head_N = c.opt.head_scale * head / head_w;
   // Straight body (a = 0): the head moves along its axis, ψ = 0.
   if (follows && nb == 0)
-    fb.head_N = -c.opt.head_scale * HeadForceSC(c.law, hm, 0.0, 1.0, 0.0).par * (eta > 0 ? 1.0 : 0.0);
+    fb.head_N = -c.opt.head_scale * HeadForceSC(c.law, hm, 0.0, 1.0, 0.0).par *
+                (Value(eta) > 0 ? 1.0 : 0.0);
   // Always face-on: the axial force at ψ = 0, whatever the body does.
   if (has_head && IsConstantHead(hm))
     fb.head_N = -c.opt.head_scale * HeadForceSC(c.law, hm, 0.0, 1.0, 0.0).par;
   return fb;
 }
+
+ForceBreakdown ToBreakdown(const Breakdown<double>& b) { return {b.thrust_N, b.body_drag_N, b.head_N}; }
 
 template <class Law>
 void CheckInputs(const Law& law, const Waveform& wave, const Options& opt) {
@@ -263,7 +357,7 @@ ForceBreakdown MeanForwardForceImpl(const Law& law, const Waveform& wave, const 
             wave.periods,
             wave.body_height_m,
             RuleFor(opt.points_per_panel)};
-  return Evaluate(c, eta);
+  return ToBreakdown(Evaluate(c, eta));
 }
 
 template <class Law>
@@ -282,19 +376,22 @@ Result SolveImpl(const Law& law, const Waveform& wave, const Options& opt) {
     ++evals;
     return Evaluate(c, eta).net();
   };
-  const double f0 = f(0.0);
-  auto finish = [&](double eta) {
-    const ForceBreakdown fb = Evaluate(c, eta);
+  auto finish = [&](double eta, const Breakdown<double>& fb) {
     r.wave_efficiency = eta;
     r.speed_per_cycle = eta * r.wavelength_over_length;  // Eq. 14
     r.thrust_N = fb.thrust_N;
     r.body_drag_N = fb.body_drag_N;
     r.head_force_N = fb.head_N;
     r.net_force_N = fb.net();
-    r.force_evaluations = evals + 1;
+    r.force_evaluations = evals;
   };
+  auto finish_at = [&](double eta) {
+    ++evals;
+    finish(eta, Evaluate(c, eta));
+  };
+  const double f0 = f(0.0);
   if (!(f0 > 0.0)) {
-    finish(0.0);
+    finish_at(0.0);
     r.status = Status::NO_THRUST;
     r.message = "mean forward force at zero speed is " + FormatNumber(f0) +
                 " N <= 0: no forward swimming (eta = 0)";
@@ -302,19 +399,42 @@ Result SolveImpl(const Law& law, const Waveform& wave, const Options& opt) {
   }
   const double f1 = f(1.0);
   if (f1 > 0.0) {
-    finish(1.0);
+    finish_at(1.0);
     r.status = Status::NOT_CONVERGED;
     r.message = "mean forward force is still positive at eta = 1 (" + FormatNumber(f1) +
                 " N); the law gives no drag to balance thrust";
     return r;
   }
-  const RootResult root = FindRootBracketed(f, 0.0, 1.0, f0, f1, opt.rel_tol, opt.max_iterations);
+  RootResult root;
+  if constexpr (std::is_same_v<Law, ForceLawRef>) {
+    // Newton on the bracket [0, 1], F̄ and dF̄/dη from one dual-number pass
+    // (about 1.3 plain evaluations), from the secant of the end values.
+    // Quadratic convergence makes the iterate after a step <= rel_tol
+    // accurate far below rel_tol; its force breakdown is the first-order
+    // step from the last evaluation (error O(step²) ~ 1e-18 relative).
+    Breakdown<Dual> last;
+    auto fdf = [&](double eta) {
+      ++evals;
+      last = Evaluate(c, Dual(eta, 1.0));
+      const Dual n = last.net();
+      return std::pair<double, double>(n.v, n.d);
+    };
+    const NewtonRootResult nr = FindRootNewtonBracketed(fdf, 0.0, 1.0, f0, f1, f0 / (f0 - f1),
+                                                        opt.rel_tol, opt.max_iterations);
+    const double step = nr.root - nr.last;
+    auto at = [step](const Dual& v) { return v.v + v.d * step; };
+    finish(nr.root, Breakdown<double>{at(last.thrust_N), at(last.body_drag_N), at(last.head_N)});
+    root = nr;
+  } else {
+    // Laws given as a callable (no derivative): TOMS 748.
+    root = FindRootBracketed(f, 0.0, 1.0, f0, f1, opt.rel_tol, opt.max_iterations);
+    finish_at(root.root);
+  }
   r.iterations = root.iterations;
-  finish(root.root);
   if (root.converged) {
     r.status = Status::CONVERGED;
-    r.message = "root bracketed in [" + FormatNumber(root.lower) + ", " + FormatNumber(root.upper) +
-                "] after " + std::to_string(root.iterations) + " iterations";
+    r.message = "root in [" + FormatNumber(root.lower) + ", " + FormatNumber(root.upper) +
+                "] found to rel_tol after " + std::to_string(root.iterations) + " iterations";
   } else {
     r.status = Status::NOT_CONVERGED;
     r.message = "iteration limit " + std::to_string(opt.max_iterations) + " reached; bracket [" +
