@@ -14,3 +14,5 @@ add_grft_test(test_rft_swimmer SOURCES swimmer_test.cpp DEPENDS grft::rft)
 # The physics findings of issue 18: tail-first swimming, under-resolved
 # bodies, non-dissipative laws, power per body mass.
 add_grft_test(test_rft_swim_findings SOURCES swim_findings_test.cpp DEPENDS grft::rft)
+# The η solve against the frozen solver it replaced (issue 21 item 4).
+add_grft_test(test_rft_eta_solver SOURCES eta_solver_test.cpp DEPENDS grft::rft)
