@@ -151,7 +151,7 @@ std::vector<std::string> ShippedSets() {
 TEST(EtaSolver, AgreesWithTheFrozenSolverOnEveryShippedSetHeadAndWaveform) {
   const auto sets = ShippedSets();
   ASSERT_GE(sets.size(), 6u);
-  int cases = 0, no_thrust = 0, max_evals = 0;
+  int cases = 0, no_thrust = 0, max_evals = 0, sum_evals = 0, converged = 0;
   double worst = 0;
   for (const auto& file : sets) {
     const auto p = forcelaw::LoadParameterSet(file);
@@ -177,6 +177,17 @@ TEST(EtaSolver, AgreesWithTheFrozenSolverOnEveryShippedSetHeadAndWaveform) {
             const Frozen fz(p.law, w, o);
             const Result r = Solve(p.law, w, o);
             ++cases;
+            // F̄_x(0) with the panels for η = 0 exactly: no further from the
+            // converged quadrature (frozen, 40 points per panel) than the
+            // frozen one at 14 points was (or within 1e-12 of the thrust).
+            Options fine = o;
+            fine.points_per_panel = 40;
+            const double f0 = Frozen(p.law, w, fine).Net(0.0), f1 = fz.Net(1.0);
+            const double scale = MeanForwardForce(p.law, w, o, 0.0).thrust_N;
+            EXPECT_LE(std::fabs(MeanForwardForce(p.law, w, o, 0.0).net() - f0),
+                      std::max(2 * std::fabs(fz.Net(0.0) - f0), 1e-12 * scale))
+                << what;
+            EXPECT_NEAR(MeanForwardForce(p.law, w, o, 1.0).net(), f1, 1e-12 * std::fabs(f1)) << what;
             if (!(fz.Net(0.0) > 0)) {
               EXPECT_EQ(r.status, Status::NO_THRUST) << what << ": " << r.message;
               EXPECT_EQ(r.wave_efficiency, 0.0) << what;
@@ -195,17 +206,21 @@ TEST(EtaSolver, AgreesWithTheFrozenSolverOnEveryShippedSetHeadAndWaveform) {
             EXPECT_NEAR(r.thrust_N, fb.thrust_N, 1e-12 * fb.thrust_N) << what;
             EXPECT_NEAR(r.net_force_N, fb.net(), 1e-12 * fb.thrust_N) << what;
             EXPECT_LT(std::fabs(r.net_force_N), 1e-9 * r.thrust_N) << what;
-            EXPECT_GE(r.force_evaluations, r.iterations + 2) << what;
+            // F̄_x(0), then one evaluation per iteration (F̄_x(1) needs none
+            // when the drag at ψ = 0 is positive, as in every shipped set).
+            EXPECT_EQ(r.force_evaluations, r.iterations + 1) << what;
             max_evals = std::max(max_evals, r.force_evaluations);
+            sum_evals += r.force_evaluations;
+            ++converged;
           }
         }
       }
     }
   }
   EXPECT_GT(cases, 500);
-  std::printf("%d cases (%d NO_THRUST), worst |eta/eta_frozen - 1| = %.2e, at most %d force "
-              "evaluations per solve\n",
-              cases, no_thrust, worst, max_evals);
+  std::printf("%d cases (%d NO_THRUST), worst |eta/eta_frozen - 1| = %.2e, force evaluations "
+              "per solve %.2f on average, at most %d\n",
+              cases, no_thrust, worst, double(sum_evals) / std::max(converged, 1), max_evals);
 }
 
 TEST(EtaSolver, NoThrustWaveformsStayNoThrust) {

@@ -58,14 +58,22 @@ inline Dual operator+(Dual a, Dual b) { return {a.v + b.v, a.d + b.d}; }
 inline Dual operator-(Dual a, Dual b) { return {a.v - b.v, a.d - b.d}; }
 inline Dual operator-(Dual a) { return {-a.v, -a.d}; }
 inline Dual operator*(Dual a, Dual b) { return {a.v * b.v, a.d * b.v + a.v * b.d}; }
+// One division per quotient: the evaluation is bound by divisions.
 inline Dual operator/(Dual a, Dual b) {
-  const double q = a.v / b.v;
-  return {q, (a.d - q * b.d) / b.v};
+  const double inv = 1.0 / b.v;
+  const double q = a.v * inv;
+  return {q, (a.d - q * b.d) * inv};
 }
+inline Dual operator/(Dual a, double b) {
+  const double inv = 1.0 / b;
+  return {a.v * inv, a.d * inv};
+}
+inline Dual operator*(Dual a, double b) { return {a.v * b, a.d * b}; }
+inline Dual operator*(double a, Dual b) { return {a * b.v, a * b.d}; }
 inline Dual& operator+=(Dual& a, Dual b) { return a = a + b; }
 inline Dual sqrt(Dual a) {
   const double r = std::sqrt(a.v);
-  return {r, r > 0 ? 0.5 * a.d / r : 0.0};
+  return {r, r > 0 ? a.d * (0.5 / r) : 0.0};
 }
 inline Dual fabs(Dual a) { return a.v < 0 ? -a : a; }
 inline double Value(double x) { return x; }
@@ -196,8 +204,14 @@ Element<E> ElementAt(const Context<Law>& c, double s, E eta) {
   e.un = -ux * e.sin_t + uy * e.cos_t;
   const E umag = sqrt(ux * ux + uy * uy);  // = hypot(u·t̂, u·n̂)
   if (Value(umag) > 0) {
-    e.sin_psi = fabs(e.un) / umag;
-    e.cos_psi = fabs(e.ut) / umag;
+    if constexpr (std::is_same_v<E, Dual>) {
+      const E inv = 1.0 / umag;
+      e.sin_psi = fabs(e.un) * inv;
+      e.cos_psi = fabs(e.ut) * inv;
+    } else {
+      e.sin_psi = fabs(e.un) / umag;
+      e.cos_psi = fabs(e.ut) / umag;
+    }
   } else {
     e.sin_psi = 0.0;  // at rest relative to the medium: no force either way
     e.cos_psi = 1.0;
@@ -231,8 +245,12 @@ template <class Law>
 int Breakpoints(const Context<Law>& c, double eta, double* out /*size >= 40*/) {
   const double ux0 = c.opt.kinematics == Kinematics::LATERAL ? eta : eta - 1.0 + c.q;
   const double a = std::max(c.a, 1e-300);
-  // ux0 = 0 exactly (lateral, η = 0): ψ = π/2 − θ, no layer at s = 0; only
-  // cos θ's feature at s ~ 1/a is left to grade for.
+  // ux0 = 0 exactly (lateral, η = 0): ψ = π/2 − θ, no layer at s = 0
+  // (F̄_x(η) → F̄_x(0) as η → 0+). Left to grade for: the branch points of
+  // cos θ = 1/√(1 + a² sin² s), at distance asinh(1/a) <= 1/a from the
+  // real axis, and the closer ones of the laws' atan terms in cos ψ = sin θ;
+  // from 1/(4a) the quadrature is as accurate as the grading down to 1e-12
+  // it replaces, with 3-4 panels instead of ~20 (test_rft_eta_solver).
   double delta = std::clamp(ux0 == 0.0 ? 0.25 / a : std::fabs(ux0) / a, 1e-12, kPi / 2);
   int n = 0;
   out[n++] = 0.0;
@@ -397,7 +415,19 @@ Result SolveImpl(const Law& law, const Waveform& wave, const Options& opt) {
                 " N <= 0: no forward swimming (eta = 0)";
     return r;
   }
-  const double f1 = f(1.0);
+  // F̄_x(1): at η = 1 every element and the head move along their own axis
+  // (u·n̂ = 0, ψ = 0, sgn(u·t̂) = 1 for both kinematics), so the body feels
+  // only −P∥(0) per unit length and the head −F∥(0) cos θ: F̄_x(1) < 0
+  // whenever P∥(0) > 0 and the head's F∥(0) >= 0 (P∥ of the viscous law is
+  // ∝ |u|, so its sign at v_w holds at every speed), with no quadrature.
+  // Its value here only seeds the root finder (the head's ⟨cos θ⟩ is taken
+  // as 1). Otherwise the quadrature decides, as for F̄_x(0).
+  const auto P0 = law.BodyStressSC(0.0, 1.0, opt.wave_speed_m_s);
+  const bool has_head = opt.head != HeadModel::NONE && law.has_head_cap();
+  const double head0 =
+      has_head ? opt.head_scale * HeadForceSC(law, opt.head, 0.0, 1.0, opt.wave_speed_m_s).par : 0.0;
+  const double drag1 = c.xi * c.lambda * c.h * opt.body_force.parallel_factor() * P0.par;
+  const double f1 = drag1 > 0.0 && head0 >= 0.0 ? -(drag1 + head0) : f(1.0);
   if (f1 > 0.0) {
     finish_at(1.0);
     r.status = Status::NOT_CONVERGED;
@@ -433,8 +463,7 @@ Result SolveImpl(const Law& law, const Waveform& wave, const Options& opt) {
   r.iterations = root.iterations;
   if (root.converged) {
     r.status = Status::CONVERGED;
-    r.message = "root in [" + FormatNumber(root.lower) + ", " + FormatNumber(root.upper) +
-                "] found to rel_tol after " + std::to_string(root.iterations) + " iterations";
+    r.message = "converged to rel_tol after " + std::to_string(root.iterations) + " iterations";
   } else {
     r.status = Status::NOT_CONVERGED;
     r.message = "iteration limit " + std::to_string(opt.max_iterations) + " reached; bracket [" +
