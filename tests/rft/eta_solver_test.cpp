@@ -218,6 +218,10 @@ TEST(EtaSolver, AgreesWithTheFrozenSolverOnEveryShippedSetHeadAndWaveform) {
     }
   }
   EXPECT_GT(cases, 500);
+  // Newton's convergence checks dF̄/dη from the dual pass: with a wrong
+  // derivative the safeguard bisects (~30 evaluations for 1e-9).
+  EXPECT_LT(double(sum_evals) / converged, 6.0);
+  EXPECT_LE(max_evals, 12);
   std::printf("%d cases (%d NO_THRUST), worst |eta/eta_frozen - 1| = %.2e, force evaluations "
               "per solve %.2f on average, at most %d\n",
               cases, no_thrust, worst, double(sum_evals) / std::max(converged, 1), max_evals);

@@ -1,7 +1,8 @@
 // Cycle-averaged RFT timings: one η solve to 1e-9 and a 30-point A/λ sweep.
 // Baseline in the same run: one evaluation of the mean forward force at a
-// fixed η (the unit of work the root finder repeats), so the solve's cost is
-// reported as a ratio (force evaluations per solve) that noise cannot fake.
+// fixed η (the unit of work the root finder repeats, plus the waveform's
+// setup), so the solve's cost is reported as a ratio that noise cannot fake.
+// A Newton iteration is one dual-number pass (F̄ and dF̄/dη), ~1.5 plain ones.
 #include <benchmark/benchmark.h>
 
 #include "grft/forcelaw/parameter_set.hpp"
@@ -37,13 +38,16 @@ void BM_SolveEta(benchmark::State& st) {
   const auto& p = Set(st.range(0) == 0 ? "3mm" : "0.3mm");
   rft::Options o;
   o.head = rft::HeadModel::FLAT;
-  int evals = 0;
+  int evals = 0, iterations = 0;
   for (auto _ : st) {
     auto r = rft::Solve(p.law, Wave(p, 0.2), o);
     evals = r.force_evaluations;
+    iterations = r.iterations;
     benchmark::DoNotOptimize(r);
   }
+  // Quadrature passes per solve (plain or dual) and root-finder iterations.
   st.counters["force_evals"] = evals;
+  st.counters["iterations"] = iterations;
   st.SetLabel(st.range(0) == 0 ? "glass-3mm-lp FH" : "glass-0.3mm-lp FH");
 }
 BENCHMARK(BM_SolveEta)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);

@@ -98,8 +98,9 @@ struct StressFunctionLaw {
 // forcelaw::ForceLaw through the same interface. The double calls are the
 // law's own; the Dual overloads evaluate the same templated equations of
 // forcelaw/laws.hpp (ForceLaw's dispatch, repeated for the scalar type;
-// SolveAgreesWithTheFrozenTomsSolver and DualEvaluationMatchesPlain test
-// that the two agree).
+// EtaSolver.AgreesWithTheFrozenSolverOnEveryShippedSetHeadAndWaveform checks
+// the breakdown from the dual pass against MeanForwardForce's plain one, and
+// the evaluation count the derivative).
 struct ForceLawRef {
   const forcelaw::ForceLaw& law;
   double cot_gamma0 = law.model() == forcelaw::Model::CYLINDER_EQ12
