@@ -78,8 +78,6 @@ inline Dual sqrt(Dual a) {
 inline Dual fabs(Dual a) { return a.v < 0 ? -a : a; }
 inline double Value(double x) { return x; }
 inline double Value(Dual x) { return x.v; }
-inline double Deriv(double) { return 0.0; }
-inline double Deriv(Dual x) { return x.d; }
 
 // A StressFunction seen through the interface the solver uses.
 struct StressFunctionLaw {

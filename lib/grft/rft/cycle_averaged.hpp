@@ -10,8 +10,10 @@
 //
 //   F̄_x(η) = ξ h ∫_0^λ f_x(ψ, θ) √(1 + tan²θ) dx + F̄_hx,
 //
-// vanishes at the swimming speed; η is its root in [0, 1] (bracketed, TOMS
-// 748, not a simplex). The element force per unit arc length is, in vector
+// vanishes at the swimming speed; η is its root in [0, 1] (a Newton
+// iteration safeguarded by that bracket, with dF̄_x/dη from a dual-number
+// pass of the same quadrature; TOMS 748 for a StressFunction; not a simplex;
+// docs/models.md, "The solver"). The element force per unit arc length is, in vector
 // form (docs/models.md),
 //
 //   f = −h [P⊥(ψ) sgn(u·n̂) n̂ + P∥(ψ) sgn(u·t̂) t̂],
@@ -165,7 +167,7 @@ struct Options {
 
 enum class Status {
   NOT_SOLVED,     ///< Solve was not called
-  CONVERGED,      ///< root bracketed and found to rel_tol
+  CONVERGED,      ///< root in the bracket [0, 1] found to rel_tol
   NO_THRUST,      ///< F̄_x(0) <= 0: the waveform cannot swim forward (η = 0)
   NOT_CONVERGED,  ///< iteration limit
   INVALID_INPUT,
@@ -193,7 +195,9 @@ struct Result {
   double body_drag_N = std::numeric_limits<double>::quiet_NaN();
   double head_force_N = std::numeric_limits<double>::quiet_NaN();
   double net_force_N = std::numeric_limits<double>::quiet_NaN();
+  /// Root-finder iterations (Newton, or TOMS 748 for a StressFunction).
   int iterations = 0;
+  /// Quadrature passes of Eq. 9, plain or dual (F̄_x and dF̄_x/dη in one).
   int force_evaluations = 0;
 
   bool IsUsable() const { return status == Status::CONVERGED || status == Status::NO_THRUST; }
