@@ -264,5 +264,47 @@ TEST(EtaSolver, StressFunctionSolveKeepsTheBracketingSolver) {
   }
 }
 
+
+TEST(EtaSolver, NegativeDragAtEtaOneIsIntegratedAsBefore) {
+  // P∥(0) = C_F + C_L < 0 (a non-dissipative sidewall): F̄_x(1) is not
+  // decided from the drag's sign but integrated, > 0 as in the frozen
+  // solver, so the status is NOT_CONVERGED, at η = 1.
+  const auto p = forcelaw::LoadParameterSet(std::string(GRFT_SOURCE_DIR) + "/fits/glass-3mm-lp.toml");
+  auto side = p.law.rod_sidewall();
+  side.C_F = -side.C_L - 0.5 * std::fabs(side.C_F);
+  const auto law = forcelaw::ForceLaw::Rod(side, p.law.rod_endcap(), p.law.geometry());
+  ASSERT_LT(law.BodyStress(0.0, 1.0).par, 0.0);
+  Waveform w;
+  w.amplitude_ratio = 0.2;
+  const Options o;
+  const Frozen fz(law, w, o);
+  ASSERT_GT(fz.Net(0.0), 0.0);
+  ASSERT_GT(fz.Net(1.0), 0.0);
+  const Result r = Solve(law, w, o);
+  EXPECT_EQ(r.status, Status::NOT_CONVERGED) << r.message;
+  EXPECT_EQ(r.wave_efficiency, 1.0);
+  EXPECT_NEAR(r.net_force_N, fz.Net(1.0), 1e-12 * r.thrust_N);
+  EXPECT_EQ(r.force_evaluations, 3);  // F̄_x(0), F̄_x(1), and the breakdown at 1
+}
+
+TEST(EtaSolver, IterationLimitReportsTheBreakdownAtTheReportedEta) {
+  const auto p = forcelaw::LoadParameterSet(std::string(GRFT_SOURCE_DIR) + "/fits/glass-3mm-lp.toml");
+  Waveform w;
+  w.amplitude_ratio = 0.2;
+  Options o;
+  o.head = HeadModel::FLAT;
+  o.max_iterations = 1;
+  const Result r = Solve(p.law, w, o);
+  EXPECT_EQ(r.status, Status::NOT_CONVERGED) << r.message;
+  EXPECT_EQ(r.iterations, 1);
+  const auto fb = MeanForwardForce(p.law, w, o, r.wave_efficiency);
+  EXPECT_EQ(r.thrust_N, fb.thrust_N);
+  EXPECT_EQ(r.net_force_N, fb.net());
+  o.max_iterations = 100;
+  const Result full = Solve(p.law, w, o);
+  EXPECT_EQ(full.status, Status::CONVERGED);
+  EXPECT_GT(std::fabs(r.wave_efficiency / full.wave_efficiency - 1), 1e-6);  // one step is not enough
+}
+
 }  // namespace
 }  // namespace grft::rft

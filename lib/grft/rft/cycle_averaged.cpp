@@ -419,14 +419,18 @@ Result SolveImpl(const Law& law, const Waveform& wave, const Options& opt) {
   // only −P∥(0) per unit length and the head −F∥(0) cos θ: F̄_x(1) < 0
   // whenever P∥(0) > 0 and the head's F∥(0) >= 0 (P∥ of the viscous law is
   // ∝ |u|, so its sign at v_w holds at every speed), with no quadrature.
-  // Its value here only seeds the root finder (the head's ⟨cos θ⟩ is taken
-  // as 1). Otherwise the quadrature decides, as for F̄_x(0).
+  // (The quadrature's u·n̂ at η = 1 is zero to rounding, ~1e-16, hence the
+  // margin against P⊥(π/2).) Its value here only seeds the root finder (the
+  // head's ⟨cos θ⟩ is taken as 1). Otherwise the quadrature decides, as for
+  // F̄_x(0).
   const auto P0 = law.BodyStressSC(0.0, 1.0, opt.wave_speed_m_s);
+  const auto P90 = law.BodyStressSC(1.0, 0.0, opt.wave_speed_m_s);
   const bool has_head = opt.head != HeadModel::NONE && law.has_head_cap();
   const double head0 =
       has_head ? opt.head_scale * HeadForceSC(law, opt.head, 0.0, 1.0, opt.wave_speed_m_s).par : 0.0;
   const double drag1 = c.xi * c.lambda * c.h * opt.body_force.parallel_factor() * P0.par;
-  const double f1 = drag1 > 0.0 && head0 >= 0.0 ? -(drag1 + head0) : f(1.0);
+  const bool drag_only = drag1 > 0.0 && P0.par > 1e-9 * std::fabs(P90.perp) && head0 >= 0.0;
+  const double f1 = drag_only ? -(drag1 + head0) : f(1.0);
   if (f1 > 0.0) {
     finish_at(1.0);
     r.status = Status::NOT_CONVERGED;
@@ -437,7 +441,7 @@ Result SolveImpl(const Law& law, const Waveform& wave, const Options& opt) {
   RootResult root;
   if constexpr (std::is_same_v<Law, ForceLawRef>) {
     // Newton on the bracket [0, 1], F̄ and dF̄/dη from one dual-number pass
-    // (about 1.3 plain evaluations), from the secant of the end values.
+    // (about 1.5 plain evaluations), from the secant of the end values.
     // Quadratic convergence makes the iterate after a step <= rel_tol
     // accurate far below rel_tol; its force breakdown is the first-order
     // step from the last evaluation (error O(step²) ~ 1e-18 relative).
@@ -450,9 +454,13 @@ Result SolveImpl(const Law& law, const Waveform& wave, const Options& opt) {
     };
     const NewtonRootResult nr = FindRootNewtonBracketed(fdf, 0.0, 1.0, f0, f1, f0 / (f0 - f1),
                                                         opt.rel_tol, opt.max_iterations);
-    const double step = nr.root - nr.last;
-    auto at = [step](const Dual& v) { return v.v + v.d * step; };
-    finish(nr.root, Breakdown<double>{at(last.thrust_N), at(last.body_drag_N), at(last.head_N)});
+    if (nr.converged && nr.iterations > 0) {
+      const double step = nr.root - nr.last;
+      auto at = [step](const Dual& v) { return v.v + v.d * step; };
+      finish(nr.root, Breakdown<double>{at(last.thrust_N), at(last.body_drag_N), at(last.head_N)});
+    } else {
+      finish_at(nr.root);  // F̄_x(1) = 0 exactly, or the iteration limit
+    }
     root = nr;
   } else {
     // Laws given as a callable (no derivative): TOMS 748.
