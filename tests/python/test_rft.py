@@ -182,7 +182,7 @@ def test_sweeps_release_the_gil_and_overlap():
     # this thread (the GIL is released), and a second sweep in a third
     # thread runs at the same time. Counted, not timed: with the GIL held
     # for the call, the counter could not move until the sweep returned.
-    q = np.linspace(0.02, 0.6, 4000)
+    q = np.linspace(0.02, 0.6, 20000)  # ~0.15 s: longer than the 50 ms progress poll
     started, finished = threading.Event(), threading.Event()
     out = {}
 
