@@ -1,6 +1,6 @@
 # One library per module; dependencies point one way:
-#   core <- kinematics <- forcelaw <- rft/lift <- fit/optimize;  dem uses core;
-#   rft3d uses core and lift.
+#   core <- kinematics <- forcelaw <- rft/lift <- fit/optimize;
+#   rft3d uses core and lift; dem uses core and kinematics (the swimmer, issue 15).
 # A module is a folder with a CMakeLists.txt calling grft_module().
 set(GRFT_MODULES core kinematics forcelaw rft lift rft3d fit optimize dem)
 set(GRFT_PRESENT_MODULES "")

@@ -1,10 +1,10 @@
 # The DEM (thesis Sec. 3.2): soft spheres with the Eq. 29 contact law, cell +
 # Verlet neighbor lists, velocity-Verlet integration, beds and checkpoints.
 if(GRFT_OPENMP)
-  grft_module(dem DEPENDS grft::core OpenMP::OpenMP_CXX)
+  grft_module(dem DEPENDS grft::core grft::kinematics OpenMP::OpenMP_CXX)
   target_compile_definitions(grft_dem PUBLIC GRFT_HAVE_OPENMP=1)
 else()
-  grft_module(dem DEPENDS grft::core)
+  grft_module(dem DEPENDS grft::core grft::kinematics)
   target_compile_options(grft_dem PRIVATE -Wno-unknown-pragmas)
 endif()
 # sqrt() without errno handling inlines to one instruction (IEEE-exact either

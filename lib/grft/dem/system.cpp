@@ -576,6 +576,7 @@ void Simulation::ComputeForces(bool kick, bool drift_next) {
       const Vec3 fc = ContactForce(pb, c.normal, c.overlap_m, v[i] - c.surface_velocity, &fn);
       f[i] += fc;
       per_face.at(static_cast<std::size_t>(c.face)) -= fc;
+      body->ReceiveContact(c, -fc);
       ++contacts;
       max_ov = std::max(max_ov, c.overlap_m / (2.0 * radius[sp[i]]));
     }

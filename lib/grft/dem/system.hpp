@@ -54,6 +54,10 @@ struct SurfaceContact {
   double overlap_m = 0;  ///< radius − signed distance (> 0 in contact)
   Vec3 surface_velocity;
   int face = 0;          ///< face label for per-face force accounting
+  /// Contact point on the body's surface (lab), centre − (radius − overlap)·normal;
+  /// filled by bodies that need the point (torques: ArticulatedSwimmer,
+  /// swimmer.hpp), left at zero by the others.
+  Vec3 point;
 };
 
 /// A rigid body described by a signed distance (issue 8). The engine calls
@@ -72,6 +76,11 @@ class Intruder {
   /// Called once per step after all contacts: force on the body per face
   /// (lab frame) and the number of particles in contact.
   virtual void ReceiveForces(const std::vector<Vec3>& force_per_face_N, long contacts) = 0;
+  /// Called for every contact, in particle order, before ReceiveForces, with
+  /// the contact as Query returned it and the force on the body (lab frame):
+  /// what a body needs for torques (issue 15, swimmer.hpp). The default does
+  /// nothing; rigid intruders need the per-face sums only.
+  virtual void ReceiveContact(const SurfaceContact& /*contact*/, Vec3 /*force_on_body_N*/) {}
   /// Prescribed motion: move to time t (called before the force pass).
   virtual void AdvanceTo(double time_s) = 0;
 };

@@ -1,0 +1,417 @@
+#include "grft/dem/swimmer.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "grft/core/error.hpp"
+
+namespace grft::dem {
+
+namespace {
+
+bool Positive(double v) { return std::isfinite(v) && v > 0.0; }
+
+Vec3 ZCross(Vec3 a) { return {-a.y, a.x, 0.0}; }  // ẑ × a
+
+}  // namespace
+
+// ---------------------------------------------------------------------------
+// Body
+
+bool SwimmerBody::IsValid(std::string* error) const {
+  if (segments.size() < 2)
+    return ValidationFail(error, name + ": a swimmer needs at least 2 segments (got " +
+                                     std::to_string(segments.size()) + ")");
+  for (std::size_t m = 0; m < segments.size(); ++m) {
+    const SwimmerSegment& s = segments[m];
+    const std::string where = name + ": segment " + std::to_string(m) + ": ";
+    if (!Positive(s.length_m)) return ValidationFail(error, where + "length_m = " + FormatNumber(s.length_m) + " must be > 0");
+    if (!Positive(s.width_m)) return ValidationFail(error, where + "width_m = " + FormatNumber(s.width_m) + " must be > 0");
+    if (!Positive(s.height_m)) return ValidationFail(error, where + "height_m = " + FormatNumber(s.height_m) + " must be > 0");
+    if (!Positive(s.mass_kg)) return ValidationFail(error, where + "mass_kg = " + FormatNumber(s.mass_kg) + " must be > 0");
+  }
+  return true;
+}
+
+double SwimmerBody::Length() const {
+  double l = 0;
+  for (const SwimmerSegment& s : segments) l += s.length_m;
+  return l;
+}
+
+double SwimmerBody::Mass() const {
+  double m = 0;
+  for (const SwimmerSegment& s : segments) m += s.mass_kg;
+  return m;
+}
+
+double SandfishTaperWidth(double s, double L, double b) {
+  // Sec. 3.3: linear from the snout tip to L/6, constant to 3L/5, linear to the tail tip.
+  if (s < L / 6) return b * s / (L / 6);
+  if (s <= 0.6 * L) return b;
+  return b * (L - s) / (0.4 * L);
+}
+
+namespace {
+SwimmerBody EqualSegments(std::string name, int n, double L, double height, double mass,
+                          const std::function<double(double)>& width_at) {
+  SwimmerBody body;
+  body.name = std::move(name);
+  const double l = L / n;
+  double volume = 0;
+  for (int m = 0; m < n; ++m) {
+    const double w = width_at((m + 0.5) * l);
+    body.segments.push_back({l, w, height, 0.0});
+    volume += l * w * height;
+  }
+  // Uniform density: mass in proportion to volume.
+  for (SwimmerSegment& s : body.segments) s.mass_kg = mass * (s.length_m * s.width_m * s.height_m) / volume;
+  return body;
+}
+}  // namespace
+
+SwimmerBody SandfishTapered() {
+  return EqualSegments("sandfish-tapered", 50, kSandfishLength_m, kSandfishWidth_m, kSandfishMass_kg,
+                       [](double s) { return SandfishTaperWidth(s, kSandfishLength_m, kSandfishWidth_m); });
+}
+
+SwimmerBody SandfishUniform() {
+  return EqualSegments("sandfish-uniform", 60, kSandfishLength_m, kSandfishWidth_m, kSandfishMass_kg,
+                       [](double) { return kSandfishWidth_m; });
+}
+
+SwimmerBody RobotBody(int elements, double length_m, double width_m, double height_m, double mass_kg) {
+  if (elements < 3) throw Error("robot: elements = " + std::to_string(elements) + " must be >= 3");
+  if (!Positive(length_m) || !Positive(width_m) || !Positive(height_m))
+    throw Error("robot: length, width and height must be > 0");
+  if (std::isnan(mass_kg)) {
+    // The thesis gives no mass: the uniform sandfish's density.
+    const double density = kSandfishMass_kg / (kSandfishLength_m * kSandfishWidth_m * kSandfishWidth_m);
+    mass_kg = density * length_m * width_m * height_m;
+  }
+  if (!Positive(mass_kg)) throw Error("robot: mass_kg = " + FormatNumber(mass_kg) + " must be > 0");
+  return EqualSegments("robot", elements, length_m, height_m, mass_kg, [width_m](double) { return width_m; });
+}
+
+kinematics::BodyShapeOptions SandfishKinematics(const SwimmerBody& body, double amplitude_ratio,
+                                                double periods) {
+  kinematics::BodyShapeOptions o;
+  o.kind = kinematics::BodyKind::SEGMENTED_EQ31;
+  o.amplitude_ratio = amplitude_ratio;
+  o.periods = periods;
+  o.body_length_m = body.Length();
+  o.segments = static_cast<int>(body.segments.size());
+  o.elements = o.segments;
+  return o;
+}
+
+kinematics::BodyShapeOptions RobotKinematics(const SwimmerBody& body, int segments_N,
+                                             double amplitude_ratio, double periods,
+                                             double joint_amplitude_rad) {
+  kinematics::BodyShapeOptions o;
+  o.kind = kinematics::BodyKind::ROBOT_EQ32;
+  o.amplitude_ratio = amplitude_ratio;
+  o.periods = periods;
+  o.body_length_m = body.Length();
+  o.robot_elements = static_cast<int>(body.segments.size());
+  o.elements = o.robot_elements;
+  o.segments = segments_N;
+  o.joint_amplitude_rad = joint_amplitude_rad;
+  return o;
+}
+
+// ---------------------------------------------------------------------------
+// Kinematics
+
+JointKinematics JointKinematics::FromBodyShape(const kinematics::BodyShapeOptions& options,
+                                               double frequency_Hz, double start_time_s) {
+  if (!Positive(frequency_Hz))
+    throw Error("swimmer: frequency = " + FormatNumber(frequency_Hz) + " Hz must be > 0");
+  if (!std::isfinite(start_time_s) || start_time_s < 0)
+    throw Error("swimmer: start_time = " + FormatNumber(start_time_s) + " s must be >= 0");
+  auto shape = std::make_shared<const kinematics::BodyShape>(options);
+  JointKinematics k;
+  k.links_ = shape->links();
+  k.shape_ = shape;
+  k.frequency_ = frequency_Hz;
+  k.driven_.resize(static_cast<std::size_t>(k.links_ - 1));
+  for (int j = 0; j + 1 < k.links_; ++j) k.driven_[static_cast<std::size_t>(j)] = shape->joint_driven(j) ? 1 : 0;
+  const int n = k.links_;
+  k.f_ = [shape, frequency_Hz, start_time_s, n](double t, double* angle, double* rate) {
+    // τ = f (t − t_start): LinkAngles gives dθ/dτ, so dθ/dt = f dθ/dτ.
+    const bool started = t >= start_time_s;
+    shape->LinkAngles(started ? frequency_Hz * (t - start_time_s) : 0.0, angle, rate);
+    const double scale = started ? frequency_Hz : 0.0;
+    for (int m = 0; m < n; ++m) rate[m] *= scale;
+  };
+  return k;
+}
+
+JointKinematics JointKinematics::Custom(int links, Function f) {
+  if (links < 2) throw Error("swimmer: kinematics need at least 2 links (got " + std::to_string(links) + ")");
+  JointKinematics k;
+  k.links_ = links;
+  k.f_ = std::move(f);
+  k.driven_.assign(static_cast<std::size_t>(links - 1), 1);
+  return k;
+}
+
+JointKinematics JointKinematics::Frozen(std::vector<double> angles) {
+  const int n = static_cast<int>(angles.size());
+  JointKinematics k = Custom(n, [angles](double, double* a, double* r) {
+    for (std::size_t m = 0; m < angles.size(); ++m) {
+      a[m] = angles[m];
+      r[m] = 0.0;
+    }
+  });
+  k.driven_.assign(static_cast<std::size_t>(n - 1), 0);
+  return k;
+}
+
+bool SwimmerMotion::IsValid(std::string* error) const {
+  if (!IsFinite(initial_cm_m) || !IsFinite(initial_velocity_m_s) || !IsFinite(gravity_m_s2) ||
+      !std::isfinite(initial_yaw_rad) || !std::isfinite(initial_angular_momentum))
+    return ValidationFail(error, "swimmer: initial position, velocity, yaw, angular momentum and gravity must be finite");
+  return true;
+}
+
+// ---------------------------------------------------------------------------
+// ArticulatedSwimmer
+
+ArticulatedSwimmer::ArticulatedSwimmer(SwimmerBody body, JointKinematics kinematics,
+                                       SwimmerMotion motion, ContactParams params)
+    : body_(std::move(body)), kin_(std::move(kinematics)), motion_(motion), params_(params) {
+  std::string err;
+  if (!body_.IsValid(&err)) throw Error(err);
+  if (!motion_.IsValid(&err)) throw Error(body_.name + ": " + err);
+  if (kin_.links() != segment_count())
+    throw Error(body_.name + ": the kinematics have " + std::to_string(kin_.links()) +
+                " links but the body has " + std::to_string(segment_count()) + " segments");
+  if (!Positive(params_.k) || !std::isfinite(params_.gn) || params_.gn < 0 ||
+      !std::isfinite(params_.mu) || params_.mu < 0 || !std::isfinite(params_.x_t) || params_.x_t < 0)
+    throw Error(body_.name + ": contact parameters need k > 0 and G_n, mu, x_t >= 0 (got k = " +
+                FormatNumber(params_.k) + ", G_n = " + FormatNumber(params_.gn) +
+                ", mu = " + FormatNumber(params_.mu) + ")");
+  const auto n = static_cast<std::size_t>(segment_count());
+  for (const SwimmerSegment& s : body_.segments) {
+    shapes_.push_back(Shape::Box(0.5 * s.width_m, 0.5 * s.length_m, 0.5 * s.height_m));
+    own_inertia_.push_back(s.mass_kg * (s.length_m * s.length_m + s.width_m * s.width_m) / 12.0);
+    bound_radius_.push_back(0.5 * std::sqrt(s.length_m * s.length_m + s.width_m * s.width_m +
+                                            s.height_m * s.height_m));
+    mass_ += s.mass_kg;
+  }
+  for (ShapeFrame* f : {&now_, &mid_}) {
+    f->angle.assign(n, 0.0);
+    f->rate.assign(n, 0.0);
+    f->rx.assign(n, 0.0);
+    f->ry.assign(n, 0.0);
+    f->rvx.assign(n, 0.0);
+    f->rvy.assign(n, 0.0);
+  }
+  poses_.resize(n);
+  seg_velocity_.resize(n);
+  face_forces_.assign(6 * n, Vec3{});
+  segment_forces_.assign(n, Vec3{});
+  Vec3 v = motion_.initial_velocity_m_s;
+  if (!motion_.free_vertical) v.z = 0.0;
+  SetState(motion_.initial_cm_m, v, motion_.initial_yaw_rad, motion_.initial_angular_momentum, 0.0);
+}
+
+void ArticulatedSwimmer::EvaluateShape(double t, ShapeFrame* f) const {
+  const int n = segment_count();
+  kin_.Evaluate(t, f->angle.data(), f->rate.data());
+  // The chain from the head tip in the shape frame S: segment m runs from
+  // p_m to p_{m+1} = p_m − ℓ_m t̂_m, t̂ = (cos θ, sin θ); its centre is
+  // p_m − (ℓ_m/2) t̂_m and d t̂/dt = θ̇ n̂, n̂ = (−sin θ, cos θ).
+  double px = 0, py = 0, vx = 0, vy = 0, mx = 0, my = 0, mvx = 0, mvy = 0;
+  for (int m = 0; m < n; ++m) {
+    const double l = body_.segments[m].length_m, mm = body_.segments[m].mass_kg;
+    const double c = std::cos(f->angle[m]), s = std::sin(f->angle[m]), w = f->rate[m];
+    f->rx[m] = px - 0.5 * l * c;
+    f->ry[m] = py - 0.5 * l * s;
+    f->rvx[m] = vx + 0.5 * l * w * s;
+    f->rvy[m] = vy - 0.5 * l * w * c;
+    mx += mm * f->rx[m];
+    my += mm * f->ry[m];
+    mvx += mm * f->rvx[m];
+    mvy += mm * f->rvy[m];
+    px -= l * c;
+    py -= l * s;
+    vx += l * w * s;
+    vy -= l * w * c;
+  }
+  mx /= mass_;
+  my /= mass_;
+  mvx /= mass_;
+  mvy /= mass_;
+  // Relative to the shape's centre of mass: I(t) and S(t) (docs/dem-swimmer.md).
+  double inertia = 0, shape_mom = 0;
+  for (int m = 0; m < n; ++m) {
+    const double mm = body_.segments[m].mass_kg;
+    f->rx[m] -= mx;
+    f->ry[m] -= my;
+    f->rvx[m] -= mvx;
+    f->rvy[m] -= mvy;
+    inertia += mm * (f->rx[m] * f->rx[m] + f->ry[m] * f->ry[m]) + own_inertia_[m];
+    shape_mom += mm * (f->rx[m] * f->rvy[m] - f->ry[m] * f->rvx[m]) + own_inertia_[m] * f->rate[m];
+  }
+  f->inertia = inertia;
+  f->shape_mom = shape_mom;
+}
+
+void ArticulatedSwimmer::UpdateLab() {
+  inertia_ = now_.inertia;
+  shape_mom_ = now_.shape_mom;
+  omega_ = (ang_mom_ - shape_mom_) / inertia_;
+  const double cf = std::cos(yaw_), sf = std::sin(yaw_);
+  const double inf = std::numeric_limits<double>::infinity();
+  lo_ = {inf, inf, inf};
+  hi_ = {-inf, -inf, -inf};
+  for (int m = 0; m < segment_count(); ++m) {
+    const auto k = static_cast<std::size_t>(m);
+    const Vec3 rho{cf * now_.rx[k] - sf * now_.ry[k], sf * now_.rx[k] + cf * now_.ry[k], 0.0};
+    const Vec3 rho_dot{cf * now_.rvx[k] - sf * now_.rvy[k], sf * now_.rvx[k] + cf * now_.rvy[k], 0.0};
+    const double psi = yaw_ + now_.angle[k];
+    const double c = std::cos(psi), s = std::sin(psi);
+    Pose& p = poses_[k];
+    p.origin = cm_ + rho;
+    p.ey = {c, s, 0.0};
+    p.ez = {0.0, 0.0, 1.0};
+    p.ex = {s, -c, 0.0};  // ey × ez
+    seg_velocity_[k] = velocity_ + omega_ * ZCross(rho) + rho_dot;
+    const SwimmerSegment& g = body_.segments[k];
+    const double ax = std::abs(0.5 * g.length_m * c) + std::abs(0.5 * g.width_m * s);
+    const double ay = std::abs(0.5 * g.length_m * s) + std::abs(0.5 * g.width_m * c);
+    const double az = 0.5 * g.height_m;
+    lo_ = {std::min(lo_.x, p.origin.x - ax), std::min(lo_.y, p.origin.y - ay), std::min(lo_.z, p.origin.z - az)};
+    hi_ = {std::max(hi_.x, p.origin.x + ax), std::max(hi_.y, p.origin.y + ay), std::max(hi_.z, p.origin.z + az)};
+  }
+}
+
+void ArticulatedSwimmer::SetState(Vec3 cm, Vec3 velocity, double yaw_rad, double angular_momentum,
+                                  double time_s) {
+  cm_ = cm;
+  velocity_ = velocity;
+  yaw_ = yaw_rad;
+  ang_mom_ = angular_momentum;
+  time_ = time_s;
+  pending_kick_ = false;
+  EvaluateShape(time_, &now_);
+  UpdateLab();
+}
+
+Vec3 ArticulatedSwimmer::PointVelocity(int m, Vec3 p) const {
+  const auto k = static_cast<std::size_t>(m);
+  Vec3 r = p - poses_.at(k).origin;
+  r.z = 0.0;
+  return seg_velocity_[k] + (omega_ + now_.rate[k]) * ZCross(r);
+}
+
+double ArticulatedSwimmer::Distance(Vec3 p, int* segment, Vec3* normal, int* face) const {
+  double best = std::numeric_limits<double>::infinity();
+  int best_m = -1, best_face = 0;
+  Vec3 best_n;
+  for (int m = 0; m < segment_count(); ++m) {
+    const auto k = static_cast<std::size_t>(m);
+    // Lower bound: the box lies inside the ball of its half diagonal.
+    if (Norm(p - poses_[k].origin) - bound_radius_[k] >= best) continue;
+    Vec3 nb;
+    int f = 0;
+    const double d = SignedDistance(shapes_[k], poses_[k].ToBody(p), &nb, &f);
+    if (d < best) {
+      best = d;
+      best_m = m;
+      best_face = f;
+      best_n = nb;
+    }
+  }
+  if (segment) *segment = best_m;
+  if (normal) *normal = poses_.at(static_cast<std::size_t>(best_m)).DirToLab(best_n);
+  if (face) *face = best_face;
+  return best;
+}
+
+void ArticulatedSwimmer::Bounds(Vec3* lo, Vec3* hi) const {
+  *lo = lo_;
+  *hi = hi_;
+}
+
+bool ArticulatedSwimmer::Query(Vec3 centre, double radius, SurfaceContact* out) const {
+  // The nearest segment within `radius` (the union of the boxes).
+  double best = radius;
+  int best_m = -1, best_face = 0;
+  Vec3 best_n;
+  for (int m = 0; m < segment_count(); ++m) {
+    const auto k = static_cast<std::size_t>(m);
+    if (Norm(centre - poses_[k].origin) - bound_radius_[k] >= best) continue;
+    Vec3 nb;
+    int f = 0;
+    const double d = SignedDistance(shapes_[k], poses_[k].ToBody(centre), &nb, &f);
+    if (d < best) {
+      best = d;
+      best_m = m;
+      best_face = f;
+      best_n = nb;
+    }
+  }
+  if (best_m < 0) return false;
+  out->normal = poses_[static_cast<std::size_t>(best_m)].DirToLab(best_n);
+  out->overlap_m = radius - best;
+  out->point = centre - best * out->normal;
+  out->surface_velocity = PointVelocity(best_m, out->point);
+  out->face = 6 * best_m + best_face;
+  return true;
+}
+
+void ArticulatedSwimmer::ReceiveContact(const SurfaceContact& c, Vec3 f) {
+  const Vec3 r = c.point - cm_;
+  pending_torque_ += r.x * f.y - r.y * f.x;
+}
+
+void ArticulatedSwimmer::ReceiveForces(const std::vector<Vec3>& force_per_face_N, long contacts) {
+  if (force_per_face_N.size() != face_forces_.size())
+    throw Error(body_.name + ": expected " + std::to_string(face_forces_.size()) + " face forces, got " +
+                std::to_string(force_per_face_N.size()));
+  face_forces_ = force_per_face_N;
+  total_force_ = Vec3{};
+  for (std::size_t m = 0; m < segment_forces_.size(); ++m) {
+    Vec3 s;
+    for (std::size_t f = 0; f < 6; ++f) s += face_forces_[6 * m + f];
+    segment_forces_[m] = s;
+  }
+  for (const Vec3& f : face_forces_) total_force_ += f;
+  torque_z_ = pending_torque_;
+  pending_torque_ = 0.0;
+  contacts_ = contacts;
+  if (pending_kick_) {
+    // Velocity Verlet, closing half kick with the new force and torque.
+    Vec3 a = (1.0 / mass_) * total_force_ + motion_.gravity_m_s2;
+    if (!motion_.free_vertical) a.z = 0.0;
+    velocity_ += (0.5 * pending_dt_) * a;
+    ang_mom_ += 0.5 * pending_dt_ * torque_z_;
+    pending_kick_ = false;
+    UpdateLab();
+  }
+}
+
+void ArticulatedSwimmer::AdvanceTo(double time_s) {
+  const double dt = time_s - time_;
+  // Velocity Verlet: half kick with the last force and torque ...
+  Vec3 a = (1.0 / mass_) * total_force_ + motion_.gravity_m_s2;
+  if (!motion_.free_vertical) a.z = 0.0;
+  velocity_ += (0.5 * dt) * a;
+  ang_mom_ += 0.5 * dt * torque_z_;
+  // ... and drift: X with V(t + dt/2); φ by the midpoint rule on
+  // dφ/dt = (L − S(t))/I(t) with L(t + dt/2) (exact for the rigid part).
+  cm_ += dt * velocity_;
+  EvaluateShape(time_ + 0.5 * dt, &mid_);
+  yaw_ += dt * (ang_mom_ - mid_.shape_mom) / mid_.inertia;
+  time_ = time_s;
+  EvaluateShape(time_, &now_);
+  UpdateLab();
+  pending_kick_ = true;
+  pending_dt_ = dt;
+}
+
+}  // namespace grft::dem
