@@ -16,6 +16,7 @@
 
 #include "dem_test_util.hpp"
 #include "grft/core/error.hpp"
+#include "grft/dem/intruder.hpp"
 #include "grft/dem/medium.hpp"
 #include "grft/dem/swimmer.hpp"
 #include "grft/dem/system.hpp"
@@ -501,6 +502,83 @@ TEST(DemSwimmerBody, RigidChainSpinsAsTorqueOverInertia) {
   EXPECT_NEAR(s.yaw(), 0.5 * F * L / I * t * t, 1e-12 * 0.5 * F * L / I * t * t);
   EXPECT_NEAR(Norm(s.cm()), 0.0, 1e-16);
   EXPECT_GT(s.yaw(), 0.05);  // it turned: the couple followed the body: the couple followed the body
+}
+
+// A locked two-segment chain is the box it tiles: against the existing FREE
+// RigidIntruder (intruder.hpp) on a head-on collision with rows of grains
+// along its axis (no torque), the body and the grains follow the same
+// trajectories to round-off.
+TEST(DemSwimmerBody, LockedChainBehavesAsTheFreeRigidIntruder) {
+  const Medium med = LoadMedium(MediumPath("glass-3mm"));
+  Scene sc = OneSpeciesScene(med);
+  const double r = sc.species[0].radius_m, l = 0.02, w = 0.012, h = 0.01, M = 0.004;
+  SwimmerBody body;
+  body.name = "locked";
+  body.segments = {{l, w, h, 0.5 * M}, {l, w, h, 0.5 * M}};
+  SwimmerMotion sm;
+  sm.gravity_m_s2 = {0, 0, 0};
+  sm.initial_velocity_m_s = {0.05, 0, 0};
+  auto chain = std::make_shared<ArticulatedSwimmer>(body, JointKinematics::Frozen({0.0, 0.0}), sm,
+                                                    med.ParticleBody());
+  Motion mo;
+  mo.kind = Motion::Kind::FREE;
+  mo.mass_kg = M;
+  mo.gravity_m_s2 = {0, 0, 0};
+  mo.initial_velocity_m_s = {0.05, 0, 0};
+  Pose pose;  // body y (the rod's axis) along lab x, as the chain's tangent at yaw 0
+  pose.ex = {0, -1, 0};
+  pose.ey = {1, 0, 0};
+  pose.ez = {0, 0, 1};
+  auto box = std::make_shared<RigidIntruder>(Shape::Box(0.5 * w, l, 0.5 * h), pose, mo, med.ParticleBody(), "box");
+  Particles p;
+  for (int k = 0; k < 3; ++k) {
+    p.Add({l + 1.05 * r + 2.2 * r * k, 0, 0}, {-0.3, 0, 0}, 0);   // ahead of the head cap
+    p.Add({-l - 1.2 * r - 2.2 * r * k, 0, 0}, {0.1, 0, 0}, 0);    // behind the tail cap
+  }
+  EngineOptions eo;
+  eo.dt_s = ChooseTimeStep(sc, 1.0, 20);
+  Simulation a(sc, p, eo), b(sc, p, eo);
+  a.AddIntruder(chain);
+  b.AddIntruder(box);
+  a.RecomputeForces();
+  b.RecomputeForces();
+  double largest = 0;
+  for (int s = 0; s < 20; ++s) {
+    a.Advance(100);
+    b.Advance(100);
+    EXPECT_NEAR(chain->velocity().x, box->velocity().x, 1e-13);
+    EXPECT_NEAR(chain->cm().x, box->pose().origin.x, 1e-15);
+    for (std::size_t i = 0; i < p.size(); ++i)
+      EXPECT_NEAR(Norm(a.particles().v[i] - b.particles().v[i]), 0.0, 1e-12);
+    largest = std::max(largest, std::abs(chain->total_force().x));
+  }
+  EXPECT_GT(largest, 0.01);  // N: the grains did hit the caps
+  EXPECT_NE(chain->velocity().x, 0.05);
+  EXPECT_EQ(chain->yaw(), 0.0);
+}
+
+TEST(DemSwimmerBody, InsertionRemovesTheOverlappingGrains) {
+  const SwimmerBody body = SandfishUniform();
+  ArticulatedSwimmer s(body, JointKinematics::FromBodyShape(SandfishKinematics(body, 0.22, 1.0), 4),
+                       AtRest(), SomeContact());
+  std::vector<Species> sp{{0.0015, 1e-5}};
+  Particles p;
+  long inside = 0;
+  for (int i = -30; i <= 30; ++i)
+    for (int j = -10; j <= 10; ++j) {
+      const Vec3 x{0.0025 * i, 0.0025 * j, 0.0};
+      p.Add(x, {}, 0);
+      if (s.Distance(x, nullptr, nullptr, nullptr) < 0.0015 + 1e-4) ++inside;
+    }
+  const std::size_t before = p.size();
+  EXPECT_GT(inside, 50);
+  EXPECT_EQ(RemoveOverlappingParticles(s, 1e-4, &p, sp), inside);
+  EXPECT_EQ(p.size(), before - static_cast<std::size_t>(inside));
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    int m = -1;
+    EXPECT_GE(s.Distance(p.x[i], &m, nullptr, nullptr), 0.0015 + 1e-4);
+    EXPECT_GE(m, 0);
+  }
 }
 
 // ---------------------------------------------------------------------------

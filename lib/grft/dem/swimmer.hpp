@@ -258,4 +258,11 @@ class ArticulatedSwimmer : public Intruder {
   double pending_dt_ = 0;
 };
 
+/// Removes the particles whose spheres overlap the swimmer at its current
+/// pose (distance < radius + margin), returning how many were removed: the
+/// swimmer's counterpart of RemoveOverlappingParticles (intruder.hpp), for
+/// inserting it into a settled bed.
+long RemoveOverlappingParticles(const ArticulatedSwimmer& body, double margin_m,
+                                Particles* particles, const std::vector<Species>& species);
+
 }  // namespace grft::dem
