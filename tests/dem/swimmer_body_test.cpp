@@ -8,6 +8,8 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <memory>
 #include <numbers>
 #include <vector>
@@ -16,6 +18,7 @@
 
 #include "dem_test_util.hpp"
 #include "grft/core/error.hpp"
+#include "grft/core/toml_util.hpp"
 #include "grft/dem/intruder.hpp"
 #include "grft/dem/medium.hpp"
 #include "grft/dem/swimmer.hpp"
@@ -140,6 +143,85 @@ TEST(DemSwimmerBody, BadBodiesAreRefused) {
   EXPECT_THROW(ArticulatedSwimmer(b, k, AtRest(), SomeContact()), Error);
   EXPECT_THROW(ArticulatedSwimmer(SandfishTapered(), k, AtRest(), SomeContact()), Error);  // 50 vs 60
   EXPECT_THROW(JointKinematics::FromBodyShape(SandfishKinematics(SandfishUniform(), 0.2, 1), 0), Error);
+}
+
+// A body from a TOML table: lists with one entry per segment or one for
+// all, the presets by name, and the one-line errors naming file, line and key.
+TEST(DemSwimmerBody, BodiesReadFromTomlTables) {
+  auto read = [](const std::string& text) {
+    const TomlDoc doc = TomlDoc::FromString(text, "body.toml");
+    SwimmerBody b = SwimmerBodyFromToml(doc, "body");
+    doc.RefuseUnknownKeys();
+    return b;
+  };
+  const SwimmerBody c = read(
+      "[body]\nname = \"three\"\nlength_m = [0.01, 0.02, 0.03]\nwidth_m = [0.016]\n"
+      "height_m = [0.01, 0.011, 0.012]\nmass_kg = [0.001]\n");
+  EXPECT_EQ(c.name, "three");
+  ASSERT_EQ(c.segments.size(), 3u);
+  EXPECT_EQ(c.segments[1].length_m, 0.02);
+  EXPECT_EQ(c.segments[2].width_m, 0.016);
+  EXPECT_EQ(c.segments[2].height_m, 0.012);
+  EXPECT_EQ(c.segments[0].mass_kg, 0.001);
+  // The uniform sandfish written as a table is the preset.
+  char mass[40];
+  std::snprintf(mass, sizeof mass, "%.17g", 0.016 / 60);
+  const SwimmerBody u = read(
+      "[body]\nsegments = 60\nlength_m = [0.002]\nwidth_m = [0.016]\nheight_m = [0.016]\n"
+      "mass_kg = [" + std::string(mass) + "]\n");
+  const SwimmerBody p = SandfishUniform();
+  ASSERT_EQ(u.segments.size(), 60u);
+  for (int m = 0; m < 60; ++m) {
+    EXPECT_NEAR(u.segments[m].length_m, p.segments[m].length_m, 1e-18);
+    EXPECT_NEAR(u.segments[m].mass_kg, p.segments[m].mass_kg, 1e-15 * p.segments[m].mass_kg);
+  }
+  const SwimmerBody t = read("[body]\npreset = \"sandfish-tapered\"\n");
+  EXPECT_EQ(t.name, "sandfish-tapered");
+  EXPECT_EQ(t.segments.size(), 50u);
+  EXPECT_EQ(t.segments[3].width_m, SandfishTapered().segments[3].width_m);
+  EXPECT_EQ(read("[body]\npreset = \"robot\"\nname = \"r\"\n").segments.size(), 49u);
+  auto error_of = [&](const std::string& text) {
+    try {
+      read(text);
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string lists = "width_m = [0.016]\nheight_m = [0.016]\nmass_kg = [0.001]\n";
+  std::string e = error_of("[body]\nlength_m = [0.01, 0.02, 0.03]\nwidth_m = [0.01, 0.02]\nheight_m = [0.016]\nmass_kg = [0.001]\n");
+  EXPECT_NE(e.find("body.toml:3"), std::string::npos) << e;  // the line of width_m
+  EXPECT_NE(e.find("width_m"), std::string::npos) << e;
+  EXPECT_NE(e.find("has 2 entries"), std::string::npos) << e;
+  e = error_of("[body]\nlength_m = [0.01]\n" + lists);
+  EXPECT_NE(e.find("at least 2 segments"), std::string::npos) << e;
+  e = error_of("[body]\nlength_m = [0.01, -0.02]\n" + lists);
+  EXPECT_NE(e.find("length_m"), std::string::npos) << e;
+  EXPECT_NE(e.find("-0.02"), std::string::npos) << e;
+  e = error_of("[body]\npreset = \"robot\"\nlength_m = [0.01, 0.02]\n");
+  EXPECT_NE(e.find("takes no segment lists"), std::string::npos) << e;
+  e = error_of("[body]\npreset = \"lizard\"\n");
+  EXPECT_NE(e.find("sandfish-uniform"), std::string::npos) << e;  // the allowed names
+  e = error_of("[body]\nlenght_m = [0.01, 0.02]\n" + lists);
+  EXPECT_NE(e.find("lenght_m"), std::string::npos) << e;  // the misspelling hint
+  // A file: unknown keys are refused before reading, with a suggestion.
+  const auto path = std::filesystem::temp_directory_path() / "grft-swimmer-body-test.toml";
+  {
+    std::ofstream f(path);
+    f << "[body]\nlength_m = [0.01, 0.02]\n" << lists << "colour = \"red\"\n";
+  }
+  try {
+    LoadSwimmerBody(path);
+    ADD_FAILURE() << "an unknown key was accepted";
+  } catch (const Error& ex) {
+    EXPECT_NE(std::string(ex.what()).find("unknown key 'body.colour'"), std::string::npos) << ex.what();
+  }
+  {
+    std::ofstream f(path);
+    f << "[body]\nlength_m = [0.01, 0.02]\n" << lists;
+  }
+  EXPECT_EQ(LoadSwimmerBody(path).segments.size(), 2u);
+  std::filesystem::remove(path);
 }
 
 // ---------------------------------------------------------------------------

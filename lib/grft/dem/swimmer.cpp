@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include "grft/core/error.hpp"
+#include "grft/dem/schema_util.hpp"
 
 namespace grft::dem {
 
@@ -119,6 +121,61 @@ kinematics::BodyShapeOptions RobotKinematics(const SwimmerBody& body, int segmen
   o.segments = segments_N;
   o.joint_amplitude_rad = joint_amplitude_rad;
   return o;
+}
+
+SwimmerBody SwimmerBodyFromToml(const TomlDoc& doc, std::string_view section) {
+  SwimmerBodyTable t;
+  schema_util::DeclareKeys(doc, section, t);
+  schema::ReadToml(doc, section, t);
+  const std::pair<const char*, std::vector<double>*> lists[] = {
+      {"length_m", &t.length_m}, {"width_m", &t.width_m}, {"height_m", &t.height_m}, {"mass_kg", &t.mass_kg}};
+  auto key = [&](const char* k) { return schema::Join(section, k); };
+  SwimmerBody body;
+  if (t.preset != SwimmerPreset::CUSTOM) {
+    if (doc.Has(key("segments")))
+      throw Error(doc.Where(key("segments")) + ": preset '" + std::string(EnumName(t.preset)) +
+                  "' has its own segments (use preset = \"custom\")");
+    for (const auto& [k, v] : lists)
+      if (doc.Has(key(k)))
+        throw Error(doc.Where(key(k)) + ": preset '" + std::string(EnumName(t.preset)) +
+                    "' takes no segment lists (use preset = \"custom\")");
+    switch (t.preset) {
+      case SwimmerPreset::SANDFISH_TAPERED: body = SandfishTapered(); break;
+      case SwimmerPreset::SANDFISH_UNIFORM: body = SandfishUniform(); break;
+      case SwimmerPreset::ROBOT: body = RobotBody(); break;
+      case SwimmerPreset::CUSTOM: break;
+    }
+  } else {
+    std::size_t n = static_cast<std::size_t>(t.segments);
+    for (const auto& [k, v] : lists) {
+      if (v->empty())
+        throw Error(doc.Where(key(k)) + ": missing; a custom body needs length_m, width_m, height_m "
+                                        "and mass_kg (one entry per segment, or one for all)" +
+                    doc.MisspellingHint(key(k)));
+      if (t.segments == 0) n = std::max(n, v->size());
+    }
+    const std::string what = t.segments > 0 ? "segments = " + std::to_string(n) : std::to_string(n) + ", the longest list";
+    for (const auto& [k, v] : lists)
+      if (v->size() != n && v->size() != 1)
+        throw Error(doc.Where(key(k)) + ": has " + std::to_string(v->size()) + " entries; give one per segment (" +
+                    what + ") or one for all");
+    body.name = "swimmer";
+    for (std::size_t m = 0; m < n; ++m) {
+      auto at = [m](const std::vector<double>& v) { return v.size() == 1 ? v[0] : v[m]; };
+      body.segments.push_back({at(t.length_m), at(t.width_m), at(t.height_m), at(t.mass_kg)});
+    }
+  }
+  if (!t.name.empty()) body.name = t.name;
+  std::string err;
+  if (!body.IsValid(&err)) throw Error(doc.Where(section) + ": " + err);
+  return body;
+}
+
+SwimmerBody LoadSwimmerBody(const std::filesystem::path& path) {
+  const TomlDoc doc = TomlDoc::FromFile(path);
+  schema_util::DeclareKeys(doc, "body", SwimmerBodyTable{});
+  doc.RefuseUnknownKeys();  // before reading: a misspelled key is named as such
+  return SwimmerBodyFromToml(doc, "body");
 }
 
 // ---------------------------------------------------------------------------

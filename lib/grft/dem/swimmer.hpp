@@ -47,12 +47,16 @@
 // new time.
 #pragma once
 
+#include <filesystem>
 #include <functional>
 #include <limits>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "grft/core/enum_table.hpp"
+#include "grft/core/schema.hpp"
+#include "grft/core/toml_util.hpp"
 #include "grft/core/units.hpp"
 #include "grft/dem/contact.hpp"
 #include "grft/dem/intruder.hpp"
@@ -82,6 +86,52 @@ struct SwimmerBody {
   double Length() const;  ///< Σ ℓ_m
   double Mass() const;    ///< Σ m_m
 };
+
+/// The body presets by name, for files (SwimmerBodyTable).
+enum class SwimmerPreset { CUSTOM, SANDFISH_TAPERED, SANDFISH_UNIFORM, ROBOT };
+inline constexpr EnumTable<SwimmerPreset, 4> kSwimmerPresetNames{
+    {{{SwimmerPreset::CUSTOM, "custom"},
+      {SwimmerPreset::SANDFISH_TAPERED, "sandfish-tapered"},
+      {SwimmerPreset::SANDFISH_UNIFORM, "sandfish-uniform"},
+      {SwimmerPreset::ROBOT, "robot"}}}};
+constexpr const auto& EnumNames(SwimmerPreset) { return kSwimmerPresetNames; }
+
+/// A body as a TOML table: a preset by name, or (preset = "custom", the
+/// default) one list per quantity, from the head to the tail, each with one
+/// entry per segment or a single entry for all of them:
+///   [body]
+///   name = "my-body"
+///   segments = 3            # optional when a list has one entry per segment
+///   length_m = [0.01, 0.01, 0.012]
+///   width_m = [0.016]
+///   height_m = [0.016]
+///   mass_kg = [0.001, 0.0012, 0.0009]
+struct SwimmerBodyTable {
+  SwimmerPreset preset = SwimmerPreset::CUSTOM;
+  std::string name;
+  int segments = 0;  ///< 0: the length of the longest list
+  std::vector<double> length_m, width_m, height_m, mass_kg;
+  template <class Archive>
+  void Describe(Archive& a) {
+    using schema::Doc;
+    a.Visit("preset", preset, Doc("a preset body, or custom: the lists below"));
+    a.Visit("name", name, Doc("the body's name (default: the preset's, or swimmer)"));
+    a.Visit("segments", segments,
+            Doc("custom: number of segments (0: the longest list's length)").Range(0, 100000));
+    a.Visit("length_m", length_m, Doc("segment lengths, head to tail [m]").Range(1e-9, 100.0));
+    a.Visit("width_m", width_m, Doc("segment widths [m]").Range(1e-9, 100.0));
+    a.Visit("height_m", height_m, Doc("segment heights [m]").Range(1e-9, 100.0));
+    a.Visit("mass_kg", mass_kg, Doc("segment masses [kg]").Range(1e-15, 1e6));
+  }
+};
+
+/// The body of table `section` of `doc` (keys declared; the caller refuses
+/// unknown keys once the whole file is read). Throws grft::Error naming the
+/// file, line and key for lists of unequal lengths, a preset given lists,
+/// fewer than 2 segments or a value out of range.
+SwimmerBody SwimmerBodyFromToml(const TomlDoc& doc, std::string_view section);
+/// A file holding one [body] table and nothing else.
+SwimmerBody LoadSwimmerBody(const std::filesystem::path& path);
 
 /// Table 5 / Sec. 3.3: the simulated sandfish's length (12 cm), mass (16 g)
 /// and maximum width = height b (1.6 cm).
