@@ -230,11 +230,10 @@ TEST(DemSwimmerBody, BodiesReadFromTomlTables) {
 // The segment poses against BodyShape::Evaluate, which builds the chain in
 // its frame B (origin: the link centroid, = the centre of mass for equal
 // segments; x axis: the mean link angle, frame_angle from the wave axis).
-TEST(DemSwimmerBody, SegmentPosesReproduceBodyShape) {
-  const SwimmerBody body = SandfishUniform();
-  const kinematics::BodyShapeOptions opt = SandfishKinematics(body, 0.22, 1.0);
+void CheckPosesAgainstBodyShape(const SwimmerBody& body, const kinematics::BodyShapeOptions& opt, double f) {
   const kinematics::BodyShape shape(opt);
-  const double f = 4.0;
+  const int n = static_cast<int>(body.segments.size());
+  ASSERT_EQ(shape.links(), n);
   ArticulatedSwimmer s(body, JointKinematics::FromBodyShape(opt, f), AtRest(), SomeContact());
   kinematics::ShapeState st;
   shape.Prepare(&st);
@@ -244,7 +243,7 @@ TEST(DemSwimmerBody, SegmentPosesReproduceBodyShape) {
     s.SetState(cm, {}, yaw, 0.0, tau / f);
     shape.Evaluate(tau, &st);
     const double cf = std::cos(yaw), sf = std::sin(yaw);
-    for (int m = 0; m < 60; ++m) {
+    for (int m = 0; m < n; ++m) {
       // Link angle in the wave's frame: B's angle plus B's orientation.
       EXPECT_NEAR(s.segment_yaw(m) - yaw, st.link_angle[m] + st.frame_angle, 1e-13);
       // Centre: midpoint of joints m and m + 1, rotated from B into the wave frame.
@@ -259,6 +258,15 @@ TEST(DemSwimmerBody, SegmentPosesReproduceBodyShape) {
       EXPECT_NEAR(s.segment_pose(m).ey.x, std::cos(s.segment_yaw(m)), 1e-15);
     }
   }
+}
+
+TEST(DemSwimmerBody, SegmentPosesReproduceBodyShape) {
+  const SwimmerBody sandfish = SandfishUniform();
+  CheckPosesAgainstBodyShape(sandfish, SandfishKinematics(sandfish, 0.22, 1.0), 4.0);
+  // The robot: Eq. 32, N = 7 (six driven actuators) and N = 17, 0.5 Hz.
+  const SwimmerBody robot = RobotBody();
+  CheckPosesAgainstBodyShape(robot, RobotKinematics(robot, 7, 0.2, 1.0), 0.5);
+  CheckPosesAgainstBodyShape(robot, RobotKinematics(robot, 17, 0.3, 1.5), 0.5);
 }
 
 // Velocity of a material point of a moving, shape-changing, rotating body
