@@ -684,8 +684,9 @@ struct TinyBed {
   std::shared_ptr<ArticulatedSwimmer> body;
 };
 
-TinyBed MakeTinyBed() {
-  const Medium med = LoadMedium(MediumPath("glass-3mm"));
+TinyBed MakeTinyBed(bool frictionless = false) {
+  Medium med = LoadMedium(MediumPath("glass-3mm"));
+  if (frictionless) med.mu_pp = med.mu_body = 0.0;
   TinyBed b{OneSpeciesScene(med), {}, nullptr};
   SwimmerBody body;
   body.name = "tiny";
@@ -758,6 +759,77 @@ TEST(DemSwimmerBody, TinyBedKeepsNewtonsThirdLawAndStaysFinite) {
   for (int l : loaded) segments_loaded += l;
   EXPECT_EQ(segments_loaded, 6);  // every segment was touched: forces are reported per segment
   EXPECT_LT(Norm(b.body->cm()), 0.01);  // m: the body stayed where it was, give or take
+}
+
+// Without friction every force between grains, and between a grain and the
+// body, acts along the line through the grain's centre and the contact
+// point, so the total angular momentum about the vertical (grains' r × m v,
+// the body's M X × V + L) is conserved to round-off; this checks the torque
+// the engine hands over (Intruder::ReceiveContact) and the contact points.
+TEST(DemSwimmerBody, TinyFrictionlessBedConservesAngularMomentum) {
+  TinyBed b = MakeTinyBed(/*frictionless=*/true);
+  EngineOptions eo;
+  eo.max_impact_speed_m_s = 1.0;
+  eo.dt_s = ChooseTimeStep(b.scene, 1.0, 20);
+  Simulation sim(b.scene, b.grains, eo);
+  sim.AddIntruder(b.body);
+  sim.RecomputeForces();
+  const double mg = b.scene.species[0].mass_kg, M = b.body->mass();
+  auto lz = [&](double* scale) {
+    double l = 0;
+    *scale = 0;
+    for (std::size_t i = 0; i < sim.particles().size(); ++i) {
+      const Vec3 x = sim.particles().x[i], v = sim.particles().v[i];
+      l += mg * (x.x * v.y - x.y * v.x);
+      *scale += mg * std::abs(x.x * v.y - x.y * v.x);
+    }
+    const Vec3 X = b.body->cm(), V = b.body->velocity();
+    return l + M * (X.x * V.y - X.y * V.x) + b.body->angular_momentum();
+  };
+  double scale;
+  const double l0 = lz(&scale);
+  double worst = 0, body_change = 0;
+  const double lb0 = b.body->angular_momentum();
+  for (int s = 0; s < 400; ++s) {
+    sim.Advance(1);
+    double sc;
+    worst = std::max(worst, std::abs(lz(&sc) - l0));
+    scale = std::max(scale, sc);
+    body_change = std::max(body_change, std::abs(b.body->angular_momentum() - lb0));
+  }
+  std::printf("frictionless bed: |dL_z| %g, body's L changed by up to %g, grain scale %g\n", worst, body_change, scale);
+  EXPECT_GT(body_change, 1e-9);  // kg m²/s: the grains did torque the body
+  EXPECT_LT(worst, 1e-12 * scale);
+}
+
+// A swimmer joining a simulation that is not at t = 0 (a restored bed)
+// starts its clock there: the same run shifted in time gives the same bits.
+TEST(DemSwimmerBody, TheBodysClockStartsWhereTheSimulationIs) {
+  Vec3 cm[2];
+  for (int shifted = 0; shifted < 2; ++shifted) {
+    TinyBed b = MakeTinyBed();
+    EngineOptions eo;
+    eo.max_impact_speed_m_s = 1.0;
+    eo.dt_s = ChooseTimeStep(b.scene, 1.0, 20);
+    Simulation sim(b.scene, b.grains, eo);
+    const long start = shifted ? 1000 : 0;
+    if (shifted) sim.Restore(b.grains, start, 0, b.grains.x);
+    SwimmerMotion mo;
+    mo.free_vertical = true;
+    mo.gravity_m_s2 = {0, 0, 0};
+    mo.initial_time_s = sim.time();
+    const double t0 = sim.time();
+    // The tiny bed's gait, started at t0 (held at τ = 0 before).
+    auto body = std::make_shared<ArticulatedSwimmer>(
+        b.body->body(), JointKinematics::FromBodyShape(SandfishKinematics(b.body->body(), 0.25, 1.0), 10.0, t0),
+        mo, b.body->Params());
+    sim.AddIntruder(body);
+    sim.RecomputeForces();
+    sim.Advance(100);
+    cm[shifted] = body->cm();
+    EXPECT_LT(Norm(body->velocity()), 1.0);  // m/s: no jump over the gap
+  }
+  EXPECT_NEAR(Norm(cm[0] - cm[1]), 0.0, 1e-12);
 }
 
 TEST(DemSwimmerBody, TinyBedGivesTheSameBitsOnOneAndTwoThreads) {

@@ -228,8 +228,9 @@ JointKinematics JointKinematics::Frozen(std::vector<double> angles) {
 
 bool SwimmerMotion::IsValid(std::string* error) const {
   if (!IsFinite(initial_cm_m) || !IsFinite(initial_velocity_m_s) || !IsFinite(gravity_m_s2) ||
-      !std::isfinite(initial_yaw_rad) || !std::isfinite(initial_angular_momentum))
-    return ValidationFail(error, "swimmer: initial position, velocity, yaw, angular momentum and gravity must be finite");
+      !std::isfinite(initial_yaw_rad) || !std::isfinite(initial_angular_momentum) ||
+      !std::isfinite(initial_time_s))
+    return ValidationFail(error, "swimmer: initial position, velocity, yaw, angular momentum, time and gravity must be finite");
   return true;
 }
 
@@ -272,7 +273,8 @@ ArticulatedSwimmer::ArticulatedSwimmer(SwimmerBody body, JointKinematics kinemat
   segment_forces_.assign(n, Vec3{});
   Vec3 v = motion_.initial_velocity_m_s;
   if (!motion_.free_vertical) v.z = 0.0;
-  SetState(motion_.initial_cm_m, v, motion_.initial_yaw_rad, motion_.initial_angular_momentum, 0.0);
+  SetState(motion_.initial_cm_m, v, motion_.initial_yaw_rad, motion_.initial_angular_momentum,
+           motion_.initial_time_s);
 }
 
 void ArticulatedSwimmer::EvaluateShape(double t, ShapeFrame* f) const {

@@ -207,6 +207,10 @@ struct SwimmerMotion {
   double initial_yaw_rad = 0; ///< yaw φ of the shape frame (its x axis: the wave's axis, head forward)
   Vec3 initial_velocity_m_s;  ///< of the centre of mass (z ignored unless free_vertical)
   double initial_angular_momentum = 0;  ///< L about the centre of mass [kg m²/s]
+  /// The body's clock at construction: the time of the Simulation it joins
+  /// (Simulation::time(); a restored bed is not at t = 0, and the first
+  /// AdvanceTo would otherwise integrate over the whole gap in one step).
+  double initial_time_s = 0;
   bool free_vertical = false;  ///< false: z held (the vertical force is taken by the constraint)
   Vec3 gravity_m_s2{0, 0, -kStandardGravity};  ///< acts on the free translations
   bool IsValid(std::string* error) const;
