@@ -515,6 +515,53 @@ TEST(DemSwimmerBody, ThreeLinkCatTurnsByTheIntegralOfTheConservationLaw) {
   EXPECT_NEAR(q.ang_mom, 0.0, 1e-13 * q.scale);
 }
 
+// Inverse dynamics in vacuum: the Newton–Euler recursion from the head ends
+// at the tail with nothing left over (the rigid motion obeys the same laws),
+// and the actuators' work equals the change of the segments' kinetic energy
+// (trapezoidal rule on the power: second order in dt).
+TEST(DemSwimmerBody, ActuatorWorkInVacuumEqualsTheChangeOfKineticEnergy) {
+  const SwimmerBody body = SandfishTapered();
+  const double f = 4.0, period = 1 / f;
+  const JointKinematics kin = JointKinematics::FromBodyShape(SandfishKinematics(body, 0.3, 1.0), f);
+  auto run = [&](int steps, double* rel_error, double* work) {
+    ArticulatedSwimmer s(body, kin, AtRest(), SomeContact());
+    const double dt = 0.25 * period / steps;
+    SwimmerJointLoads loads;
+    auto power = [&] {
+      s.JointLoads(&loads);
+      double p = 0, jmax = 0, tmax = 0;
+      for (std::size_t j = 0; j < loads.power.size(); ++j) {
+        p += loads.power[j];
+        jmax = std::max(jmax, Norm(loads.force[j]));
+        tmax = std::max(tmax, std::abs(loads.torque[j]));
+      }
+      EXPECT_GT(tmax, 0.0);
+      EXPECT_LT(Norm(loads.tail_force_residual), 1e-7 * jmax);
+      EXPECT_LT(std::abs(loads.tail_torque_residual), 1e-7 * tmax);
+      return p;
+    };
+    const double ke0 = s.KineticEnergy();
+    double w = 0, p_prev = power();
+    for (int k = 1; k <= steps; ++k) {
+      StepInVacuum(&s, k * dt);
+      const double p = power();
+      w += 0.5 * dt * (p_prev + p);
+      p_prev = p;
+    }
+    const double dke = s.KineticEnergy() - ke0;
+    *work = w;
+    *rel_error = std::abs(w - dke) / std::abs(dke);
+  };
+  double e1, e2, w1, w2;
+  run(200, &e1, &w1);
+  run(400, &e2, &w2);
+  std::printf("actuator work over a quarter cycle %g J: |W - dKE|/dKE %g (200 steps), %g (400)\n", w1, e1, e2);
+  EXPECT_GT(std::abs(w1), 1e-7);  // J
+  EXPECT_LT(e1, 1e-3);
+  EXPECT_GT(e1 / e2, 3.5);
+  EXPECT_LT(e1 / e2, 4.5);
+}
+
 // ---------------------------------------------------------------------------
 // A rigid chain (joints frozen) under a constant load: velocity Verlet is
 // exact for constant acceleration, so X = ½ (F/M) t² and φ = ½ (T/I) t² to
@@ -755,6 +802,18 @@ TEST(DemSwimmerBody, TinyBedKeepsNewtonsThirdLawAndStaysFinite) {
   EXPECT_GT(max_contacts, 20);
   EXPECT_GT(largest, 0.0);
   EXPECT_LT(worst, 1e-12 * largest);
+  // Inverse dynamics with the grains' forces and torques per segment: the
+  // recursion ends at the tail with nothing left over.
+  SwimmerJointLoads loads;
+  b.body->JointLoads(&loads);
+  double jmax = 0, tmax = 0;
+  for (std::size_t j = 0; j < loads.force.size(); ++j) {
+    jmax = std::max(jmax, Norm(loads.force[j]));
+    tmax = std::max(tmax, std::abs(loads.torque[j]));
+  }
+  EXPECT_GT(tmax, 0.0);
+  EXPECT_LT(Norm(loads.tail_force_residual), 1e-7 * jmax);
+  EXPECT_LT(std::abs(loads.tail_torque_residual), 1e-7 * tmax);
   int segments_loaded = 0;
   for (int l : loaded) segments_loaded += l;
   EXPECT_EQ(segments_loaded, 6);  // every segment was touched: forces are reported per segment

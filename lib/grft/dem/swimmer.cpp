@@ -192,6 +192,7 @@ JointKinematics JointKinematics::FromBodyShape(const kinematics::BodyShapeOption
   k.links_ = shape->links();
   k.shape_ = shape;
   k.frequency_ = frequency_Hz;
+  k.start_time_ = start_time_s;
   k.driven_.resize(static_cast<std::size_t>(k.links_ - 1));
   for (int j = 0; j + 1 < k.links_; ++j) k.driven_[static_cast<std::size_t>(j)] = shape->joint_driven(j) ? 1 : 0;
   const int n = k.links_;
@@ -271,6 +272,8 @@ ArticulatedSwimmer::ArticulatedSwimmer(SwimmerBody body, JointKinematics kinemat
   seg_velocity_.resize(n);
   face_forces_.assign(6 * n, Vec3{});
   segment_forces_.assign(n, Vec3{});
+  segment_torques_.assign(n, 0.0);
+  pending_segment_torques_.assign(n, 0.0);
   Vec3 v = motion_.initial_velocity_m_s;
   if (!motion_.free_vertical) v.z = 0.0;
   SetState(motion_.initial_cm_m, v, motion_.initial_yaw_rad, motion_.initial_angular_momentum,
@@ -426,6 +429,95 @@ bool ArticulatedSwimmer::Query(Vec3 centre, double radius, SurfaceContact* out) 
 void ArticulatedSwimmer::ReceiveContact(const SurfaceContact& c, Vec3 f) {
   const Vec3 r = c.point - cm_;
   pending_torque_ += r.x * f.y - r.y * f.x;
+  const auto m = static_cast<std::size_t>(c.face / 6);
+  if (m < pending_segment_torques_.size()) {
+    const Vec3 q = c.point - poses_[m].origin;
+    pending_segment_torques_[m] += q.x * f.y - q.y * f.x;
+  }
+}
+
+double ArticulatedSwimmer::KineticEnergy() const {
+  double e = 0;
+  for (int m = 0; m < segment_count(); ++m) {
+    const auto k = static_cast<std::size_t>(m);
+    const double w = segment_yaw_rate(m);
+    e += 0.5 * body_.segments[k].mass_kg * Dot(seg_velocity_[k], seg_velocity_[k]) + 0.5 * own_inertia_[k] * w * w;
+  }
+  return e;
+}
+
+void ArticulatedSwimmer::JointLoads(SwimmerJointLoads* out) const {
+  const int n = segment_count();
+  const auto nn = static_cast<std::size_t>(n);
+  // Shape derivatives by differences of the prescribed rates: central,
+  // d/dt g ≈ (g(t + h) − g(t − h))/2h, or just after the start (where the
+  // rates jump) one-sided, (4 g(t + h) − g(t + 2h) − 3 g(t))/2h. Either is
+  // written as (plus − minus)/(2h) with plus, minus combinations below.
+  const double h = 1e-6;
+  const bool one_sided = time_ - h < kin_.start_time_s() && time_ >= kin_.start_time_s();
+  ShapeFrame plus = now_, minus = now_;
+  if (!one_sided) {
+    EvaluateShape(time_ + h, &plus);
+    EvaluateShape(time_ - h, &minus);
+  } else {
+    ShapeFrame p2 = now_;
+    EvaluateShape(time_ + h, &plus);
+    EvaluateShape(time_ + 2 * h, &p2);
+    // plus ← 4 g(t+h) − g(t+2h) − 2 g(t), minus ← g(t): (plus − minus) = 4g₁ − g₂ − 3g₀.
+    auto mix = [](double g1, double g2, double g0) { return 4 * g1 - g2 - 2 * g0; };
+    for (std::size_t k = 0; k < now_.rate.size(); ++k) {
+      plus.rate[k] = mix(plus.rate[k], p2.rate[k], now_.rate[k]);
+      plus.rvx[k] = mix(plus.rvx[k], p2.rvx[k], now_.rvx[k]);
+      plus.rvy[k] = mix(plus.rvy[k], p2.rvy[k], now_.rvy[k]);
+    }
+    plus.inertia = mix(plus.inertia, p2.inertia, now_.inertia);
+    plus.shape_mom = mix(plus.shape_mom, p2.shape_mom, now_.shape_mom);
+  }
+  const double inertia_rate = (plus.inertia - minus.inertia) / (2 * h);
+  const double shape_mom_rate = (plus.shape_mom - minus.shape_mom) / (2 * h);
+  // Rigid accelerations: M V̇ = F (+ M g), φ̈ = (T − Ṡ − ω İ)/I.
+  Vec3 acc = (1.0 / mass_) * total_force_ + motion_.gravity_m_s2;
+  acc.z = 0.0;  // in-plane loads only (the vertical is held or free as a whole)
+  const double w = omega_;
+  const double alpha = (torque_z_ - shape_mom_rate - w * inertia_rate) / inertia_;
+  const double cf = std::cos(yaw_), sf = std::sin(yaw_);
+  auto rot = [&](double x, double y) { return Vec3{cf * x - sf * y, sf * x + cf * y, 0.0}; };
+  out->force.assign(nn - 1, Vec3{});
+  out->torque.assign(nn - 1, 0.0);
+  out->power.assign(nn - 1, 0.0);
+  Vec3 j_prev;          // J_{m−1}: force of segment m − 1 on m
+  double tau_prev = 0;  // τ_{m−1}
+  for (int m = 0; m < n; ++m) {
+    const auto k = static_cast<std::size_t>(m);
+    const SwimmerSegment& g = body_.segments[k];
+    // ẍ_m = V̇ + φ̈ ẑ×Rρ − ω² Rρ + 2ω ẑ×Rρ̇ + Rρ̈;  α_m = φ̈ + θ̈_m.
+    const Vec3 rho = rot(now_.rx[k], now_.ry[k]);
+    const Vec3 rho_dot = rot(now_.rvx[k], now_.rvy[k]);
+    const Vec3 rho_ddot = rot((plus.rvx[k] - minus.rvx[k]) / (2 * h), (plus.rvy[k] - minus.rvy[k]) / (2 * h));
+    const Vec3 a = acc + alpha * ZCross(rho) - (w * w) * rho + (2 * w) * ZCross(rho_dot) + rho_ddot;
+    const double theta_ddot = (plus.rate[k] - minus.rate[k]) / (2 * h);
+    const double seg_alpha = alpha + theta_ddot;
+    // Newton–Euler of segment m: m a = F + J_{m−1} − J_m;
+    // I α = T + τ_{m−1} − τ_m + (p_m − c_m) × J_{m−1} − (p_{m+1} − c_m) × J_m.
+    Vec3 fm = segment_forces_[k];
+    fm.z = 0.0;
+    const Vec3 jm = fm + j_prev - g.mass_kg * a;
+    const Vec3 t_hat = poses_[k].ey;
+    const Vec3 head_arm = (0.5 * g.length_m) * t_hat, tail_arm = (-0.5 * g.length_m) * t_hat;
+    auto cross_z = [](Vec3 r, Vec3 f) { return r.x * f.y - r.y * f.x; };
+    const double taum = segment_torques_[k] + tau_prev + cross_z(head_arm, j_prev) - cross_z(tail_arm, jm) -
+                        own_inertia_[k] * seg_alpha;
+    if (m + 1 < n) {
+      out->force[k] = jm;
+      out->torque[k] = taum;
+      out->power[k] = taum * (now_.rate[k + 1] - now_.rate[k]);
+    } else {
+      out->tail_force_residual = jm;
+      out->tail_torque_residual = taum;
+    }
+    j_prev = jm;
+    tau_prev = taum;
+  }
 }
 
 void ArticulatedSwimmer::ReceiveForces(const std::vector<Vec3>& force_per_face_N, long contacts) {
@@ -442,6 +534,8 @@ void ArticulatedSwimmer::ReceiveForces(const std::vector<Vec3>& force_per_face_N
   for (const Vec3& f : face_forces_) total_force_ += f;
   torque_z_ = pending_torque_;
   pending_torque_ = 0.0;
+  segment_torques_.swap(pending_segment_torques_);
+  std::fill(pending_segment_torques_.begin(), pending_segment_torques_.end(), 0.0);
   contacts_ = contacts;
   if (pending_kick_) {
     // Velocity Verlet, closing half kick with the new force and torque.

@@ -193,6 +193,8 @@ class JointKinematics {
   /// The BodyShape behind FromBodyShape (null otherwise).
   const kinematics::BodyShape* shape() const { return shape_.get(); }
   double frequency_Hz() const { return frequency_; }
+  /// When the prescribed motion starts (the rates jump there); 0 for Custom.
+  double start_time_s() const { return start_time_; }
 
  private:
   int links_ = 0;
@@ -200,6 +202,7 @@ class JointKinematics {
   std::vector<char> driven_;
   std::shared_ptr<const kinematics::BodyShape> shape_;
   double frequency_ = 0.0;
+  double start_time_ = 0.0;
 };
 
 struct SwimmerMotion {
@@ -214,6 +217,17 @@ struct SwimmerMotion {
   bool free_vertical = false;  ///< false: z held (the vertical force is taken by the constraint)
   Vec3 gravity_m_s2{0, 0, -kStandardGravity};  ///< acts on the free translations
   bool IsValid(std::string* error) const;
+};
+
+/// Loads at the joints by inverse dynamics (see ArticulatedSwimmer::JointLoads).
+struct SwimmerJointLoads {
+  std::vector<Vec3> force;     ///< J_j: in-plane force of segment j on segment j + 1 [N]
+  std::vector<double> torque;  ///< τ_j: torque of segment j on segment j + 1 about z (the actuator's) [N m]
+  std::vector<double> power;   ///< τ_j β̇_j, β_j = θ_{j+1} − θ_j: the actuator's power [W]
+  /// What the recursion leaves past the tail (zero for a body whose motion
+  /// obeys Newton–Euler): a check, to the finite-difference error.
+  Vec3 tail_force_residual;
+  double tail_torque_residual = 0;
 };
 
 /// The swimmer as one DEM intruder (system.hpp): Query finds the nearest
@@ -269,6 +283,21 @@ class ArticulatedSwimmer : public Intruder {
   const std::vector<Vec3>& segment_forces() const { return segment_forces_; }
   Vec3 total_force() const { return total_force_; }
   double torque_z() const { return torque_z_; }  ///< about X [N m]
+  /// Torque of the grains on each segment about its own centre, z [N m].
+  const std::vector<double>& segment_torques() const { return segment_torques_; }
+
+  /// Kinetic energy of the segments, Σ ½ m_m |ẋ_m|² + ½ I_m ψ̇_m² [J], at
+  /// the current velocity level.
+  double KineticEnergy() const;
+  /// Joint forces and actuator torques at the current time (after
+  /// ReceiveForces: full-step velocities and the forces at this time), by
+  /// Newton–Euler from the head to the tail (thesis Fig. 34: the actuator
+  /// torques of Working Model). The segment accelerations use the rigid
+  /// ones (F/M; φ̈ = (T − Ṡ − ω İ)/I) and the shape's second derivatives,
+  /// taken by differences of the prescribed rates (step 1e-6 s; central,
+  /// or one-sided second order just after the motion's start, where the
+  /// rates jump).
+  void JointLoads(SwimmerJointLoads* out) const;
   long contacts() const { return contacts_; }
 
   /// Replaces the state (restarts, tests); the shape follows the time.
@@ -304,6 +333,7 @@ class ArticulatedSwimmer : public Intruder {
   Vec3 lo_, hi_;
 
   std::vector<Vec3> face_forces_, segment_forces_;
+  std::vector<double> segment_torques_, pending_segment_torques_;
   Vec3 total_force_;
   double torque_z_ = 0;
   double pending_torque_ = 0;  // accumulated by ReceiveContact
