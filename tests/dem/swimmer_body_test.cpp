@@ -20,6 +20,7 @@
 #include "grft/core/error.hpp"
 #include "grft/core/toml_util.hpp"
 #include "grft/dem/intruder.hpp"
+#include "grft/dem/io.hpp"
 #include "grft/dem/medium.hpp"
 #include "grft/dem/swimmer.hpp"
 #include "grft/dem/system.hpp"
@@ -889,6 +890,34 @@ TEST(DemSwimmerBody, TheBodysClockStartsWhereTheSimulationIs) {
     EXPECT_LT(Norm(body->velocity()), 1.0);  // m/s: no jump over the gap
   }
   EXPECT_NEAR(Norm(cm[0] - cm[1]), 0.0, 1e-12);
+}
+
+// A checkpoint of the grains (io.hpp) and the swimmer's State(): the run
+// continues bit for bit.
+TEST(DemSwimmerBody, ACheckpointContinuesBitForBit) {
+  TinyBed b = MakeTinyBed();
+  EngineOptions eo;
+  eo.max_impact_speed_m_s = 1.0;
+  eo.dt_s = ChooseTimeStep(b.scene, 1.0, 20);
+  Simulation a(b.scene, b.grains, eo);
+  a.AddIntruder(b.body);
+  a.RecomputeForces();
+  a.Advance(150);
+  const std::string bytes = SerializeState(a, StateKind::CHECKPOINT);
+  const SwimmerState saved = b.body->State();
+  a.Advance(150);
+  TinyBed fresh = MakeTinyBed();
+  fresh.body->Restore(saved);
+  Simulation c = RestoreSimulation(ParseState(bytes, "mem"), 1);
+  c.AddIntruder(fresh.body);
+  c.Advance(150);
+  const SwimmerState x = b.body->State(), y = fresh.body->State();
+  EXPECT_EQ(std::memcmp(&x.cm_m, &y.cm_m, sizeof(Vec3)), 0);
+  EXPECT_EQ(std::memcmp(&x.velocity_m_s, &y.velocity_m_s, sizeof(Vec3)), 0);
+  EXPECT_EQ(std::memcmp(&x.yaw_rad, &y.yaw_rad, sizeof(double)), 0);
+  EXPECT_EQ(std::memcmp(&x.angular_momentum, &y.angular_momentum, sizeof(double)), 0);
+  EXPECT_EQ(0, std::memcmp(a.particles().x.data(), c.particles().x.data(), a.particles().size() * sizeof(Vec3)));
+  EXPECT_NE(x.angular_momentum, saved.angular_momentum);  // it moved on after the checkpoint
 }
 
 TEST(DemSwimmerBody, TinyBedGivesTheSameBitsOnOneAndTwoThreads) {

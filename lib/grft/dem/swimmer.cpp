@@ -363,6 +363,20 @@ void ArticulatedSwimmer::SetState(Vec3 cm, Vec3 velocity, double yaw_rad, double
   UpdateLab();
 }
 
+SwimmerState ArticulatedSwimmer::State() const {
+  return {time_, cm_, velocity_, yaw_, ang_mom_, total_force_, torque_z_};
+}
+
+void ArticulatedSwimmer::Restore(const SwimmerState& st) {
+  if (!std::isfinite(st.time_s) || !IsFinite(st.cm_m) || !IsFinite(st.velocity_m_s) ||
+      !std::isfinite(st.yaw_rad) || !std::isfinite(st.angular_momentum) || !IsFinite(st.force_N) ||
+      !std::isfinite(st.torque_Nm))
+    throw Error(body_.name + ": a restored state must be finite");
+  SetState(st.cm_m, st.velocity_m_s, st.yaw_rad, st.angular_momentum, st.time_s);
+  total_force_ = st.force_N;
+  torque_z_ = st.torque_Nm;
+}
+
 Vec3 ArticulatedSwimmer::PointVelocity(int m, Vec3 p) const {
   const auto k = static_cast<std::size_t>(m);
   Vec3 r = p - poses_.at(k).origin;

@@ -219,6 +219,16 @@ struct SwimmerMotion {
   bool IsValid(std::string* error) const;
 };
 
+/// The swimmer's dynamic state, for checkpoints: with it (and the grains'
+/// checkpoint, io.hpp) a run continues bit for bit.
+struct SwimmerState {
+  double time_s = 0;
+  Vec3 cm_m, velocity_m_s;
+  double yaw_rad = 0, angular_momentum = 0;
+  Vec3 force_N;          ///< total force at the last evaluation (the next half kick uses it)
+  double torque_Nm = 0;  ///< its torque about the centre of mass
+};
+
 /// Loads at the joints by inverse dynamics (see ArticulatedSwimmer::JointLoads).
 struct SwimmerJointLoads {
   std::vector<Vec3> force;     ///< J_j: in-plane force of segment j on segment j + 1 [N]
@@ -302,6 +312,11 @@ class ArticulatedSwimmer : public Intruder {
 
   /// Replaces the state (restarts, tests); the shape follows the time.
   void SetState(Vec3 cm, Vec3 velocity, double yaw_rad, double angular_momentum, double time_s);
+  /// The state after the last step, and its restoration (the per-face and
+  /// per-segment forces are those of the next evaluation; the dynamics
+  /// continue bit for bit).
+  SwimmerState State() const;
+  void Restore(const SwimmerState& state);
 
  private:
   /// Shape at time t: link angles and rates, segment centres ρ_m and ρ̇_m in
