@@ -225,6 +225,34 @@ TEST(DemSwimmerBody, BodiesReadFromTomlTables) {
   std::filesystem::remove(path);
 }
 
+// Joint angles that make the body pass through itself are refused: the
+// robot's serpenoid with all 48 actuators driven at β₀ = 0.3 rad has a
+// tangent-angle amplitude θ_m = β₀/(2 sin(π/48)) = 2.3 rad, beyond the
+// ≈ 2.1 rad where a serpenoid loops; at β₀ = 0.1 rad (0.77 rad) it does not,
+// and no Eq. 31 sandfish ever does (tangent angles within ±π/2).
+TEST(DemSwimmerBody, JointAnglesThatCrossTheAxisAreRefused) {
+  const SwimmerBody robot = RobotBody();
+  const auto looped = JointKinematics::FromBodyShape(RobotKinematics(robot, 49, 0.2, 1.0, 0.3), 0.5);
+  double tau = -1;
+  int a = -1, b = -1;
+  EXPECT_TRUE(AxisCrossesItself(robot, looped, 256, &tau, &a, &b));
+  EXPECT_GE(b, a + 2);
+  try {
+    ArticulatedSwimmer s(robot, looped, AtRest(), SomeContact());
+    ADD_FAILURE() << "a looping body was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("cross itself"), std::string::npos) << e.what();
+  }
+  const auto smooth = JointKinematics::FromBodyShape(RobotKinematics(robot, 49, 0.2, 1.0, 0.1), 0.5);
+  EXPECT_FALSE(AxisCrossesItself(robot, smooth, 256, nullptr, nullptr, nullptr));
+  const SwimmerBody sandfish = SandfishUniform();
+  for (double q : {0.05, 0.22, 0.5, 1.0})
+    EXPECT_FALSE(AxisCrossesItself(
+        sandfish, JointKinematics::FromBodyShape(SandfishKinematics(sandfish, q, 1.0), 4), 256, nullptr,
+        nullptr, nullptr))
+        << "A/lambda = " << q;
+}
+
 // ---------------------------------------------------------------------------
 // Kinematics
 

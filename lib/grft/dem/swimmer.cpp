@@ -227,6 +227,40 @@ JointKinematics JointKinematics::Frozen(std::vector<double> angles) {
   return k;
 }
 
+bool AxisCrossesItself(const SwimmerBody& body, const JointKinematics& kin, int samples,
+                       double* tau_out, int* segment_a, int* segment_b) {
+  if (kin.frequency_Hz() <= 0 || kin.links() != static_cast<int>(body.segments.size())) return false;
+  const auto n = body.segments.size();
+  std::vector<double> th(n), w(n), px(n + 1), py(n + 1);
+  // Proper intersection of the open segments p_i p_{i+1} and p_j p_{j+1}.
+  auto orient = [](double ax, double ay, double bx, double by, double cx, double cy) {
+    return (bx - ax) * (cy - ay) - (by - ay) * (cx - ax);
+  };
+  for (int s = 0; s < samples; ++s) {
+    const double tau = static_cast<double>(s) / samples;
+    kin.Evaluate(kin.start_time_s() + tau / kin.frequency_Hz(), th.data(), w.data());
+    px[0] = py[0] = 0;
+    for (std::size_t m = 0; m < n; ++m) {
+      px[m + 1] = px[m] - body.segments[m].length_m * std::cos(th[m]);
+      py[m + 1] = py[m] - body.segments[m].length_m * std::sin(th[m]);
+    }
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t j = i + 2; j < n; ++j) {
+        const double d1 = orient(px[i], py[i], px[i + 1], py[i + 1], px[j], py[j]);
+        const double d2 = orient(px[i], py[i], px[i + 1], py[i + 1], px[j + 1], py[j + 1]);
+        const double d3 = orient(px[j], py[j], px[j + 1], py[j + 1], px[i], py[i]);
+        const double d4 = orient(px[j], py[j], px[j + 1], py[j + 1], px[i + 1], py[i + 1]);
+        if (((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0))) {
+          if (tau_out) *tau_out = tau;
+          if (segment_a) *segment_a = static_cast<int>(i);
+          if (segment_b) *segment_b = static_cast<int>(j);
+          return true;
+        }
+      }
+  }
+  return false;
+}
+
 bool SwimmerMotion::IsValid(std::string* error) const {
   if (!IsFinite(initial_cm_m) || !IsFinite(initial_velocity_m_s) || !IsFinite(gravity_m_s2) ||
       !std::isfinite(initial_yaw_rad) || !std::isfinite(initial_angular_momentum) ||
@@ -247,6 +281,12 @@ ArticulatedSwimmer::ArticulatedSwimmer(SwimmerBody body, JointKinematics kinemat
   if (kin_.links() != segment_count())
     throw Error(body_.name + ": the kinematics have " + std::to_string(kin_.links()) +
                 " links but the body has " + std::to_string(segment_count()) + " segments");
+  double tau = 0;
+  int sa = 0, sb = 0;
+  if (AxisCrossesItself(body_, kin_, 256, &tau, &sa, &sb))
+    throw Error(body_.name + ": the joint angles make the body's axis cross itself (segments " +
+                std::to_string(sa) + " and " + std::to_string(sb) + " at tau = " + FormatNumber(tau) +
+                " cycles): lower the amplitude");
   if (!Positive(params_.k) || !std::isfinite(params_.gn) || params_.gn < 0 ||
       !std::isfinite(params_.mu) || params_.mu < 0 || !std::isfinite(params_.x_t) || params_.x_t < 0)
     throw Error(body_.name + ": contact parameters need k > 0 and G_n, mu, x_t >= 0 (got k = " +

@@ -205,6 +205,17 @@ class JointKinematics {
   double start_time_ = 0.0;
 };
 
+/// Where the chain's axis crosses itself (two non-adjacent segments' axes
+/// intersect) over one period of `kinematics` sampled at `samples`
+/// instants (FromBodyShape kinematics only: the period is 1/f); false when
+/// it never does. A sinusoid by Eq. 31 never does (its tangent angle stays
+/// within ±π/2); the robot's serpenoid does at large amplitudes. Overlap of
+/// the segments' boxes on the inside of a tight bend is not a crossing: the
+/// thesis allowed it ("Interaction between segments due to overlap was not
+/// considered", Sec. 3.3).
+bool AxisCrossesItself(const SwimmerBody& body, const JointKinematics& kinematics, int samples,
+                       double* tau_out, int* segment_a, int* segment_b);
+
 struct SwimmerMotion {
   Vec3 initial_cm_m;          ///< lab position of the centre of mass at t = 0 (z: the axis height)
   double initial_yaw_rad = 0; ///< yaw φ of the shape frame (its x axis: the wave's axis, head forward)
@@ -246,7 +257,9 @@ struct SwimmerJointLoads {
 class ArticulatedSwimmer : public Intruder {
  public:
   /// @throws grft::Error for an invalid body, motion or contact parameters,
-  /// or kinematics with another number of links than the body has segments.
+  /// kinematics with another number of links than the body has segments, or
+  /// joint angles that make the body's axis cross itself (AxisCrossesItself,
+  /// 256 instants per period).
   ArticulatedSwimmer(SwimmerBody body, JointKinematics kinematics, SwimmerMotion motion,
                      ContactParams params);
 
