@@ -4,9 +4,14 @@
 # the seed corpora (the shipped files and tests/fuzz/corpus/KIND, the malformed
 # inputs), then runs each input kind for its share of the time.
 #
-# Usage: bash tools/scripts/fuzz.sh [--seconds TOTAL] [--no-build] [KIND ...]
+# Usage: bash tools/scripts/fuzz.sh [--seconds TOTAL] [--seed S] [--fresh] [--no-build] [KIND ...]
 #   --seconds TOTAL  time for all kinds together (default 60, as in the test
 #                    command; a release run: --seconds 3600)
+#   --seed S         libFuzzer's seed (default: a random one per run); the test
+#                    command passes --seed 1 --fresh so that its run is the same
+#                    on every machine (a fixed sequence of inputs from the seeds)
+#   --fresh          start from the seeds alone, in a temporary corpus, instead
+#                    of build/fuzz/corpus (what a fresh CI machine has)
 #   KIND             csv parameter-set rft3d-set scene medium state
 #                    lammps-forces lammps-log lammps-meta (default: all)
 # Fails (exit 1) when any kind reports a finding; the input that caused it is
@@ -17,11 +22,15 @@ cd "$(dirname "$0")/../.."
 root=$PWD
 total=60
 build=1
+seed=0
+fresh=0
 kinds=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --seconds) total="$2"; shift 2 ;;
     --no-build) build=0; shift ;;
+    --seed) seed="$2"; shift 2 ;;
+    --fresh) fresh=1; shift ;;
     -h|--help) sed -n '2,15p' "$0"; exit 0 ;;
     -*) echo "fuzz.sh: unknown option '$1' (see --help)" >&2; exit 2 ;;
     *) kinds+=("$1"); shift ;;
@@ -42,9 +51,14 @@ exe=$root/build/fuzz/tests/fuzz/grft_fuzz
 
 out=$root/build/fuzz
 seeds=$out/seeds
+corpus=$out/corpus
+if [ "$fresh" = 1 ]; then
+  corpus=$(mktemp -d)
+  trap 'rm -rf "$corpus"' EXIT
+fi
 rm -rf "$seeds"
 mkdir -p "$seeds" "$out/findings"
-for k in "${all[@]}"; do mkdir -p "$seeds/$k" "$out/corpus/$k"; done
+for k in "${all[@]}"; do mkdir -p "$seeds/$k" "$corpus/$k"; done
 for k in "${all[@]}"; do
   [ -d "$root/tests/fuzz/corpus/$k" ] && cp "$root/tests/fuzz/corpus/$k"/* "$seeds/$k/" 2>/dev/null || true
 done
@@ -69,12 +83,12 @@ failed=0
 for k in "${kinds[@]}"; do
   log=$out/fuzz-$k.log
   rc=0
-  GRFT_FUZZ_KIND=$k "$exe" "$out/corpus/$k" "$seeds/$k" \
-    -max_total_time="$per" -timeout=10 -rss_limit_mb=2048 -max_len=65536 \
+  GRFT_FUZZ_KIND=$k "$exe" "$corpus/$k" "$seeds/$k" \
+    -max_total_time="$per" -timeout=10 -rss_limit_mb=2048 -max_len=65536 -seed="$seed" \
     -print_final_stats=1 -artifact_prefix="$out/findings/$k-" >"$log" 2>&1 || rc=$?
   execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
   rate=$(sed -n 's/^stat::average_exec_per_sec: *//p' "$log" | tail -1)
-  units=$(ls "$out/corpus/$k" | wc -l)
+  units=$(ls "$corpus/$k" | wc -l)
   if [ "$rc" = 0 ]; then result=ok; else result="FINDING (exit $rc; log $log)"; failed=1; fi
   printf '%-14s %8s %12s %10s %8s  %s\n' "$k" "$per" "${execs:-?}" "${rate:-?}" "$units" "$result"
   if [ "$rc" != 0 ]; then

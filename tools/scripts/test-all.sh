@@ -54,7 +54,9 @@ cmake --install build/release --prefix "$prefix/full" >/dev/null
 
 if [ "$skip_fuzz" = 0 ]; then
   echo "== fuzz: every input reader, 60 s (tools/scripts/fuzz.sh)"
-  bash tools/scripts/fuzz.sh --seconds 60
+  # A fixed seed from the seeds alone: the same run on every machine (a
+  # release run fuzzes longer with random seeds; docs/fuzzing.md).
+  bash tools/scripts/fuzz.sh --seconds 60 --seed 1 --fresh
 fi
 
 echo "== library only (-DGRFT_BUILD_TOOLS=OFF): build, install, downstream find_package(grft) consumer"
