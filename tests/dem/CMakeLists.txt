@@ -4,6 +4,8 @@ add_grft_test(test_dem_bed SOURCES bed_test.cpp DEPENDS grft::dem)
 add_grft_test(test_dem_intruder SOURCES intruder_test.cpp DEPENDS grft::dem)
 # The articulated swimmer (issue 15): geometry, kinematics, mechanics, a tiny bed.
 add_grft_test(test_dem_swimmer_body SOURCES swimmer_body_test.cpp DEPENDS grft::dem)
+# RunSwimmer: the swimmer in a (tiny) bed, its wave efficiency, yaw, power (item 3).
+add_grft_test(test_dem_swim_run SOURCES swim_run_test.cpp DEPENDS grft::dem)
 add_grft_test(test_dem_repose SOURCES repose_test.cpp DEPENDS grft::dem)
 # The declared schemas of scenes and media, the enum tables (issue 16).
 add_grft_test(test_dem_schema SOURCES schema_test.cpp DEPENDS grft::dem)

@@ -1,0 +1,174 @@
+#include "grft/dem/swim_run.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <memory>
+
+#include "grft/core/error.hpp"
+#include "grft/core/progress.hpp"
+#include "grft/dem/run.hpp"
+
+namespace grft::dem {
+
+bool SwimRunOptions::IsValid(std::string* error) const {
+  auto fail = [&](const std::string& m) {
+    if (error) *error = m;
+    return false;
+  };
+  if (!(std::isfinite(frequency_Hz) && frequency_Hz > 0))
+    return fail("swimmer.frequency_Hz must be finite and > 0");
+  if (!(std::isfinite(cycles) && cycles > 0)) return fail("swimmer.cycles must be finite and > 0");
+  if (!(std::isfinite(average_cycles) && average_cycles > 0 && average_cycles <= cycles))
+    return fail("swimmer.average_cycles must be in (0, cycles]");
+  if (!IsFinite(start_cm_m) || !std::isfinite(start_yaw_rad))
+    return fail("swimmer start position and yaw must be finite");
+  if (!(std::isfinite(insert_margin_m) && insert_margin_m >= 0))
+    return fail("run.insert_margin_m must be finite and >= 0");
+  if (!std::isfinite(mu_body)) return fail("swimmer.mu_body must be finite");
+  if (!std::isfinite(dt_s)) return fail("run.dt_s must be finite");
+  if (sample_every < 1) return fail("run.sample_every must be >= 1");
+  return true;
+}
+
+SwimRunResult RunSwimmer(const Simulation& bed, const SwimmerBody& body,
+                         const kinematics::BodyShapeOptions& shape, const SwimRunOptions& o) {
+  std::string err;
+  if (!o.IsValid(&err)) throw Error(err);
+  if (!body.IsValid(&err)) throw Error(err);
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
+
+  JointKinematics kin = JointKinematics::FromBodyShape(shape, o.frequency_Hz, 0.0);
+  SwimmerMotion mo;
+  mo.initial_cm_m = o.start_cm_m;
+  mo.initial_yaw_rad = o.start_yaw_rad;
+  mo.initial_time_s = 0.0;
+  mo.gravity_m_s2 = bed.scene().gravity;
+  const Scene& sc = bed.scene();
+  ContactParams cp = sc.medium.ParticleBody();
+  if (o.mu_body >= 0) cp.mu = o.mu_body;
+  auto swimmer = std::make_shared<ArticulatedSwimmer>(body, std::move(kin), mo, cp);
+
+  Particles p = bed.particles();
+  const long removed = RemoveOverlappingParticles(*swimmer, o.insert_margin_m, &p, sc.species);
+  if (p.size() == 0) throw Error("no grains are left after inserting the swimmer");
+  EngineOptions eo = bed.options();
+  if (o.dt_s > 0) eo.dt_s = o.dt_s;
+  if (o.threads > 0) eo.threads = o.threads;
+  Simulation sim(sc, std::move(p), eo);
+  sim.AddIntruder(swimmer);
+  sim.RecomputeForces();
+
+  SwimRunResult r;
+  r.particles = static_cast<long>(sim.particles().size());
+  r.removed_particles = removed;
+  r.dt_s = eo.dt_s;
+  r.body_length_m = body.Length();
+  r.body_mass_kg = body.Mass();
+  r.wavelength_m = swimmer->kinematics().shape()->wavelength_m();
+  const double period = 1.0 / o.frequency_Hz;
+  const long steps = std::max(1L, std::lround(o.cycles * period / eo.dt_s));
+
+  SwimmerJointLoads loads;
+  auto sample = [&]() {
+    SwimSeries& s = r.series;
+    s.time_s.push_back(sim.time());
+    s.cm_m.push_back(swimmer->cm());
+    s.yaw_rad.push_back(swimmer->yaw());
+    swimmer->JointLoads(&loads);
+    double pw = 0;
+    for (double x : loads.power) pw += x;
+    s.power_W.push_back(pw);
+    s.segment_force_N.push_back(swimmer->segment_forces());
+  };
+  // Segment centres of every sample, for the lateral displacement.
+  std::vector<std::vector<Vec3>> centres;
+  auto keep_centres = [&]() {
+    std::vector<Vec3> c(static_cast<std::size_t>(swimmer->segment_count()));
+    for (int m = 0; m < swimmer->segment_count(); ++m) c[static_cast<std::size_t>(m)] = swimmer->segment_pose(m).origin;
+    centres.push_back(std::move(c));
+  };
+  sample();
+  keep_centres();
+
+  ProgressLine line;
+  r.status = SwimStatus::COMPLETED;
+  r.message = "swam the requested cycles";
+  long done = 0;
+  while (done < steps) {
+    if (InterruptRequested()) {
+      r.status = SwimStatus::INTERRUPTED;
+      r.message = "interrupted by a signal at step " + std::to_string(done) + " of " + std::to_string(steps);
+      break;
+    }
+    const long chunk = std::min(o.sample_every, steps - done);
+    sim.Advance(chunk);  // throws on the guard
+    done += chunk;
+    sample();
+    keep_centres();
+    if (o.progress && line.Due()) {
+      const double el = std::chrono::duration<double>(Clock::now() - t0).count();
+      const double rate = static_cast<double>(done) / std::max(el, 1e-9);
+      char buf[512];
+      std::snprintf(buf, sizeof buf, "[%s] step %ld/%ld  cycle %.3f/%g  x = %.4g m  ETA %.0f s", o.label.c_str(),
+                    done, steps, sim.time() / period, o.cycles, swimmer->cm().x,
+                    static_cast<double>(steps - done) / rate);
+      line.Print(buf);
+    }
+  }
+  if (o.progress) line.Finish();
+  r.steps = done;
+  r.wall_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  const SwimSeries& s = r.series;
+  r.displacement_m = s.cm_m.back() - s.cm_m.front();
+  if (r.status != SwimStatus::COMPLETED) return r;
+
+  // The window: the samples at or after T − average_cycles / f.
+  const double t_end = s.time_s.back();
+  const double t_from = t_end - o.average_cycles * period;
+  std::size_t k0 = 0;
+  while (k0 + 1 < s.time_s.size() && s.time_s[k0] < t_from - 0.5 * eo.dt_s) ++k0;
+  const std::size_t k1 = s.time_s.size() - 1;
+  const double span = s.time_s[k1] - s.time_s[k0];
+  const Vec3 e{std::cos(o.start_yaw_rad), std::sin(o.start_yaw_rad), 0.0};
+  r.mean_speed_m_s = span > 0 ? Dot(s.cm_m[k1] - s.cm_m[k0], e) / span : 0.0;
+  r.wave_efficiency = r.mean_speed_m_s / (o.frequency_Hz * r.wavelength_m);
+  r.speed_per_cycle = r.mean_speed_m_s / (o.frequency_Hz * r.body_length_m);
+  double ymin = s.yaw_rad[k0], ymax = ymin, ysum = 0, psum = 0;
+  for (std::size_t k = k0; k <= k1; ++k) {
+    ymin = std::min(ymin, s.yaw_rad[k]);
+    ymax = std::max(ymax, s.yaw_rad[k]);
+    ysum += s.yaw_rad[k];
+    psum += s.power_W[k];
+  }
+  const double n = static_cast<double>(k1 - k0 + 1);
+  constexpr double kDeg = 180.0 / 3.14159265358979323846;
+  r.yaw_amplitude_deg = 0.5 * (ymax - ymin) * kDeg;
+  r.mean_power_W = psum / n;
+  const double g = Norm(sc.gravity) > 0 ? Norm(sc.gravity) : kStandardGravity;
+  r.cost_of_transport = r.mean_speed_m_s > 0 ? r.mean_power_W / (r.body_mass_kg * g * r.mean_speed_m_s)
+                                             : std::numeric_limits<double>::quiet_NaN();
+  // Lateral offsets from the line through the centre of mass along the
+  // window's mean heading.
+  const double phi = ysum / n;
+  const Vec3 lateral{-std::sin(phi), std::cos(phi), 0.0};
+  const std::size_t segs = body.segments.size();
+  r.lateral_rms_m.assign(segs, 0.0);
+  for (std::size_t k = k0; k <= k1; ++k)
+    for (std::size_t m = 0; m < segs; ++m) {
+      const double d = Dot(centres[k][m] - s.cm_m[k], lateral);
+      r.lateral_rms_m[m] += d * d;
+    }
+  double lsum = 0;
+  for (double& v : r.lateral_rms_m) {
+    v = std::sqrt(v / n);
+    lsum += v;
+  }
+  r.lateral_rms_mean_m = lsum / static_cast<double>(segs);
+  return r;
+}
+
+}  // namespace grft::dem
