@@ -34,6 +34,11 @@ if(TARGET grft_exe)
   target_compile_definitions(test_dem_experiment_cli PRIVATE GRFT_EXE="$<TARGET_FILE:grft_exe>"
     GRFT_TEST_CACHE_DIR="${CMAKE_CURRENT_BINARY_DIR}/dem-test-cache")
   add_dependencies(test_dem_experiment_cli grft_exe)
+  # grft dem swim SCENE.toml (issue 15 item 3): the CI-size sandfish scene.
+  add_grft_test(test_dem_swim_cli SOURCES swim_cli_test.cpp DEPENDS grft::dem nlohmann_json::nlohmann_json)
+  target_compile_definitions(test_dem_swim_cli PRIVATE GRFT_EXE="$<TARGET_FILE:grft_exe>"
+    GRFT_TEST_CACHE_DIR="${CMAKE_CURRENT_BINARY_DIR}/dem-test-cache")
+  add_dependencies(test_dem_swim_cli grft_exe)
 endif()
 add_grft_test(test_dem_lammps SOURCES lammps_test.cpp DEPENDS grft::dem)
 target_compile_definitions(test_dem_lammps PRIVATE

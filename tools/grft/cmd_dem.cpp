@@ -3,6 +3,7 @@
 //   grft dem info BED [--json]
 //   grft dem run  STATE --steps N --out OUT [--checkpoint CK --checkpoint-every K] [--vtk-prefix P --vtk-every K]
 //   grft dem run  SCENE.toml [--set NAME=VALUE]... [--series F.csv] [--json]   (an experiment)
+//   grft dem swim SCENE.toml [--series F.csv] [--json]   (the articulated swimmer, issue 15)
 //   grft dem table --scene SCENE.toml --sweep NAME=FROM:TO:STEP [--sweep NAME2=...] --out T.csv [--json]
 //                  (several --sweep: the Cartesian product, the first varying slowest)
 // SIGINT/SIGTERM: a checkpoint is written and the command exits with 130.
@@ -30,6 +31,7 @@
 #include "grft/dem/experiment.hpp"
 #include "grft/dem/io.hpp"
 #include "grft/dem/run.hpp"
+#include "grft/dem/swim_run.hpp"
 
 namespace grft::cli {
 
@@ -466,6 +468,130 @@ void AddDemTableCommand(CLI::App* dem) {
   });
 }
 
+namespace {
+
+struct SwimFlags {
+  std::string scene, series, bed_cache;
+  int threads = 1;
+  bool threads_set = false;
+  bool json = false, quiet = false;
+};
+
+nlohmann::json SwimJson(const dem::SwimScene& sc, const dem::SetUpOptions& so, const dem::SwimSceneResult& out) {
+  const dem::SwimRunResult& r = out.run;
+  nlohmann::json j;
+  j["name"] = sc.swimmer.name;
+  j["body"] = sc.body.name;
+  j["status"] = std::string(EnumName(r.status));
+  j["wave_efficiency"] = JsonNumber(r.wave_efficiency);
+  j["speed_per_cycle"] = JsonNumber(r.speed_per_cycle);
+  j["mean_speed_m_s"] = JsonNumber(r.mean_speed_m_s);
+  j["yaw_amplitude_deg"] = JsonNumber(r.yaw_amplitude_deg);
+  j["lateral_rms_mean_m"] = JsonNumber(r.lateral_rms_mean_m);
+  nlohmann::json lat = nlohmann::json::array();
+  for (double v : r.lateral_rms_m) lat.push_back(JsonNumber(v));
+  j["lateral_rms_m"] = lat;
+  j["mean_power_W"] = JsonNumber(r.mean_power_W);
+  j["cost_of_transport"] = JsonNumber(r.cost_of_transport);
+  j["displacement_m"] = {JsonNumber(r.displacement_m.x), JsonNumber(r.displacement_m.y),
+                         JsonNumber(r.displacement_m.z)};
+  j["wavelength_m"] = r.wavelength_m;
+  j["body_length_m"] = r.body_length_m;
+  j["body_mass_kg"] = r.body_mass_kg;
+  j["segments"] = sc.body.segments.size();
+  j["start_cm_m"] = {out.start_cm_m.x, out.start_cm_m.y, out.start_cm_m.z};
+  j["surface_z_m"] = out.surface_z_m;
+  j["bed"] = out.bed_path;
+  j["particles"] = r.particles;
+  j["removed_particles"] = r.removed_particles;
+  j["steps"] = r.steps;
+  j["dt_s"] = r.dt_s;
+  j["wall_seconds"] = r.wall_seconds;
+  nlohmann::json options = {{"scene", schema::ToJson(sc)}, {"set_up", schema::ToJson(so)}};
+  nlohmann::json body;
+  for (const char* k : {"length_m", "width_m", "height_m", "mass_kg"}) body[k] = nlohmann::json::array();
+  for (const auto& m : sc.body.segments) {
+    body["length_m"].push_back(m.length_m);
+    body["width_m"].push_back(m.width_m);
+    body["height_m"].push_back(m.height_m);
+    body["mass_kg"].push_back(m.mass_kg);
+  }
+  body["name"] = sc.body.name;
+  options["scene"]["body"] = body;
+  if (sc.bed.prepared()) options["medium"] = schema::ToJson(sc.bed.medium);
+  j["options"] = options;
+  return j;
+}
+
+void WriteSwimSeries(const dem::SwimRunResult& r, const std::string& path) {
+  const std::size_t segs = r.series.segment_force_N.empty() ? 0 : r.series.segment_force_N.front().size();
+  std::vector<std::string> cols{"time_s", "x_m", "y_m", "z_m", "yaw_rad", "power_W"};
+  for (std::size_t m = 0; m < segs; ++m)
+    for (const char* c : {"_x_N", "_y_N", "_z_N"}) cols.push_back("F" + std::to_string(m) + c);
+  Table t(cols);
+  t.SetMeta("source", "grft dem swim (centre of mass, yaw, actuator power, force of the grains on each "
+                      "segment from the head, lab frame, instantaneous at each sample)");
+  for (std::size_t k = 0; k < r.series.time_s.size(); ++k) {
+    const dem::Vec3 c = r.series.cm_m[k];
+    std::vector<double> row{r.series.time_s[k], c.x, c.y, c.z, r.series.yaw_rad[k], r.series.power_W[k]};
+    for (const dem::Vec3& f : r.series.segment_force_N[k]) row.insert(row.end(), {f.x, f.y, f.z});
+    t.AddRow(row);
+  }
+  WriteCsv(t, path);
+}
+
+void RunSwim(const SwimFlags& f) {
+  const dem::SwimScene sc = dem::LoadSwimScene(f.scene);
+  if (f.threads_set) RequireInRange(f.threads, 1, 256, "--threads");
+  if (!f.series.empty()) CheckOutPath(f.series, "--series");
+  dem::SetUpOptions so;
+  so.cache_dir = f.bed_cache;
+  so.threads = f.threads_set ? f.threads : -1;
+  dem::InstallInterruptHandlers();
+  std::optional<dem::SwimSceneResult> result;
+  try {
+    result.emplace(dem::RunSwimScene(sc, so, !f.quiet));
+  } catch (const Error&) {
+    if (dem::InterruptRequested())
+      throw ExitRequest(kInterruptedExitStatus, "interrupted during the set-up (nothing written)");
+    throw;
+  }
+  const dem::SwimRunResult& r = result->run;
+  if (r.status == dem::SwimStatus::INTERRUPTED)
+    throw ExitRequest(kInterruptedExitStatus, r.message + " (nothing written)");
+  if (!f.series.empty()) WriteSwimSeries(r, f.series);
+  if (f.json) {
+    std::cout << SwimJson(sc, so, *result).dump(2) << "\n";
+  } else {
+    std::cout << sc.swimmer.name << " (" << sc.body.name << ", " << sc.body.segments.size()
+              << " segments): eta " << FormatNumber(r.wave_efficiency) << ", "
+              << FormatNumber(r.speed_per_cycle) << " body lengths/cycle, yaw amplitude "
+              << FormatNumber(r.yaw_amplitude_deg) << " deg, lateral RMS "
+              << FormatNumber(r.lateral_rms_mean_m) << " m, power " << FormatNumber(r.mean_power_W)
+              << " W, COT " << FormatNumber(r.cost_of_transport) << "\n  " << r.particles << " grains ("
+              << r.removed_particles << " removed), " << r.steps << " steps, bed " << result->bed_path
+              << ", " << FormatNumber(r.wall_seconds) << " s\n";
+  }
+}
+
+void AddDemSwimCommand(CLI::App* dem) {
+  auto w = std::make_shared<SwimFlags>();
+  CLI::App* swim = dem->add_subcommand(
+      "swim", "the articulated swimmer (thesis Ch. III) undulating in a bed: wave efficiency, speed, "
+              "yaw, lateral displacement, actuator power");
+  swim->add_option("SCENE", w->scene, "swimmer scene SCENE.toml ([swimmer], [body], [bed], [run])")->required();
+  swim->add_option("--series", w->series, "write the time series (CSV)");
+  swim->add_option("--bed-cache", w->bed_cache,
+                   "folder of cached prepared beds (default $GRFT_DEM_CACHE or ./.grft-cache)");
+  swim->add_option("--threads", w->threads, "OpenMP threads (default the scene's run.threads)")
+      ->each([w](const std::string&) { w->threads_set = true; });
+  swim->add_flag("--json", w->json, "print the result as JSON");
+  swim->add_flag("--quiet", w->quiet, "no progress line");
+  swim->callback([w]() { RunSwim(*w); });
+}
+
+}  // namespace
+
 void AddDemCommand(CLI::App& app) {
   CLI::App* dem = app.add_subcommand("dem", "soft-sphere DEM (thesis Sec. 3.2, Eq. 29): beds and runs");
   dem->require_subcommand(1);
@@ -515,6 +641,7 @@ void AddDemCommand(CLI::App& app) {
   run->callback([r]() { RunRun(*r); });
 
   AddDemTableCommand(dem);
+  AddDemSwimCommand(dem);
 }
 
 GRFT_REGISTER_COMMAND(AddDemCommand, 70)

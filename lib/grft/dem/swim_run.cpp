@@ -8,6 +8,10 @@
 #include <memory>
 
 #include "grft/core/error.hpp"
+#include "grft/core/files.hpp"
+#include "grft/core/toml_util.hpp"
+#include "grft/dem/bed.hpp"
+#include "grft/dem/time_step.hpp"
 #include "grft/core/progress.hpp"
 #include "grft/dem/run.hpp"
 
@@ -169,6 +173,113 @@ SwimRunResult RunSwimmer(const Simulation& bed, const SwimmerBody& body,
   }
   r.lateral_rms_mean_m = lsum / static_cast<double>(segs);
   return r;
+}
+
+kinematics::BodyShapeOptions SwimScene::Shape() const {
+  const SwimmerSpec& w = swimmer;
+  if (w.kinematics == kinematics::BodyKind::ROBOT_EQ32)
+    return RobotKinematics(body, w.segments > 0 ? w.segments : static_cast<int>(body.segments.size()),
+                           w.amplitude_ratio, w.periods,
+                           w.joint_amplitude_rad >= 0 ? w.joint_amplitude_rad
+                                                      : std::numeric_limits<double>::quiet_NaN());
+  return SandfishKinematics(body, w.amplitude_ratio, w.periods);
+}
+
+SwimScene LoadSwimScene(const std::filesystem::path& path) {
+  namespace fs = std::filesystem;
+  const std::string text = ReadFile(path);
+  const TomlDoc doc = TomlDoc::FromString(text, path.string());
+  for (const auto& [key, node] : doc.root())
+    if (!node.is_table())
+      throw Error(doc.Where(std::string(key.str())) + ": must be a table [" + std::string(key.str()) + "]");
+  for (const char* req : {"swimmer", "body", "bed"})
+    if (!doc.root().contains(req))
+      throw Error(path.string() + ": missing section [" + req + "]");
+  SwimScene s;
+  s.source = path.string();
+  s.text_hash = Fnv1a64Hex(text);
+  schema_util::DeclareKeys(doc, "", s);
+  SwimmerBodyTable body_keys;
+  schema_util::DeclareKeys(doc, "body", body_keys);
+  doc.RefuseUnknownKeys();
+  schema::ReadToml(doc, "", s);
+  s.body = SwimmerBodyFromToml(doc, "body");
+  if (s.swimmer.name.empty()) s.swimmer.name = path.stem().string();
+  if (s.swimmer.kinematics == kinematics::BodyKind::SINUSOID)
+    throw Error(doc.Where("swimmer.kinematics") + ": 'sinusoid' is not a chain of rigid segments (use "
+                "segmented or robot)");
+  if (s.swimmer.average_cycles > s.swimmer.cycles)
+    throw Error(doc.Where("swimmer.average_cycles") + ": " + FormatNumber(s.swimmer.average_cycles) +
+                " is more than swimmer.cycles = " + FormatNumber(s.swimmer.cycles));
+  if (s.swimmer.kinematics != kinematics::BodyKind::ROBOT_EQ32)
+    for (const char* k : {"swimmer.segments", "swimmer.joint_amplitude_rad"})
+      if (doc.Has(k)) throw Error(doc.Where(k) + ": only for kinematics = \"robot\"");
+  auto resolve = [&](const std::string& f) {
+    fs::path q(f);
+    return q.is_absolute() ? q : path.parent_path() / q;
+  };
+  BedSpec& b = s.bed;
+  if (doc.Has("bed.file")) {
+    for (const char* k : {"bed.medium", "bed.box_m", "bed.packing", "bed.seed"})
+      if (doc.Has(k)) throw Error(doc.Where(k) + ": give either bed.file or the keys of a prepared bed, not both");
+    b.file = resolve(b.file).string();
+  } else {
+    for (const char* k : {"bed.medium", "bed.box_m"})
+      if (!doc.Has(k)) throw Error(doc.Where(k) + ": missing (required by a prepared bed, no bed.file)");
+    const fs::path mf = resolve(b.medium_file);
+    if (!fs::exists(mf)) throw Error(doc.Where("bed.medium") + ": medium file " + mf.string() + " does not exist");
+    b.medium_file = mf.string();
+    b.medium = LoadMedium(mf);
+  }
+  // Checks the kinematics and the body now (one-line errors before any DEM).
+  try {
+    (void)JointKinematics::FromBodyShape(s.Shape(), s.swimmer.frequency_Hz);
+  } catch (const Error& e) {
+    throw Error(doc.Where("swimmer") + ": " + e.what());
+  }
+  return s;
+}
+
+SwimSceneResult RunSwimScene(const SwimScene& scene, const SetUpOptions& setup, bool progress) {
+  ExperimentScene es;  // the bed's loader takes a drag scene: only its bed, name and threads
+  es.source = scene.source;
+  es.name = scene.swimmer.name;
+  es.bed = scene.bed;
+  es.run.threads = scene.run.threads;
+  SetUpOptions so = setup;
+  so.progress = progress;
+  SwimSceneResult out;
+  const Simulation bed = LoadOrPrepareBed(es, so, &out.bed_path);
+  const BedInfo info = MeasureBed(bed);
+  out.surface_z_m = info.height_m;
+  if (!(info.height_m > 0)) throw Error("bed " + out.bed_path + ": could not measure its surface height");
+  Scene sc = bed.scene();
+  sc.background_damping_per_s = 0.0;
+  sc.mu_pp_override = -1.0;
+  sc.prep_tangential_spring_k = 0.0;
+  Particles p = bed.particles();
+  for (Vec3& v : p.v) v = {};  // from rest
+  EngineOptions eo;
+  SetTimeStep(sc, scene.run.max_impact_speed_m_s, scene.run.steps_per_contact, &eo);
+  eo.min_steps_per_contact = 10.0;
+  eo.threads = setup.threads > 0 ? setup.threads : scene.run.threads;
+  const SwimmerSpec& w = scene.swimmer;
+  SwimRunOptions o;
+  o.frequency_Hz = w.frequency_Hz;
+  o.cycles = w.cycles;
+  o.average_cycles = w.average_cycles;
+  o.start_cm_m = {w.x_m >= 0 ? w.x_m : 0.5 * sc.box_m.x, w.y_m >= 0 ? w.y_m : 0.5 * sc.box_m.y,
+                  info.height_m - w.depth_m};
+  o.start_yaw_rad = w.yaw_deg * 3.14159265358979323846 / 180.0;
+  o.insert_margin_m = scene.run.insert_margin_m;
+  o.mu_body = w.mu_body;
+  o.sample_every = scene.run.sample_every;
+  o.progress = progress;
+  o.label = "dem swim " + w.name;
+  out.start_cm_m = o.start_cm_m;
+  const Simulation start(sc, std::move(p), eo);
+  out.run = RunSwimmer(start, scene.body, scene.Shape(), o);
+  return out;
 }
 
 }  // namespace grft::dem

@@ -19,10 +19,14 @@
 //    segment's force (instantaneous at the sample).
 #pragma once
 
+#include <filesystem>
 #include <string>
 #include <vector>
 
 #include "grft/core/enum_table.hpp"
+#include "grft/core/schema.hpp"
+#include "grft/dem/experiment.hpp"
+#include "grft/dem/schema_util.hpp"
 #include "grft/dem/swimmer.hpp"
 #include "grft/dem/system.hpp"
 #include "grft/kinematics/body_shape.hpp"
@@ -86,5 +90,103 @@ struct SwimRunResult {
 /// grains left, or the DEM guard.
 SwimRunResult RunSwimmer(const Simulation& bed, const SwimmerBody& body,
                          const kinematics::BodyShapeOptions& shape, const SwimRunOptions& options);
+
+// --- scenes: grft dem swim SCENE.toml ---------------------------------------
+//
+// Sections [swimmer] (name, description, the kinematics as grft swim takes
+// them, cycles, placement), [body] (SwimmerBodyTable: a preset or lists),
+// [bed] (BedSpec, as a drag scene's) and [run]. Every key is declared once
+// in the Describe members below; an unknown key is an error with file:line.
+
+/// The [swimmer] keys.
+struct SwimmerSpec {
+  std::string name, description;
+  kinematics::BodyKind kinematics = kinematics::BodyKind::SEGMENTED_EQ31;
+  double amplitude_ratio = 0.2;  ///< A/λ
+  double periods = 1.0;          ///< ξ
+  int segments = 0;              ///< robot: N (N − 1 driven actuators); 0: every joint
+  double joint_amplitude_rad = -1.0;  ///< robot: β₀ (negative: from amplitude_ratio)
+  double frequency_Hz = 3.0;
+  double cycles = 2.0;
+  double average_cycles = 1.0;
+  double depth_m = 0.03;         ///< of the body's axis below the bed surface
+  double x_m = -1.0, y_m = -1.0; ///< centre of mass (negative: the box's centre)
+  double yaw_deg = 0.0;
+  double mu_body = -1.0;
+  template <class Archive>
+  void Describe(Archive& a) {
+    using schema::Doc;
+    a.Visit("name", name, Doc("name in progress lines and the JSON (default: the file stem)"));
+    a.Visit("description", description, Doc("free text"));
+    a.Visit("kinematics", kinematics,
+            Doc("segmented: Eq. 31 (one link per segment); robot: Eq. 32 (sinusoid is refused)"));
+    a.Visit("amplitude_ratio", amplitude_ratio, Doc("A/lambda").Range(0.0, 10.0));
+    a.Visit("periods", periods, Doc("xi: wavelengths along the body").Range(0.05, 20.0));
+    a.Visit("segments", segments,
+            Doc("robot: N segments, N - 1 driven actuators (0: every joint driven)").Range(0, 100000));
+    a.Visit("joint_amplitude_rad", joint_amplitude_rad,
+            Doc("robot: beta_0 of Eq. 32 [rad] (negative: from amplitude_ratio)").Range(-1.0, 3.2));
+    a.Visit("frequency_Hz", frequency_Hz, Doc("undulation frequency f [Hz]").Range(1e-3, 1e3));
+    a.Visit("cycles", cycles, Doc("cycles to swim").Range(1e-3, 1e4));
+    a.Visit("average_cycles", average_cycles,
+            Doc("the measures are taken over the last this many cycles (at most cycles)").Range(1e-3, 1e4));
+    a.Visit("depth_m", depth_m, Doc("depth of the body's axis below the bed surface [m]").Range(0.0, 10.0));
+    a.Visit("x_m", x_m, Doc("start x of the centre of mass [m] (negative: the box's centre)").Range(-1.0, 100.0));
+    a.Visit("y_m", y_m, Doc("start y of the centre of mass [m] (negative: the box's centre)").Range(-1.0, 100.0));
+    a.Visit("yaw_deg", yaw_deg, Doc("initial heading [deg] (0: head toward +x)").Range(-360.0, 360.0));
+    a.Visit("mu_body", mu_body, Doc("grain-body friction (negative: the medium's mu_body)").Range(-1.0, 10.0));
+  }
+};
+
+/// The [run] keys.
+struct SwimRunSpec {
+  int threads = 1;
+  double steps_per_contact = 12.0;
+  double max_impact_speed_m_s = 0.5;
+  long sample_every = 20;
+  double insert_margin_m = 0.0;
+  template <class Archive>
+  void Describe(Archive& a) {
+    using schema::Doc;
+    a.Visit("threads", threads, Doc("OpenMP threads (results do not depend on it)").Range(1, 256));
+    a.Visit("steps_per_contact", steps_per_contact,
+            Doc("dt = Hertz contact time at max_impact_speed_m_s / this").Range(10.0, 1e4));
+    a.Visit("max_impact_speed_m_s", max_impact_speed_m_s,
+            Doc("the largest grain impact speed the time step is chosen for [m/s]").Range(1e-3, 100.0));
+    schema_util::VisitLong(a, "sample_every", sample_every, Doc("steps between samples").Range(1, 1e6));
+    a.Visit("insert_margin_m", insert_margin_m,
+            Doc("grains closer than this to the body are removed at the insertion [m]").Range(0.0, 1.0));
+  }
+};
+
+struct SwimScene {
+  std::string source, text_hash;
+  SwimmerSpec swimmer;
+  SwimmerBody body;  ///< from [body] (SwimmerBodyFromToml; not visited here)
+  BedSpec bed;
+  SwimRunSpec run;
+  template <class Archive>
+  void Describe(Archive& a) {
+    a.Section("swimmer", swimmer);
+    a.Section("bed", bed);
+    a.Section("run", run);
+  }
+  /// The kinematics the [swimmer] keys give for `body`.
+  kinematics::BodyShapeOptions Shape() const;
+};
+
+/// Reads a scene; relative paths against the scene's folder. Throws
+/// grft::Error with file:line and key.
+SwimScene LoadSwimScene(const std::filesystem::path& path);
+
+struct SwimSceneResult {
+  SwimRunResult run;
+  std::string bed_path;
+  double surface_z_m = 0;
+  Vec3 start_cm_m;
+};
+/// Loads or prepares (and caches) the bed, places the swimmer depth_m
+/// below the measured surface and runs it (grains start from rest).
+SwimSceneResult RunSwimScene(const SwimScene& scene, const SetUpOptions& setup, bool progress);
 
 }  // namespace grft::dem
