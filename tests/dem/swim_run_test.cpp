@@ -22,9 +22,10 @@ SwimmerBody TinyBody() {
   return body;
 }
 
-// A simple-cubic lattice (spacing 2.1 r: no contacts at rest) filling a
-// walled box 7 cm x 3 cm x 2.2 cm, the body to be inserted along x at its
-// centre.
+// A simple-cubic lattice (spacing 2.1 r: no contacts at rest) in a walled
+// box 7 cm x 3 cm x 2.2 cm, one spacing clear of the side walls (a lattice
+// jammed against them trips the overlap guard), the body to be inserted
+// along x at its centre.
 Simulation TinyBed() {
   Medium med = LoadMedium(MediumPath("glass-3mm"));
   Scene sc = OneSpeciesScene(med);
@@ -32,10 +33,13 @@ Simulation TinyBed() {
   AddBoxWalls(&sc, lx, ly, med.mu_body, med.mu_body);
   sc.box_m = {lx, ly, lz};
   const double r = sc.species[0].radius_m, h = 2.1 * r;
+  // Symmetric under the half turn about the vertical through the box's
+  // centre (x, y) -> (lx - x, ly - y): the offsets from the centre are ±i h.
   Particles p;
-  for (double x = r * 1.05; x < lx - r; x += h)
-    for (double y = r * 1.05; y < ly - r; y += h)
-      for (double z = r * 1.05; z < lz - r; z += h) p.Add({x, y, z}, {0, 0, 0}, 0);
+  const int nx = static_cast<int>((0.5 * lx - 1.05 * r) / h) - 1, ny = static_cast<int>((0.5 * ly - 1.05 * r) / h) - 1;
+  for (int i = -nx; i <= nx; ++i)
+    for (int j = -ny; j <= ny; ++j)
+      for (double z = r * 1.05; z < lz - r; z += h) p.Add({0.5 * lx + i * h, 0.5 * ly + j * h, z}, {0, 0, 0}, 0);
   EngineOptions eo;
   eo.max_impact_speed_m_s = 1.0;
   eo.dt_s = ChooseTimeStep(sc, 1.0, 20);
@@ -79,6 +83,36 @@ TEST(DemSwimRun, TinyBedGivesFiniteMeasures) {
               1e-12 * std::abs(r.wave_efficiency * r.wavelength_m) + 1e-300);
   // The grains did work on nothing: the actuators did work on the grains.
   EXPECT_GT(r.mean_power_W, 0.0);
+}
+
+// The bed is symmetric under the half turn about the vertical through the
+// start point, so a swimmer started heading -x (yaw pi) is the rotated image
+// of the one heading +x: the same speed along its heading, the same yaw
+// amplitude and power, and the lab displacement reverses. Not to round-off:
+// the neighbour lists visit the grains in another order and sin(pi) is not
+// 0, and the grains' collisions amplify those 1e-16 differences (0.3 % seen
+// after one cycle); a frame error in any measure (the heading projection,
+// the yaw, the lateral axis) would be of order 1.
+TEST(DemSwimRun, HalfTurnedSwimmerSwimsTheSame) {
+  const Simulation bed = TinyBed();
+  const SwimmerBody body = TinyBody();
+  const auto shape = SandfishKinematics(body, 0.25, 1.0);
+  SwimRunOptions o = TinyOptions();
+  const SwimRunResult a = RunSwimmer(bed, body, shape, o);
+  o.start_yaw_rad = 3.14159265358979323846;
+  const SwimRunResult b = RunSwimmer(bed, body, shape, o);
+  std::printf("half turn: eta %.12g vs %.12g, yaw %.12g vs %.12g, power %.12g vs %.12g, dx %.12g vs %.12g\n",
+              a.wave_efficiency, b.wave_efficiency, a.yaw_amplitude_deg, b.yaw_amplitude_deg, a.mean_power_W,
+              b.mean_power_W, a.displacement_m.x, b.displacement_m.x);
+  EXPECT_EQ(a.removed_particles, b.removed_particles);
+  ASSERT_EQ(a.status, SwimStatus::COMPLETED);
+  ASSERT_EQ(b.status, SwimStatus::COMPLETED);
+  ASSERT_GT(std::abs(a.displacement_m.x), 1e-3);  // m: it did move
+  EXPECT_NEAR(b.wave_efficiency, a.wave_efficiency, 0.02 * std::abs(a.wave_efficiency));
+  EXPECT_NEAR(b.displacement_m.x, -a.displacement_m.x, 0.02 * std::abs(a.displacement_m.x));
+  EXPECT_NEAR(b.yaw_amplitude_deg, a.yaw_amplitude_deg, 0.02 * a.yaw_amplitude_deg);
+  EXPECT_NEAR(b.mean_power_W, a.mean_power_W, 0.02 * a.mean_power_W);
+  EXPECT_NEAR(b.lateral_rms_mean_m, a.lateral_rms_mean_m, 0.02 * a.lateral_rms_mean_m);
 }
 
 TEST(DemSwimRun, RefusesBadOptions) {
