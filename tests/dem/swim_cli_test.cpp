@@ -76,6 +76,14 @@ TEST(DemSwimCli, RefusesUnknownKeysAndBadValues) {
   o = run_with("[run]", "[run]\nblocks = 10");
   EXPECT_EQ(o.rc, 2);
   EXPECT_NE(o.text.find("run.blocks"), std::string::npos) << o.text;
+  // A body that does not fit: its top above the surface, its tail past the x- wall.
+  o = run_with("depth_m = 0.025", "depth_m = 0.004");
+  EXPECT_EQ(o.rc, 2);
+  EXPECT_NE(o.text.find("swimmer.depth_m = 0.004 m puts the body's top above the bed surface"), std::string::npos)
+      << o.text;
+  o = run_with("depth_m = 0.025", "depth_m = 0.025\nx_m = 0.03");
+  EXPECT_EQ(o.rc, 2);
+  EXPECT_NE(o.text.find("the swimmer does not fit in the bed"), std::string::npos) << o.text;
   fs::remove(here);
   fs::remove(bad);
 }

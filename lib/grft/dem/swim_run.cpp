@@ -56,6 +56,15 @@ SwimRunResult RunSwimmer(const Simulation& bed, const SwimmerBody& body,
   if (o.mu_body >= 0) cp.mu = o.mu_body;
   auto swimmer = std::make_shared<ArticulatedSwimmer>(body, std::move(kin), mo, cp);
 
+  if (sc.box_m.x > 0 && sc.box_m.y > 0) {  // a walled box: the body must start inside it
+    Vec3 lo, hi;
+    swimmer->Bounds(&lo, &hi);
+    if (lo.x < 0 || lo.y < 0 || lo.z < 0 || hi.x > sc.box_m.x || hi.y > sc.box_m.y)
+      throw Error("the swimmer does not fit in the bed: at the start its bounds span x " + FormatNumber(lo.x) + " - " +
+                  FormatNumber(hi.x) + ", y " + FormatNumber(lo.y) + " - " + FormatNumber(hi.y) + ", z from " +
+                  FormatNumber(lo.z) + " m; the box is " + FormatNumber(sc.box_m.x) + " x " +
+                  FormatNumber(sc.box_m.y) + " m from the origin, floor at z = 0");
+  }
   Particles p = bed.particles();
   const long removed = RemoveOverlappingParticles(*swimmer, o.insert_margin_m, &p, sc.species);
   if (p.size() == 0) throw Error("no grains are left after inserting the swimmer");
@@ -277,8 +286,19 @@ SwimSceneResult RunSwimScene(const SwimScene& scene, const SetUpOptions& setup, 
   o.progress = progress;
   o.label = "dem swim " + w.name;
   out.start_cm_m = o.start_cm_m;
-  const Simulation start(sc, std::move(p), eo);
-  out.run = RunSwimmer(start, scene.body, scene.Shape(), o);
+  double top = 0;  // the body's largest half height
+  for (const SwimmerSegment& m : scene.body.segments) top = std::max(top, 0.5 * m.height_m);
+  if (w.depth_m < top)
+    throw Error(scene.source + ": swimmer.depth_m = " + FormatNumber(w.depth_m) +
+                " m puts the body's top above the bed surface (its half height is " + FormatNumber(top) + " m)");
+  try {
+    const Simulation start(sc, std::move(p), eo);
+    out.run = RunSwimmer(start, scene.body, scene.Shape(), o);
+  } catch (const Error& e) {
+    if (std::string(e.what()).rfind("the swimmer does not fit", 0) == 0)
+      throw Error(scene.source + ": " + e.what() + " (swimmer.depth_m, x_m, y_m, yaw_deg; bed.box_m)");
+    throw;
+  }
   return out;
 }
 
