@@ -1,10 +1,18 @@
 // End-to-end: grft dem swim SCENE.toml (issue 15 item 3) on the CI-size
 // sandfish scene: the JSON summary, the series, refusals.
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <thread>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -12,6 +20,8 @@
 #include <nlohmann/json.hpp>
 
 #include "grft/core/table.hpp"
+
+extern char** environ;
 
 namespace {
 namespace fs = std::filesystem;
@@ -86,6 +96,26 @@ TEST(DemSwimCli, RefusesUnknownKeysAndBadValues) {
   EXPECT_NE(o.text.find("the swimmer does not fit in the bed"), std::string::npos) << o.text;
   fs::remove(here);
   fs::remove(bad);
+}
+
+// Ctrl-C: exit status 130 and nothing written (the run, or the set-up).
+TEST(DemSwimCli, InterruptWritesNothing) {
+  const fs::path series = fs::temp_directory_path() / "grft_swim_cli_interrupted.csv";
+  fs::remove(series);
+  std::vector<std::string> args{GRFT_EXE, "dem", "swim", kScene, "--bed-cache", GRFT_TEST_CACHE_DIR,
+                                "--quiet", "--series", series.string()};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  ASSERT_EQ(posix_spawn(&pid, GRFT_EXE, nullptr, nullptr, argv.data(), environ), 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // the whole run takes seconds
+  kill(pid, SIGINT);
+  int st = 0;
+  waitpid(pid, &st, 0);
+  ASSERT_TRUE(WIFEXITED(st));
+  EXPECT_EQ(WEXITSTATUS(st), 130);
+  EXPECT_FALSE(fs::exists(series));
 }
 
 }  // namespace
