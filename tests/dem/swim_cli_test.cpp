@@ -50,11 +50,14 @@ TEST(DemSwimCli, SandfishSwimsForwardAndWritesItsSeries) {
   EXPECT_GT(j["mean_power_W"].get<double>(), 0.0);
   EXPECT_GT(j["cost_of_transport"].get<double>(), 0.0);
   EXPECT_EQ(j["lateral_rms_m"].size(), 50u);
+  ASSERT_EQ(j["joint_torque_rms_Nm"].size(), 49u);
+  EXPECT_GT(j["joint_torque_rms_Nm"][24].get<double>(), 0.0);
   EXPECT_GT(j["removed_particles"].get<long>(), 0);
   EXPECT_EQ(j["options"]["scene"]["swimmer"]["frequency_Hz"].get<double>(), 3.0);
   const grft::Table t = grft::ReadCsv(series);
   ASSERT_GT(t.rows(), 100u);
   ASSERT_TRUE(t.HasColumn("F49_x_N"));
+  ASSERT_TRUE(t.HasColumn("tau48_Nm"));
   // The series' centre of mass gives the JSON's displacement.
   EXPECT_NEAR(t.Column("x_m")[t.rows() - 1] - t.Column("x_m")[0], j["displacement_m"][0].get<double>(), 1e-9);
   fs::remove(series);

@@ -74,6 +74,17 @@ TEST(DemSwimRun, TinyBedGivesFiniteMeasures) {
   EXPECT_TRUE(std::isfinite(r.mean_power_W));
   ASSERT_EQ(r.lateral_rms_m.size(), 6u);
   for (double v : r.lateral_rms_m) EXPECT_TRUE(std::isfinite(v) && v > 0);
+  // The RMS joint torques: one per joint, and the RMS of the series' torques.
+  ASSERT_EQ(r.joint_torque_rms_Nm.size(), 5u);
+  {
+    const std::size_t joint = 2;
+    double sum = 0;
+    for (const auto& tau : r.series.joint_torque_Nm) sum += tau[joint] * tau[joint];
+    // The window is the whole (one-cycle) run: every sample.
+    EXPECT_NEAR(r.joint_torque_rms_Nm[joint], std::sqrt(sum / static_cast<double>(r.series.joint_torque_Nm.size())),
+                1e-12 * r.joint_torque_rms_Nm[joint]);
+    EXPECT_GT(r.joint_torque_rms_Nm[joint], 0.0);
+  }
   // The samples: one at the start, then every sample_every steps.
   EXPECT_EQ(r.series.time_s.size(), static_cast<std::size_t>((r.steps + 19) / 20 + 1));
   EXPECT_EQ(r.series.segment_force_N.front().size(), 6u);

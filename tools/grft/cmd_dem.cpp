@@ -492,6 +492,9 @@ nlohmann::json SwimJson(const dem::SwimScene& sc, const dem::SetUpOptions& so, c
   for (double v : r.lateral_rms_m) lat.push_back(JsonNumber(v));
   j["lateral_rms_m"] = lat;
   j["mean_power_W"] = JsonNumber(r.mean_power_W);
+  nlohmann::json tau = nlohmann::json::array();
+  for (double v : r.joint_torque_rms_Nm) tau.push_back(JsonNumber(v));
+  j["joint_torque_rms_Nm"] = tau;
   j["cost_of_transport"] = JsonNumber(r.cost_of_transport);
   j["displacement_m"] = {JsonNumber(r.displacement_m.x), JsonNumber(r.displacement_m.y),
                          JsonNumber(r.displacement_m.z)};
@@ -528,13 +531,15 @@ void WriteSwimSeries(const dem::SwimRunResult& r, const std::string& path) {
   std::vector<std::string> cols{"time_s", "x_m", "y_m", "z_m", "yaw_rad", "power_W"};
   for (std::size_t m = 0; m < segs; ++m)
     for (const char* c : {"_x_N", "_y_N", "_z_N"}) cols.push_back("F" + std::to_string(m) + c);
+  for (std::size_t m = 0; m + 1 < segs; ++m) cols.push_back("tau" + std::to_string(m) + "_Nm");
   Table t(cols);
   t.SetMeta("source", "grft dem swim (centre of mass, yaw, actuator power, force of the grains on each "
-                      "segment from the head, lab frame, instantaneous at each sample)");
+                      "segment from the head, lab frame, joint torques tau_j, instantaneous at each sample)");
   for (std::size_t k = 0; k < r.series.time_s.size(); ++k) {
     const dem::Vec3 c = r.series.cm_m[k];
     std::vector<double> row{r.series.time_s[k], c.x, c.y, c.z, r.series.yaw_rad[k], r.series.power_W[k]};
     for (const dem::Vec3& f : r.series.segment_force_N[k]) row.insert(row.end(), {f.x, f.y, f.z});
+    row.insert(row.end(), r.series.joint_torque_Nm[k].begin(), r.series.joint_torque_Nm[k].end());
     t.AddRow(row);
   }
   WriteCsv(t, path);

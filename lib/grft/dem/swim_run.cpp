@@ -95,6 +95,7 @@ SwimRunResult RunSwimmer(const Simulation& bed, const SwimmerBody& body,
     double pw = 0;
     for (double x : loads.power) pw += x;
     s.power_W.push_back(pw);
+    s.joint_torque_Nm.push_back(loads.torque);
     s.segment_force_N.push_back(swimmer->segment_forces());
   };
   // Segment centres of every sample, for the lateral displacement.
@@ -181,6 +182,11 @@ SwimRunResult RunSwimmer(const Simulation& bed, const SwimmerBody& body,
     lsum += v;
   }
   r.lateral_rms_mean_m = lsum / static_cast<double>(segs);
+  const std::size_t joints = s.joint_torque_Nm[k0].size();
+  r.joint_torque_rms_Nm.assign(joints, 0.0);
+  for (std::size_t k = k0; k <= k1; ++k)
+    for (std::size_t j = 0; j < joints; ++j) r.joint_torque_rms_Nm[j] += s.joint_torque_Nm[k][j] * s.joint_torque_Nm[k][j];
+  for (double& v : r.joint_torque_rms_Nm) v = std::sqrt(v / n);
   return r;
 }
 

@@ -12,6 +12,7 @@
 //    the wave's axis), (max φ − min φ)/2 over the window;
 //  * the lateral RMS displacement of each segment's centre from the line
 //    through the centre of mass along the window's mean heading;
+//  * the RMS over the window of each joint's torque τ_j (JointLoads);
 //  * the mean actuator power P̄ = mean Σ_j τ_j β̇_j (ArticulatedSwimmer::
 //    JointLoads, thesis Fig. 34) at the samples of the window (net power:
 //    negative joint powers count), and the cost of transport P̄ / (M g v̄);
@@ -60,6 +61,7 @@ struct SwimSeries {
   std::vector<Vec3> cm_m;                 ///< centre of mass
   std::vector<double> yaw_rad;            ///< φ
   std::vector<double> power_W;            ///< Σ_j τ_j β̇_j
+  std::vector<std::vector<double>> joint_torque_Nm;  ///< [sample][joint] τ_j (JointLoads)
   std::vector<std::vector<Vec3>> segment_force_N;  ///< [sample][segment], lab frame
 };
 
@@ -75,6 +77,9 @@ struct SwimRunResult {
   std::vector<double> lateral_rms_m;  ///< per segment, head to tail
   double lateral_rms_mean_m = 0;      ///< their mean
   double mean_power_W = 0;
+  /// RMS over the window of each joint's torque τ_j (joint j between
+  /// segments j and j + 1; thesis Fig. 34's actuator torques), head to tail.
+  std::vector<double> joint_torque_rms_Nm;
   double cost_of_transport = 0;    ///< P̄ / (M g v̄); NaN when v̄ <= 0
   Vec3 displacement_m;             ///< of the centre of mass over the whole run
   long particles = 0, removed_particles = 0, steps = 0;
