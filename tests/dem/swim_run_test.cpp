@@ -4,6 +4,9 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
 
 #include "dem_test_util.hpp"
 #include "grft/core/error.hpp"
@@ -136,6 +139,36 @@ TEST(DemSwimRun, RefusesBadOptions) {
   o = TinyOptions();
   o.frequency_Hz = 0.0;
   EXPECT_THROW(RunSwimmer(bed, body, shape, o), Error);
+}
+
+// The [swimmer] keys map onto the kinematics grft swim takes: Eq. 32 with
+// N segments for the robot, Eq. 31 with one link per segment otherwise.
+TEST(DemSwimRun, SceneKeysGiveTheKinematics) {
+  namespace fs = std::filesystem;
+  const fs::path f = fs::temp_directory_path() / "grft_swim_scene_test.toml";
+  auto load = [&](const std::string& swimmer, const std::string& body) {
+    std::ofstream(f) << "[swimmer]\n" << swimmer << "\n[body]\n" << body << "\n[bed]\nmedium = \""
+                     << MediumPath("plastic-6mm") << "\"\nbox_m = [0.6, 0.2, 0.08]\n";
+    return LoadSwimScene(f);
+  };
+  SwimScene robot = load("kinematics = \"robot\"\nsegments = 7\namplitude_ratio = 0.2\nperiods = 1.5",
+                         "preset = \"robot\"");
+  const auto k = robot.Shape();
+  EXPECT_EQ(k.kind, kinematics::BodyKind::ROBOT_EQ32);
+  EXPECT_EQ(k.segments, 7);
+  EXPECT_EQ(k.periods, 1.5);
+  EXPECT_EQ(robot.body.segments.size(), 49u);
+  EXPECT_EQ(robot.swimmer.name, "grft_swim_scene_test");
+  SwimScene fish = load("amplitude_ratio = 0.25", "preset = \"sandfish-uniform\"");
+  EXPECT_EQ(fish.Shape().kind, kinematics::BodyKind::SEGMENTED_EQ31);
+  EXPECT_EQ(fish.Shape().segments, 60);
+  EXPECT_EQ(fish.Shape().amplitude_ratio, 0.25);
+  // Robot-only keys on Eq. 31, an unknown key, a missing [body]: refused.
+  EXPECT_THROW(load("segments = 7", "preset = \"sandfish-uniform\""), Error);
+  EXPECT_THROW(load("amplitude = 0.2", "preset = \"sandfish-uniform\""), Error);
+  std::ofstream(f) << "[swimmer]\n[bed]\nmedium = \"x.toml\"\nbox_m = [0.6, 0.2, 0.08]\n";
+  EXPECT_THROW(LoadSwimScene(f), Error);
+  fs::remove(f);
 }
 
 }  // namespace
