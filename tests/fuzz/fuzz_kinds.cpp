@@ -8,6 +8,7 @@
 //   GRFT_FUZZ_KIND=rft3d-set      ParseRft3dSet (Li 2013 coefficient sets), round trip
 //   GRFT_FUZZ_KIND=scene          DEM experiment scenes (dem run / dem table)
 //   GRFT_FUZZ_KIND=medium         DEM media
+//   GRFT_FUZZ_KIND=swim-scene     DEM swimmer scenes (dem swim: [swimmer], [body], [bed], [run])
 //   GRFT_FUZZ_KIND=state          DEM beds and checkpoints; the input is the
 //                                 body between the magic and the checksum, which
 //                                 the harness re-seals (a mutated file would
@@ -45,6 +46,7 @@
 #include "grft/dem/io.hpp"
 #include "grft/dem/lammps.hpp"
 #include "grft/dem/medium.hpp"
+#include "grft/dem/swim_run.hpp"
 #include "grft/fit/drag_table.hpp"
 #include "grft/forcelaw/parameter_set.hpp"
 #include "grft/lift/plate_law.hpp"
@@ -60,6 +62,7 @@ namespace {
 // scene's folder: the shipped scenes' folder, so mutated seeds still reach
 // the medium reader.
 const std::string kSceneSource = std::string(GRFT_SOURCE_DIR) + "/data/scenes/fuzz-input.toml";
+const std::string kSwimSceneSource = std::string(GRFT_SOURCE_DIR) + "/data/swimmers/fuzz-input.toml";
 
 [[noreturn]] void Finding(const char* what, const std::string& detail) {
   std::fprintf(stderr, "grft fuzz finding: %s: %s\n", what, detail.c_str());
@@ -116,6 +119,10 @@ void Scenes(const std::string& text) {
   (void)grft::dem::ExperimentSceneFromToml(grft::TomlDoc::FromString(text, kSceneSource));
 }
 
+void SwimScenes(const std::string& text) {
+  (void)grft::dem::SwimSceneFromToml(grft::TomlDoc::FromString(text, kSwimSceneSource));
+}
+
 void Media(const std::string& text) {
   (void)grft::dem::MediumFromToml(grft::TomlDoc::FromString(text, "fuzz-medium.toml"));
 }
@@ -169,7 +176,8 @@ const std::map<std::string, Reader>& Kinds() {
   static const std::map<std::string, Reader> k{
       {"csv", CsvTables},          {"parameter-set", ParameterSets},
       {"rft3d-set", Rft3dSets},    {"scene", Scenes},
-      {"medium", Media},           {"state", States},
+      {"medium", Media},           {"swim-scene", SwimScenes},
+      {"state", States},
       {"lammps-forces", LammpsForces}, {"lammps-log", LammpsLogs},
       {"lammps-meta", LammpsMeta}};
   return k;

@@ -14,7 +14,7 @@ namespace grft::fuzz {
 
 using Reader = std::function<void(const std::string&)>;
 
-/// Every kind by name (csv, parameter-set, rft3d-set, scene, medium, state,
+/// Every kind by name (csv, parameter-set, rft3d-set, scene, medium, swim-scene, state,
 /// lammps-forces, lammps-log, lammps-meta; see fuzz_kinds.cpp).
 const std::map<std::string, Reader>& Kinds();
 

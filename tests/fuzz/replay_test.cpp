@@ -61,6 +61,7 @@ TEST(FuzzReplay, EveryKindHasCommittedInputs) {
 TEST(FuzzReplay, ShippedFilesAreRead) {
   EXPECT_GT(ReplayDir("medium", kSource / "data/media", true), 0);
   EXPECT_GT(ReplayDir("scene", kSource / "data/scenes", true), 0);
+  EXPECT_GT(ReplayDir("swim-scene", kSource / "data/swimmers", true), 0);
   EXPECT_GT(ReplayDir("csv", kSource / "data/synthetic", true), 0);
   for (const auto& e : fs::directory_iterator(kSource / "fits")) {
     SCOPED_TRACE(e.path().string());

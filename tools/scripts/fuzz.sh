@@ -12,7 +12,7 @@
 #                    on every machine (a fixed sequence of inputs from the seeds)
 #   --fresh          start from the seeds alone, in a temporary corpus, instead
 #                    of build/fuzz/corpus (what a fresh CI machine has)
-#   KIND             csv parameter-set rft3d-set scene medium state
+#   KIND             csv parameter-set rft3d-set scene medium swim-scene state
 #                    lammps-forces lammps-log lammps-meta (default: all)
 # Fails (exit 1) when any kind reports a finding; the input that caused it is
 # kept as build/fuzz/findings/KIND-crash-... (or -leak-, -timeout-, -oom-).
@@ -36,7 +36,7 @@ while [ $# -gt 0 ]; do
     *) kinds+=("$1"); shift ;;
   esac
 done
-all=(csv parameter-set rft3d-set scene medium state lammps-forces lammps-log lammps-meta)
+all=(csv parameter-set rft3d-set scene medium swim-scene state lammps-forces lammps-log lammps-meta)
 [ ${#kinds[@]} -eq 0 ] && kinds=("${all[@]}")
 for k in "${kinds[@]}"; do
   case " ${all[*]} " in *" $k "*) ;; *) echo "fuzz.sh: unknown kind '$k' (known: ${all[*]})" >&2; exit 2 ;; esac
@@ -69,6 +69,7 @@ for f in "$root"/fits/*.toml; do
 done
 cp "$root"/data/scenes/*.toml "$seeds/scene/"
 cp "$root"/data/media/*.toml "$seeds/medium/"
+cp "$root"/data/swimmers/*.toml "$seeds/swim-scene/"
 # A bed written by grft's own writer (the harness makes it).
 GRFT_FUZZ_KIND=state GRFT_FUZZ_WRITE_SEEDS="$seeds/state" "$exe"
 

@@ -201,9 +201,15 @@ kinematics::BodyShapeOptions SwimScene::Shape() const {
 }
 
 SwimScene LoadSwimScene(const std::filesystem::path& path) {
+  const std::string text = ReadFile(path, kMaxTextInputBytes);
+  SwimScene s = SwimSceneFromToml(TomlDoc::FromString(text, path.string()));
+  s.text_hash = Fnv1a64Hex(text);
+  return s;
+}
+
+SwimScene SwimSceneFromToml(const TomlDoc& doc) {
   namespace fs = std::filesystem;
-  const std::string text = ReadFile(path);
-  const TomlDoc doc = TomlDoc::FromString(text, path.string());
+  const fs::path path(doc.source());
   for (const auto& [key, node] : doc.root())
     if (!node.is_table())
       throw Error(doc.Where(std::string(key.str())) + ": must be a table [" + std::string(key.str()) + "]");
@@ -212,7 +218,6 @@ SwimScene LoadSwimScene(const std::filesystem::path& path) {
       throw Error(path.string() + ": missing section [" + req + "]");
   SwimScene s;
   s.source = path.string();
-  s.text_hash = Fnv1a64Hex(text);
   schema_util::DeclareKeys(doc, "", s);
   SwimmerBodyTable body_keys;
   schema_util::DeclareKeys(doc, "body", body_keys);

@@ -183,6 +183,9 @@ struct SwimScene {
 /// Reads a scene; relative paths against the scene's folder. Throws
 /// grft::Error with file:line and key.
 SwimScene LoadSwimScene(const std::filesystem::path& path);
+/// The same from a parsed file; relative paths against the folder of
+/// doc.source() (the fuzz harness's entry point; text_hash is left empty).
+SwimScene SwimSceneFromToml(const TomlDoc& doc);
 
 struct SwimSceneResult {
   SwimRunResult run;
