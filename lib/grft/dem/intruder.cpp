@@ -577,26 +577,12 @@ void RigidIntruder::SetState(const Pose& pose, Vec3 velocity, double time_s) {
 
 long RemoveOverlappingParticles(const RigidIntruder& body, double margin_m, Particles* particles,
                                 const std::vector<Species>& species) {
-  Particles kept;
-  long removed = 0;
-  for (std::size_t i = 0; i < particles->size(); ++i) {
+  return particles->RemoveIf([&](std::size_t i) {
     const double r = species.at(particles->species[i]).radius_m;
     Vec3 n;
     int face = 0;
-    const double d = SignedDistance(body.shape(), body.pose().ToBody(particles->x[i]), &n, &face);
-    if (d < r + margin_m) {
-      ++removed;
-      continue;
-    }
-    kept.x.push_back(particles->x[i]);
-    kept.v.push_back(particles->v[i]);
-    kept.f.push_back(particles->f[i]);
-    kept.id.push_back(particles->id[i]);
-    kept.species.push_back(particles->species[i]);
-    kept.flags.push_back(particles->flags[i]);
-  }
-  *particles = std::move(kept);
-  return removed;
+    return SignedDistance(body.shape(), body.pose().ToBody(particles->x[i]), &n, &face) < r + margin_m;
+  });
 }
 
 }  // namespace grft::dem

@@ -623,23 +623,10 @@ void ArticulatedSwimmer::AdvanceTo(double time_s) {
 
 long RemoveOverlappingParticles(const ArticulatedSwimmer& body, double margin_m,
                                 Particles* particles, const std::vector<Species>& species) {
-  Particles kept;
-  long removed = 0;
-  for (std::size_t i = 0; i < particles->size(); ++i) {
+  return particles->RemoveIf([&](std::size_t i) {
     const double r = species.at(particles->species[i]).radius_m;
-    if (body.Distance(particles->x[i], nullptr, nullptr, nullptr) < r + margin_m) {
-      ++removed;
-      continue;
-    }
-    kept.x.push_back(particles->x[i]);
-    kept.v.push_back(particles->v[i]);
-    kept.f.push_back(particles->f[i]);
-    kept.id.push_back(particles->id[i]);
-    kept.species.push_back(particles->species[i]);
-    kept.flags.push_back(particles->flags[i]);
-  }
-  *particles = std::move(kept);
-  return removed;
+    return body.Distance(particles->x[i], nullptr, nullptr, nullptr) < r + margin_m;
+  });
 }
 
 }  // namespace grft::dem

@@ -21,6 +21,25 @@ void Particles::Add(Vec3 pos, Vec3 vel, std::uint8_t sp, std::uint8_t fl) {
   flags.push_back(fl);
 }
 
+long Particles::RemoveIf(const std::function<bool(std::size_t)>& remove) {
+  Particles kept;
+  long removed = 0;
+  for (std::size_t i = 0; i < size(); ++i) {
+    if (remove(i)) {
+      ++removed;
+      continue;
+    }
+    kept.x.push_back(x[i]);
+    kept.v.push_back(v[i]);
+    kept.f.push_back(f[i]);
+    kept.id.push_back(id[i]);
+    kept.species.push_back(species[i]);
+    kept.flags.push_back(flags[i]);
+  }
+  *this = std::move(kept);
+  return removed;
+}
+
 bool Scene::IsValid(std::string* error) const {
   auto fail = [&](const std::string& m) {
     if (error) *error = m;

@@ -20,6 +20,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -97,6 +98,9 @@ struct Particles {
   std::vector<std::uint8_t> flags;     ///< ParticleFlags
   std::size_t size() const { return x.size(); }
   void Add(Vec3 pos, Vec3 vel, std::uint8_t sp, std::uint8_t fl = 0);
+  /// Removes the particles i for which remove(i) is true, keeping the order
+  /// of the others; returns how many were removed.
+  long RemoveIf(const std::function<bool(std::size_t)>& remove);
 };
 
 /// Everything that is fixed during a run.
