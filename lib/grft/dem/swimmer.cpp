@@ -424,10 +424,10 @@ Vec3 ArticulatedSwimmer::PointVelocity(int m, Vec3 p) const {
   return seg_velocity_[k] + (omega_ + now_.rate[k]) * ZCross(r);
 }
 
-double ArticulatedSwimmer::Distance(Vec3 p, int* segment, Vec3* normal, int* face) const {
-  double best = std::numeric_limits<double>::infinity();
-  int best_m = -1, best_face = 0;
-  Vec3 best_n;
+double ArticulatedSwimmer::Nearest(Vec3 p, double cutoff, int* segment, Vec3* normal_body,
+                                   int* face) const {
+  double best = cutoff;
+  *segment = -1;
   for (int m = 0; m < segment_count(); ++m) {
     const auto k = static_cast<std::size_t>(m);
     // Lower bound: the box lies inside the ball of its half diagonal.
@@ -437,15 +437,22 @@ double ArticulatedSwimmer::Distance(Vec3 p, int* segment, Vec3* normal, int* fac
     const double d = SignedDistance(shapes_[k], poses_[k].ToBody(p), &nb, &f);
     if (d < best) {
       best = d;
-      best_m = m;
-      best_face = f;
-      best_n = nb;
+      *segment = m;
+      *face = f;
+      *normal_body = nb;
     }
   }
-  if (segment) *segment = best_m;
-  if (normal) *normal = poses_.at(static_cast<std::size_t>(best_m)).DirToLab(best_n);
-  if (face) *face = best_face;
   return best;
+}
+
+double ArticulatedSwimmer::Distance(Vec3 p, int* segment, Vec3* normal, int* face) const {
+  int m = -1, f = 0;
+  Vec3 nb;
+  const double d = Nearest(p, std::numeric_limits<double>::infinity(), &m, &nb, &f);
+  if (segment) *segment = m;
+  if (normal) *normal = poses_.at(static_cast<std::size_t>(m)).DirToLab(nb);
+  if (face) *face = f;
+  return d;
 }
 
 void ArticulatedSwimmer::Bounds(Vec3* lo, Vec3* hi) const {
@@ -455,22 +462,9 @@ void ArticulatedSwimmer::Bounds(Vec3* lo, Vec3* hi) const {
 
 bool ArticulatedSwimmer::Query(Vec3 centre, double radius, SurfaceContact* out) const {
   // The nearest segment within `radius` (the union of the boxes).
-  double best = radius;
   int best_m = -1, best_face = 0;
   Vec3 best_n;
-  for (int m = 0; m < segment_count(); ++m) {
-    const auto k = static_cast<std::size_t>(m);
-    if (Norm(centre - poses_[k].origin) - bound_radius_[k] >= best) continue;
-    Vec3 nb;
-    int f = 0;
-    const double d = SignedDistance(shapes_[k], poses_[k].ToBody(centre), &nb, &f);
-    if (d < best) {
-      best = d;
-      best_m = m;
-      best_face = f;
-      best_n = nb;
-    }
-  }
+  const double best = Nearest(centre, radius, &best_m, &best_n, &best_face);
   if (best_m < 0) return false;
   out->normal = poses_[static_cast<std::size_t>(best_m)].DirToLab(best_n);
   out->overlap_m = radius - best;

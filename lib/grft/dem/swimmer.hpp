@@ -332,6 +332,11 @@ class ArticulatedSwimmer : public Intruder {
   void Restore(const SwimmerState& state);
 
  private:
+  /// The segment nearest p with a signed distance below cutoff (-1 and
+  /// cutoff when none): its distance, face and normal in the segment frame.
+  /// Segments whose bounding ball starts beyond the best so far are skipped.
+  double Nearest(Vec3 p, double cutoff, int* segment, Vec3* normal_body, int* face) const;
+
   /// Shape at time t: link angles and rates, segment centres ρ_m and ρ̇_m in
   /// S relative to the shape's centre of mass, I and S.
   struct ShapeFrame {
